@@ -1,0 +1,9 @@
+# Libraries of the project; dependencies point one way: core <- config, dds, mapping, can, synthetic.
+# Nothing here includes components/.
+add_subdirectory(core)
+add_subdirectory(config)
+add_subdirectory(mapping)
+add_subdirectory(can)
+add_subdirectory(synthetic)
+add_subdirectory(dds)
+add_subdirectory(app)

@@ -1,0 +1,69 @@
+#include "teleop/can/codec.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace teleop::can {
+
+EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
+                           std::span<const double> joints, std::vector<Frame>& frames) {
+  if (joints.size() > kMaxJoints) return EncodeStatus::kTooManyJoints;
+  std::uint8_t stream[2 * kMaxJoints] = {};
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (!std::isfinite(joints[i]) || std::abs(joints[i]) > kJointLimitRad) {
+      return EncodeStatus::kOutOfRange;
+    }
+    const auto counts = static_cast<std::int16_t>(std::lround(joints[i] / kJointUnitRad));
+    const auto bits = static_cast<std::uint16_t>(counts);
+    stream[2 * i] = static_cast<std::uint8_t>(bits & 0xFF);
+    stream[2 * i + 1] = static_cast<std::uint8_t>(bits >> 8);
+  }
+  const std::size_t bytes = 2 * joints.size();
+  frames.clear();
+  for (std::size_t k = 0; k < segment_count(joints.size()); ++k) {
+    Frame f;
+    f.id = base_id + static_cast<std::uint32_t>(k);
+    const std::size_t begin = 7 * k;
+    const std::size_t len = std::min<std::size_t>(7, bytes - begin);
+    f.dlc = static_cast<std::uint8_t>(1 + len);
+    f.data[0] = seq;
+    std::copy_n(stream + begin, len, f.data.begin() + 1);
+    frames.push_back(f);
+  }
+  return EncodeStatus::kOk;
+}
+
+SegmentAssembler::SegmentAssembler(std::uint32_t base_id, std::size_t joint_count)
+    : base_id_(base_id),
+      joint_count_(joint_count),
+      segments_(segment_count(joint_count)),
+      stream_(2 * joint_count),
+      joints_(joint_count) {}
+
+FeedStatus SegmentAssembler::feed(const Frame& frame) {
+  if (frame.id < base_id_ || frame.id >= base_id_ + segments_) return FeedStatus::kIgnored;
+  const std::size_t k = frame.id - base_id_;
+  const std::size_t begin = 7 * k;
+  const std::size_t len = std::min<std::size_t>(7, stream_.size() - begin);
+  if (frame.dlc != 1 + len) {
+    next_ = 0;
+    return FeedStatus::kBadLength;
+  }
+  if (k == 0) {
+    seq_ = frame.data[0];
+  } else if (k != next_ || frame.data[0] != seq_) {
+    next_ = 0;
+    return FeedStatus::kOutOfOrder;
+  }
+  std::copy_n(frame.data.begin() + 1, len, stream_.begin() + static_cast<std::ptrdiff_t>(begin));
+  next_ = k + 1;
+  if (next_ < segments_) return FeedStatus::kIncomplete;
+  next_ = 0;
+  for (std::size_t i = 0; i < joint_count_; ++i) {
+    const auto bits = static_cast<std::uint16_t>(stream_[2 * i] | stream_[2 * i + 1] << 8);
+    joints_[i] = static_cast<std::int16_t>(bits) * kJointUnitRad;
+  }
+  return FeedStatus::kComplete;
+}
+
+}  // namespace teleop::can

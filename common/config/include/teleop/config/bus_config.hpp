@@ -1,0 +1,12 @@
+#pragma once
+// Reads the `can` section shared by teleop-hand-server and teleop-hand-sim.
+
+#include "teleop/can/bus_config.hpp"
+#include "teleop/config/config_node.hpp"
+
+namespace teleop::config {
+
+/// can: { interface: udp, host_port: 0 }
+void read_bus_config(ConfigNode can_section, can::BusConfig& out);
+
+}  // namespace teleop::config

@@ -1,0 +1,157 @@
+#include "teleop/config/config_node.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+namespace teleop::config {
+
+namespace {
+std::string format_number(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+}  // namespace
+
+Check<double> positive() {
+  return [](const double& v) { return v > 0.0 ? std::string{} : "a number > 0"; };
+}
+Check<double> non_negative() {
+  return [](const double& v) { return v >= 0.0 ? std::string{} : "a number >= 0"; };
+}
+Check<double> in_range(double lo, double hi) {
+  return [lo, hi](const double& v) {
+    return (v >= lo && v <= hi)
+               ? std::string{}
+               : "a number in [" + format_number(lo) + ", " + format_number(hi) + "]";
+  };
+}
+Check<int> int_in_range(int lo, int hi) {
+  return [lo, hi](const int& v) {
+    return (v >= lo && v <= hi) ? std::string{}
+                                : "an integer in [" + std::to_string(lo) + ", " +
+                                      std::to_string(hi) + "]";
+  };
+}
+Check<std::string> one_of(std::vector<std::string> choices) {
+  return [choices = std::move(choices)](const std::string& v) {
+    std::string list;
+    for (const auto& c : choices) {
+      if (c == v) return std::string{};
+      list += (list.empty() ? "" : "|") + c;
+    }
+    return "one of " + list;
+  };
+}
+
+std::string describe(const YAML::Node& node) {
+  if (!node.IsDefined() || node.IsNull()) return "nothing";
+  if (node.IsScalar()) return "'" + node.Scalar() + "'";
+  if (node.IsSequence()) return "a list";
+  if (node.IsMap()) return "a mapping";
+  return "an unknown node";
+}
+
+ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
+                       std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(file, "line " + std::to_string(e.mark.line + 1) + ": invalid YAML: " +
+                                e.msg);
+  }
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);  // an empty file is all defaults
+  if (!root.IsMap()) {
+    throw ConfigError(file, "(top level)", describe(root), "a mapping of keys");
+  }
+  return ConfigNode(root, std::make_shared<const std::string>(file), "");
+}
+
+ConfigNode ConfigNode::load_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path, "cannot open the file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse(buffer.str(), path);
+}
+
+std::string ConfigNode::path_of(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+bool ConfigNode::has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined();
+}
+
+YAML::Node ConfigNode::at(const std::string& key) {
+  used_.insert(key);
+  return node_[key];
+}
+
+ConfigNode ConfigNode::child(const std::string& key) {
+  if (!has(key)) {
+    used_.insert(key);
+    return ConfigNode(YAML::Node(YAML::NodeType::Map), file_, path_of(key));
+  }
+  YAML::Node value = at(key);
+  if (!value.IsMap()) fail(key, describe(value), "a mapping of keys");
+  return ConfigNode(value, file_, path_of(key));
+}
+
+void ConfigNode::finish() const {
+  if (!node_.IsMap()) return;
+  for (const auto& entry : node_) {
+    const std::string key = entry.first.as<std::string>();
+    if (!used_.count(key)) {
+      throw ConfigError(*file_, path_of(key), "an unknown key", "one of the documented keys");
+    }
+  }
+}
+
+void ConfigNode::fail(const std::string& key, const std::string& value,
+                      const std::string& expected) const {
+  throw ConfigError(*file_, path_of(key), value, expected);
+}
+
+template <>
+double ConfigNode::convert<double>(const YAML::Node& node, const std::string& key) const {
+  double v = 0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
+    fail(key, describe(node), "a finite number");
+  }
+  return v;
+}
+
+template <>
+int ConfigNode::convert<int>(const YAML::Node& node, const std::string& key) const {
+  long long v = 0;
+  if (!node.IsScalar() || !YAML::convert<long long>::decode(node, v) ||
+      v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max()) {
+    fail(key, describe(node), "an integer");
+  }
+  return static_cast<int>(v);
+}
+
+template <>
+bool ConfigNode::convert<bool>(const YAML::Node& node, const std::string& key) const {
+  bool v = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, v)) {
+    fail(key, describe(node), "true or false");
+  }
+  return v;
+}
+
+template <>
+std::string ConfigNode::convert<std::string>(const YAML::Node& node,
+                                             const std::string& key) const {
+  if (!node.IsScalar()) fail(key, describe(node), "a string");
+  return node.Scalar();
+}
+
+}  // namespace teleop::config

@@ -1,0 +1,9 @@
+add_library(teleop_core STATIC
+  src/error.cpp
+  src/log.cpp
+  src/shutdown.cpp
+  src/stats.cpp
+  src/time.cpp)
+add_library(teleop::core ALIAS teleop_core)
+target_include_directories(teleop_core PUBLIC include)
+target_link_libraries(teleop_core PUBLIC Threads::Threads PRIVATE teleop::warnings)

@@ -1,0 +1,32 @@
+#pragma once
+// Logging to stderr, one line a message: "[component] level: message". Thread-safe.
+
+#include <sstream>
+#include <string>
+#include <string_view>
+
+namespace teleop::log {
+
+enum class Level { kDebug, kInfo, kWarn, kError };
+
+/// Sets the tag printed before every line (the component's name) and the lowest level printed.
+void configure(std::string_view tag, Level min_level = Level::kInfo);
+void write(Level level, const std::string& message);
+
+template <typename... Args>
+std::string concat(const Args&... args) {
+  std::ostringstream out;
+  (out << ... << args);
+  return out.str();
+}
+
+template <typename... Args>
+void debug(const Args&... args) { write(Level::kDebug, concat(args...)); }
+template <typename... Args>
+void info(const Args&... args) { write(Level::kInfo, concat(args...)); }
+template <typename... Args>
+void warn(const Args&... args) { write(Level::kWarn, concat(args...)); }
+template <typename... Args>
+void error(const Args&... args) { write(Level::kError, concat(args...)); }
+
+}  // namespace teleop::log

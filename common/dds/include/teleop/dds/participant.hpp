@@ -1,0 +1,201 @@
+#pragma once
+// RAII Fast DDS entities. QoS comes only from XML profiles:
+//  - the participant from profile "teleop_participant" when the file has one;
+//  - each writer and reader from a data_writer / data_reader profile named like its topic
+//    ("teleop/hand/command"), else from the file's default profile.
+// The profiles file is loaded before any QoS is read (Fast DDS otherwise silently keeps
+// its built-in defaults). Without a file, config/qos/default.xml as compiled in is used.
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "teleop/core/error.hpp"
+#include "teleop/dds/topics.hpp"
+
+namespace teleop::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+struct ParticipantOptions {
+  int domain = 0;             // DDS domain id, 0..232
+  std::string qos_file;       // Fast DDS XML profiles; empty: the compiled-in default.xml
+  std::string name;           // participant name, e.g. "mapper@hostname"
+};
+
+/// One DomainParticipant with one Publisher and one Subscriber. Non-copyable, non-movable.
+/// Writers and readers made from it must be destroyed before it.
+class Participant {
+ public:
+  /// @throws ConfigError when the profiles file cannot be loaded;
+  ///         ResourceError when an entity cannot be created.
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  /// The topic `name` of type `TypeSupportT`, created once.
+  fdds::Topic* topic(const std::string& name, fdds::TypeSupport type);
+  fdds::Publisher* publisher() { return publisher_; }
+  fdds::Subscriber* subscriber() { return subscriber_; }
+  /// Writer QoS: the profile named `topic` if the file has it, else the default.
+  fdds::DataWriterQos writer_qos(const std::string& topic) const;
+  fdds::DataReaderQos reader_qos(const std::string& topic) const;
+  const std::string& qos_source() const { return qos_source_; }
+
+ private:
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::Topic*> topics_;
+  std::mutex mutex_;
+  std::string qos_source_;
+  void destroy();
+};
+
+/// Counters of a writer's or reader's DDS events. Thread-safe.
+struct EndpointCounters {
+  std::atomic<int> matched{0};
+  std::atomic<std::uint64_t> deadline_missed{0};
+  std::atomic<std::uint64_t> liveliness_lost{0};   // reader: writers that lost liveliness
+  std::atomic<std::uint64_t> samples_lost{0};      // reader: samples the middleware reports lost
+};
+
+/// A typed DataWriter. write() is thread-safe (Fast DDS serialises).
+template <typename PubSubType>
+class Writer {
+ public:
+  using Sample = typename PubSubType::type;
+
+  Writer(Participant& participant, const TopicSpec<PubSubType>& spec)
+      : participant_(participant), listener_(counters_) {
+    fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
+    writer_ = participant.publisher()->create_datawriter(topic, participant.writer_qos(spec.name),
+                                                         &listener_);
+    if (writer_ == nullptr) {
+      throw ResourceError(std::string("cannot create the DataWriter of ") + spec.name +
+                          " (check its QoS profile)");
+    }
+  }
+  ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  /// Publishes `sample`; false when the middleware refused it.
+  [[nodiscard]] bool write(Sample& sample) { return writer_->write(&sample); }
+  int matched() const { return counters_.matched.load(); }
+  const EndpointCounters& counters() const { return counters_; }
+
+ private:
+  class Listener : public fdds::DataWriterListener {
+   public:
+    explicit Listener(EndpointCounters& c) : c_(c) {}
+    void on_publication_matched(fdds::DataWriter*,
+                                const fdds::PublicationMatchedStatus& s) override {
+      c_.matched = s.current_count;
+    }
+    void on_offered_deadline_missed(fdds::DataWriter*,
+                                    const fdds::OfferedDeadlineMissedStatus&) override {
+      ++c_.deadline_missed;
+    }
+
+   private:
+    EndpointCounters& c_;
+  };
+
+  Participant& participant_;
+  EndpointCounters counters_;
+  Listener listener_;
+  fdds::DataWriter* writer_ = nullptr;
+};
+
+/// What the middleware says about a received sample.
+struct SampleMeta {
+  std::int64_t source_stamp_ns;     // writer's source timestamp, CLOCK_REALTIME
+  std::int64_t reception_stamp_ns;  // reception time, CLOCK_REALTIME
+};
+
+/// A typed DataReader that calls `on_sample` for every valid sample, on a Fast DDS thread.
+template <typename PubSubType>
+class Reader {
+ public:
+  using Sample = typename PubSubType::type;
+  using Callback = std::function<void(const Sample&, const SampleMeta&)>;
+
+  Reader(Participant& participant, const TopicSpec<PubSubType>& spec, Callback on_sample)
+      : participant_(participant), listener_(counters_, std::move(on_sample)) {
+    fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
+    reader_ = participant.subscriber()->create_datareader(topic, participant.reader_qos(spec.name),
+                                                          &listener_);
+    if (reader_ == nullptr) {
+      throw ResourceError(std::string("cannot create the DataReader of ") + spec.name +
+                          " (check its QoS profile)");
+    }
+  }
+  ~Reader() {
+    reader_->set_listener(nullptr);
+    participant_.subscriber()->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  int matched() const { return counters_.matched.load(); }
+  const EndpointCounters& counters() const { return counters_; }
+
+ private:
+  class Listener : public fdds::DataReaderListener {
+   public:
+    Listener(EndpointCounters& c, Callback cb) : c_(c), cb_(std::move(cb)) {}
+    void on_data_available(fdds::DataReader* reader) override {
+      fdds::SampleInfo info;
+      while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        cb_(sample_, SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+      }
+    }
+    void on_subscription_matched(fdds::DataReader*,
+                                 const fdds::SubscriptionMatchedStatus& s) override {
+      c_.matched = s.current_count;
+    }
+    void on_requested_deadline_missed(fdds::DataReader*,
+                                      const fdds::RequestedDeadlineMissedStatus&) override {
+      ++c_.deadline_missed;
+    }
+    void on_liveliness_changed(fdds::DataReader*,
+                               const fdds::LivelinessChangedStatus& s) override {
+      if (s.not_alive_count_change > 0) c_.liveliness_lost += s.not_alive_count_change;
+    }
+    void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override {
+      c_.samples_lost += s.total_count_change;
+    }
+
+   private:
+    static std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
+      return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + t.nanosec();
+    }
+    EndpointCounters& c_;
+    Callback cb_;
+    Sample sample_;  // reused: take_next_sample runs on one listener thread
+  };
+
+  Participant& participant_;
+  EndpointCounters counters_;
+  Listener listener_;
+  fdds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace teleop::dds

@@ -1,0 +1,23 @@
+#pragma once
+// The six topics of the public contract (../shared/spec/interfaces.md) and their types.
+
+#include <teleop/idl/teleopPubSubTypes.h>
+
+namespace teleop::dds {
+
+/// Binds a topic name to its generated type support.
+template <typename PubSubType>
+struct TopicSpec {
+  const char* name;
+  using Type = PubSubType;
+  using Sample = typename PubSubType::type;
+};
+
+inline constexpr TopicSpec<teleop::GloveSamplePubSubType> kGlove{"teleop/glove"};
+inline constexpr TopicSpec<teleop::WristPosePubSubType> kWrist{"teleop/wrist"};
+inline constexpr TopicSpec<teleop::HandCommandPubSubType> kHandCommand{"teleop/hand/command"};
+inline constexpr TopicSpec<teleop::ArmCommandPubSubType> kArmCommand{"teleop/arm/command"};
+inline constexpr TopicSpec<teleop::HandStatePubSubType> kHandState{"teleop/hand/state"};
+inline constexpr TopicSpec<teleop::ArmStatePubSubType> kArmState{"teleop/arm/state"};
+
+}  // namespace teleop::dds

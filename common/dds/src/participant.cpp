@@ -1,0 +1,97 @@
+#include "teleop/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <cstdio>
+#include <cstring>
+
+namespace teleop::dds {
+
+namespace detail {
+extern const char* const kDefaultQosXml;
+}
+
+namespace {
+constexpr const char* kParticipantProfile = "teleop_participant";
+using eprosima::fastrtps::types::ReturnCode_t;
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // Load the profiles first: QoS read before this would be Fast DDS's built-in defaults.
+  if (options.qos_file.empty()) {
+    qos_source_ = "built-in config/qos/default.xml";
+    if (factory->load_XML_profiles_string(detail::kDefaultQosXml,
+                                          std::strlen(detail::kDefaultQosXml)) !=
+        ReturnCode_t::RETCODE_OK) {
+      throw ConfigError("built-in default.xml", "Fast DDS rejected the XML profiles");
+    }
+  } else {
+    qos_source_ = options.qos_file;
+    if (std::FILE* f = std::fopen(options.qos_file.c_str(), "r")) {
+      std::fclose(f);
+    } else {
+      throw ConfigError(options.qos_file, "cannot open the QoS profiles file");
+    }
+    if (factory->load_XML_profiles_file(options.qos_file) != ReturnCode_t::RETCODE_OK) {
+      throw ConfigError(options.qos_file,
+                        "Fast DDS could not load the XML profiles (missing file or invalid "
+                        "XML; Fast DDS logs the details above)");
+    }
+  }
+  if (options.domain < 0 || options.domain > 232) {
+    throw ConfigError("--domain", "domain", std::to_string(options.domain),
+                      "a DDS domain id in [0, 232]");
+  }
+
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  factory->get_participant_qos_from_profile(kParticipantProfile, qos);  // keeps qos if absent
+  if (!options.name.empty()) qos.name(options.name);
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
+  if (participant_ == nullptr) {
+    throw ResourceError("cannot create the DDS participant on domain " +
+                        std::to_string(options.domain) + " (check the participant profile)");
+  }
+  publisher_ = participant_->create_publisher(participant_->get_default_publisher_qos());
+  subscriber_ = participant_->create_subscriber(participant_->get_default_subscriber_qos());
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    destroy();
+    throw ResourceError("cannot create the DDS publisher or subscriber");
+  }
+}
+
+Participant::~Participant() { destroy(); }
+
+void Participant::destroy() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  participant_ = nullptr;
+}
+
+fdds::Topic* Participant::topic(const std::string& name, fdds::TypeSupport type) {
+  const std::lock_guard lock(mutex_);
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  if (type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw ResourceError("cannot register type " + type.get_type_name());
+  }
+  fdds::Topic* topic =
+      participant_->create_topic(name, type.get_type_name(), participant_->get_default_topic_qos());
+  if (topic == nullptr) throw ResourceError("cannot create topic " + name);
+  topics_.emplace(name, topic);
+  return topic;
+}
+
+fdds::DataWriterQos Participant::writer_qos(const std::string& topic) const {
+  fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
+  publisher_->get_datawriter_qos_from_profile(topic, qos);  // keeps the default if absent
+  return qos;
+}
+
+fdds::DataReaderQos Participant::reader_qos(const std::string& topic) const {
+  fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
+  subscriber_->get_datareader_qos_from_profile(topic, qos);
+  return qos;
+}
+
+}  // namespace teleop::dds

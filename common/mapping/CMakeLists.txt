@@ -1,0 +1,7 @@
+# Pure mapping code: a sample in, a command out. No DDS, no clocks, no I/O.
+add_library(teleop_mapping STATIC
+  src/joint_space.cpp
+  src/wrist.cpp)
+add_library(teleop::mapping ALIAS teleop_mapping)
+target_include_directories(teleop_mapping PUBLIC include)
+target_link_libraries(teleop_mapping PUBLIC Eigen3::Eigen PRIVATE teleop::warnings)

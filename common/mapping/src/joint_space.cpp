@@ -1,0 +1,106 @@
+#include "teleop/mapping/joint_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace teleop::mapping {
+
+std::array<Range, kSahJointCount> JointSpaceConfig::default_sah_joint_ranges() {
+  constexpr double deg = std::numbers::pi / 180.0;
+  const Range flex{0.0, 90.0 * deg};
+  const Range abd{-15.0 * deg, 15.0 * deg};
+  return {Range{0.0, 90.0 * deg},  // thumb base (roll)
+          abd,                     // thumb abduction
+          flex, flex,              // thumb proximal, medium
+          abd, flex, flex,         // index
+          abd, flex, flex,         // middle
+          abd, flex, flex};        // ring
+}
+
+double saturate(double x) { return std::clamp(x, 0.0, 1.0); }
+
+double normalise(double raw, const Range& calibration) {
+  return saturate((raw - calibration.min) / (calibration.max - calibration.min));
+}
+
+double scale(double y, const Range& joint_range) {
+  return joint_range.min + y * (joint_range.max - joint_range.min);
+}
+
+std::optional<NormalisedGlove> normalise_glove(std::span<const double> raw,
+                                               const JointSpaceConfig& config) {
+  const GloveLayout& l = config.layout;
+  if (raw.size() != l.channel_count || config.channel_ranges.size() != l.channel_count) {
+    return std::nullopt;
+  }
+  for (std::size_t channel : l.channels()) {
+    if (!std::isfinite(raw[channel])) return std::nullopt;
+  }
+  const auto n = [&](std::size_t channel) {
+    return normalise(raw[channel], config.channel_ranges[channel]);
+  };
+  return NormalisedGlove{
+      n(l.thumb_base),     n(l.thumb_index_abduction), n(l.thumb_medium),
+      n(l.thumb_distal),   n(l.index_proximal),        n(l.index_medium),
+      n(l.index_distal),   n(l.index_middle_abduction), n(l.middle_proximal),
+      n(l.middle_medium),  n(l.middle_distal),         n(l.middle_ring_abduction),
+      n(l.ring_proximal),  n(l.ring_medium),           n(l.ring_distal)};
+}
+
+void flexion_mapping(const NormalisedGlove& g, const JointSpaceConfig& c, SahJoints& out) {
+  const auto& r = c.joint_ranges;
+  out[kIndexProximal] = scale(g.index_proximal, r[kIndexProximal]);
+  out[kIndexMedium] = scale((g.index_medium + g.index_distal) / 2.0, r[kIndexMedium]);
+  out[kMiddleProximal] = scale(g.middle_proximal, r[kMiddleProximal]);
+  out[kMiddleMedium] = scale((g.middle_medium + g.middle_distal) / 2.0, r[kMiddleMedium]);
+  out[kRingProximal] = scale(g.ring_proximal, r[kRingProximal]);
+  out[kRingMedium] = scale((g.ring_medium + g.ring_distal) / 2.0, r[kRingMedium]);
+}
+
+void abduction_mapping(const NormalisedGlove& g, const JointSpaceConfig& c, SahJoints& out) {
+  const auto& r = c.joint_ranges;
+  const double theta1 = g.index_middle_abduction;
+  const double theta2 = g.middle_ring_abduction;
+  double omega_i = theta1;
+  const double omega_m = 0.5 + (theta2 - theta1) / 2.0;
+  double omega_r = 1.0 - theta2;
+  // µ is configured in degrees and applied in the middle joint's normalised units (pinned).
+  const double middle_span_deg =
+      (r[kMiddleAbduction].max - r[kMiddleAbduction].min) * 180.0 / std::numbers::pi;
+  const double mu = c.mu_deg / middle_span_deg;
+  if (omega_i < omega_m + mu) omega_i = omega_m + mu;
+  if (omega_r > omega_m - mu) omega_r = omega_m - mu;
+  // Joint limits win over finger separation (pinned).
+  out[kIndexAbduction] = scale(saturate(omega_i), r[kIndexAbduction]);
+  out[kMiddleAbduction] = scale(saturate(omega_m), r[kMiddleAbduction]);
+  out[kRingAbduction] = scale(saturate(omega_r), r[kRingAbduction]);
+}
+
+void thumb_flexion_mapping(const NormalisedGlove& g, const JointSpaceConfig& c, SahJoints& out) {
+  const auto& r = c.joint_ranges;
+  out[kThumbProximal] = scale(g.thumb_index_abduction, r[kThumbProximal]);
+  out[kThumbMedium] = scale((g.thumb_medium + g.thumb_distal) / 2.0, r[kThumbMedium]);
+}
+
+void thumb_base_abduction_mapping(const NormalisedGlove& g, const JointSpaceConfig& c,
+                                  SahJoints& out) {
+  const auto& r = c.joint_ranges;
+  const double t = g.thumb_base;
+  out[kThumbBase] = t < 0.5 ? r[kThumbBase].min : scale((t - 0.5) / 0.5, r[kThumbBase]);
+  out[kThumbAbduction] = scale(t, r[kThumbAbduction]);
+}
+
+std::optional<SahJoints> joint_space_mapping(std::span<const double> raw,
+                                             const JointSpaceConfig& config) {
+  const std::optional<NormalisedGlove> g = normalise_glove(raw, config);
+  if (!g) return std::nullopt;
+  SahJoints out{};
+  flexion_mapping(*g, config, out);
+  abduction_mapping(*g, config, out);
+  thumb_flexion_mapping(*g, config, out);
+  thumb_base_abduction_mapping(*g, config, out);
+  return out;
+}
+
+}  // namespace teleop::mapping

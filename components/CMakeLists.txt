@@ -1,0 +1,21 @@
+# One executable per component: a small class with an explicit lifecycle and a short main.
+function(teleop_component target)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE teleop::app teleop::warnings ${ARG_LIBS})
+endfunction()
+
+teleop_component(teleop-glove SOURCES glove/main.cpp
+  LIBS teleop::dds teleop::config teleop::synthetic)
+teleop_component(teleop-tracker SOURCES tracker/main.cpp
+  LIBS teleop::dds teleop::config teleop::synthetic)
+teleop_component(teleop-mapper SOURCES mapper/main.cpp
+  LIBS teleop::dds teleop::config teleop::mapping)
+teleop_component(teleop-hand-server SOURCES hand_server/main.cpp
+  LIBS teleop::dds teleop::config teleop::can teleop::mapping)
+teleop_component(teleop-hand-sim SOURCES hand_sim/main.cpp
+  LIBS teleop::config teleop::can teleop::mapping)
+teleop_component(teleop-arm-server SOURCES arm_server/main.cpp
+  LIBS teleop::dds teleop::config)
+teleop_component(teleop-monitor SOURCES monitor/main.cpp
+  LIBS teleop::dds nlohmann_json::nlohmann_json)

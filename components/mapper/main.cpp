@@ -1,0 +1,136 @@
+// teleop-mapper: glove samples -> hand commands, wrist poses -> arm commands.
+// The mapping itself is teleop::mapping (pure code, shared with teleop-map); this component
+// only moves samples between DDS and those functions.
+
+#include <atomic>
+#include <string>
+
+#include "teleop/app/app.hpp"
+#include "teleop/config/mapping_config.hpp"
+#include "teleop/core/log.hpp"
+#include "teleop/core/shutdown.hpp"
+#include "teleop/core/time.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/mapping/joint_space.hpp"
+#include "teleop/mapping/wrist.hpp"
+
+namespace teleop::mapper {
+namespace {
+
+class MapperComponent {
+ public:
+  MapperComponent(const config::MappingConfig& config, const dds::ParticipantOptions& options)
+      : config_(config),
+        name_(options.name),
+        participant_(options),
+        hand_writer_(participant_, dds::kHandCommand),
+        arm_writer_(participant_, dds::kArmCommand),
+        glove_reader_(participant_, dds::kGlove,
+                      [this](const GloveSample& s, const dds::SampleMeta&) { on_glove(s); }),
+        wrist_reader_(participant_, dds::kWrist,
+                      [this](const WristPose& s, const dds::SampleMeta&) { on_wrist(s); }) {}
+  MapperComponent(const MapperComponent&) = delete;
+  MapperComponent& operator=(const MapperComponent&) = delete;
+
+  void run() {
+    log::info("mapping ", dds::kGlove.name, " -> ", dds::kHandCommand.name,
+              " (joint-space mapping) and ", dds::kWrist.name, " -> ", dds::kArmCommand.name,
+              " (QoS: ", participant_.qos_source(), ")");
+    while (!wait_for_shutdown(kNsPerS)) {
+    }
+    log::info("mapped ", hand_seq_.load(), " glove samples and ", arm_seq_.load(),
+              " wrist samples; rejected ", rejected_glove_.load(), " glove and ",
+              rejected_wrist_.load(), " wrist samples");
+  }
+
+ private:
+  void on_glove(const GloveSample& in) {
+    if (in.model() != GLOVE_CYBERGLOVE_RAW22) return reject_glove(in, "not a raw CyberGlove");
+    const auto joints = mapping::joint_space_mapping(in.values(), config_.joint_space);
+    if (!joints) return reject_glove(in, "wrong channel count or non-finite value");
+    HandCommand out;
+    fill_header(out.header(), hand_seq_, in.header().origin_stamp_ns());
+    out.mode(MODE_JOINT);
+    out.grasp_type(0);
+    out.progress(0.0);
+    out.alpha({});
+    out.joints(std::vector<double>(joints->begin(), joints->end()));
+    if (!hand_writer_.write(out)) log::warn("hand command write failed");
+  }
+
+  void on_wrist(const WristPose& in) {
+    const auto& p = in.pose().position();
+    const auto& q = in.pose().orientation();
+    const mapping::WristPoseInput wrist{Eigen::Vector3d(p.x(), p.y(), p.z()),
+                                        Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()),
+                                        in.deadman()};
+    const auto target = mapping::absolute_wrist_mapping(wrist, config_.wrist);
+    if (!target) {
+      if (rejected_wrist_++ % 100 == 0) {
+        log::warn("rejected wrist sample seq ", in.header().seq(), " from ", in.header().source(),
+                  ": non-finite or non-unit pose");
+      }
+      return;
+    }
+    ArmCommand out;
+    fill_header(out.header(), arm_seq_, in.header().origin_stamp_ns());
+    out.target().position().x(target->position.x());
+    out.target().position().y(target->position.y());
+    out.target().position().z(target->position.z());
+    out.target().orientation().w(target->orientation.w());
+    out.target().orientation().x(target->orientation.x());
+    out.target().orientation().y(target->orientation.y());
+    out.target().orientation().z(target->orientation.z());
+    out.engaged(target->engaged);
+    if (!arm_writer_.write(out)) log::warn("arm command write failed");
+  }
+
+  void reject_glove(const GloveSample& in, const char* why) {
+    if (rejected_glove_++ % 100 == 0) {
+      log::warn("rejected glove sample seq ", in.header().seq(), " from ", in.header().source(),
+                ": ", why, " (", in.values().size(), " values)");
+    }
+  }
+
+  void fill_header(Header& h, std::atomic<std::uint64_t>& seq, std::int64_t origin) {
+    h.seq(seq++);
+    h.stamp_ns(realtime_ns());
+    h.origin_stamp_ns(origin);
+    h.source(name_);
+  }
+
+  config::MappingConfig config_;
+  std::string name_;
+  std::atomic<std::uint64_t> hand_seq_{0};
+  std::atomic<std::uint64_t> arm_seq_{0};
+  std::atomic<std::uint64_t> rejected_glove_{0};
+  std::atomic<std::uint64_t> rejected_wrist_{0};
+  // DDS entities last: readers call back into the members above, and are destroyed first.
+  dds::Participant participant_;
+  dds::Writer<HandCommandPubSubType> hand_writer_;
+  dds::Writer<ArmCommandPubSubType> arm_writer_;
+  dds::Reader<GloveSamplePubSubType> glove_reader_;
+  dds::Reader<WristPosePubSubType> wrist_reader_;
+};
+
+}  // namespace
+}  // namespace teleop::mapper
+
+int main(int argc, char** argv) {
+  using namespace teleop;
+  using namespace teleop::mapper;
+  CLI::App cli{"teleop-mapper: glove -> teleop/hand/command, wrist -> teleop/arm/command"};
+  app::CommonOptions common;
+  app::add_common_options(cli, common);
+  std::string mapping = "joint";
+  cli.add_option("--mapping", mapping, "hand mapping: joint (paper 1, Algorithms 1-4)")
+      ->check(CLI::IsMember({"joint"}))
+      ->capture_default_str();
+  return app::run(cli, argc, argv, "mapper", common, [&] {
+    const config::MappingConfig config = config::load_mapping_config(common.config);
+    MapperComponent mapper(config, {common.domain, common.qos,
+                                    app::instance_name(common, "mapper")});
+    mapper.run();
+    return app::kExitOk;
+  });
+}

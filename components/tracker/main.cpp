@@ -1,0 +1,120 @@
+// teleop-tracker: publishes teleop/wrist (operator wrist pose and dead-man switch) at a
+// fixed rate. Source: synthetic (a scripted wrist, teleop::synthetic).
+
+#include <optional>
+#include <string>
+
+#include "teleop/app/app.hpp"
+#include "teleop/config/config_node.hpp"
+#include "teleop/core/log.hpp"
+#include "teleop/core/shutdown.hpp"
+#include "teleop/core/time.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/synthetic/synthetic_wrist.hpp"
+
+namespace teleop::tracker {
+namespace {
+
+struct TrackerConfig {
+  std::string source = "synthetic";
+  double rate_hz = 100.0;   // Hz
+  double duration_s = 0.0;  // s; 0: until SIGINT/SIGTERM
+  synthetic::SyntheticWristConfig synthetic;
+};
+
+TrackerConfig load_config(const std::string& path) {
+  TrackerConfig c;
+  if (path.empty()) return c;
+  config::ConfigNode root = config::ConfigNode::load_file(path);
+  root.get<std::string>("source", c.source, config::one_of({"synthetic"}));
+  root.get<double>("rate_hz", c.rate_hz, config::in_range(1.0, 5000.0));
+  root.get<double>("duration_s", c.duration_s, config::non_negative());
+  config::ConfigNode syn = root.child("synthetic");
+  syn.get<double>("radius_m", c.synthetic.radius_m, config::in_range(0.0, 1.0));
+  syn.get<double>("period_s", c.synthetic.period_s, config::in_range(0.1, 600.0));
+  syn.get<double>("release_every_s", c.synthetic.release_every_s, config::in_range(1.5, 600.0));
+  syn.finish();
+  root.finish();
+  return c;
+}
+
+class TrackerComponent {
+ public:
+  TrackerComponent(const TrackerConfig& config, const dds::ParticipantOptions& dds_options)
+      : config_(config),
+        participant_(dds_options),
+        writer_(participant_, dds::kWrist),
+        name_(dds_options.name) {}
+  TrackerComponent(const TrackerComponent&) = delete;
+  TrackerComponent& operator=(const TrackerComponent&) = delete;
+
+  void run() {
+    log::info("publishing ", dds::kWrist.name, " from the ", config_.source, " source at ",
+              config_.rate_hz, " Hz (QoS: ", participant_.qos_source(), ")");
+    RateTimer timer(config_.rate_hz);
+    const std::int64_t start = monotonic_ns();
+    const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
+    while (!shutdown_requested()) {
+      const std::int64_t elapsed = monotonic_ns() - start;
+      if (end > 0 && elapsed >= end) break;
+      step(static_cast<double>(elapsed) * 1e-9);
+      timer.wait();
+    }
+    log::info("published ", seq_, " samples");
+  }
+
+ private:
+  void step(double t_s) {
+    const synthetic::WristSample w = synthetic::synthetic_wrist(config_.synthetic, t_s);
+    WristPose s;
+    const std::int64_t now = realtime_ns();
+    s.header().seq(seq_++);
+    s.header().stamp_ns(now);
+    s.header().origin_stamp_ns(now);
+    s.header().source(name_);
+    s.pose().position().x(w.position.x());
+    s.pose().position().y(w.position.y());
+    s.pose().position().z(w.position.z());
+    s.pose().orientation().w(w.orientation.w());
+    s.pose().orientation().x(w.orientation.x());
+    s.pose().orientation().y(w.orientation.y());
+    s.pose().orientation().z(w.orientation.z());
+    s.deadman(w.deadman);
+    if (!writer_.write(s)) log::warn("write failed for sample ", seq_ - 1);
+  }
+
+  TrackerConfig config_;
+  dds::Participant participant_;
+  dds::Writer<WristPosePubSubType> writer_;
+  std::string name_;
+  std::uint64_t seq_ = 0;
+};
+
+}  // namespace
+}  // namespace teleop::tracker
+
+int main(int argc, char** argv) {
+  using namespace teleop;
+  using namespace teleop::tracker;
+  CLI::App cli{"teleop-tracker: publishes the operator's wrist pose on teleop/wrist"};
+  app::CommonOptions common;
+  app::add_common_options(cli, common);
+  std::optional<std::string> source;
+  std::optional<double> rate;
+  std::optional<double> duration;
+  cli.add_option("--source", source, "wrist source: synthetic")
+      ->check(CLI::IsMember({"synthetic"}));
+  cli.add_option("--rate", rate, "publishing rate in Hz")->check(CLI::Range(1.0, 5000.0));
+  cli.add_option("--duration", duration, "stop after S seconds (0: run until stopped)")
+      ->check(CLI::NonNegativeNumber);
+  return app::run(cli, argc, argv, "tracker", common, [&] {
+    TrackerConfig config = load_config(common.config);
+    if (source) config.source = *source;
+    if (rate) config.rate_hz = *rate;
+    if (duration) config.duration_s = *duration;
+    TrackerComponent tracker(config, {common.domain, common.qos,
+                                      app::instance_name(common, "tracker")});
+    tracker.run();
+    return app::kExitOk;
+  });
+}

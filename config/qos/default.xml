@@ -1,0 +1,50 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  teleop-dds default QoS (Fast DDS 2.9 XML profiles). Compiled into every executable as the
+  profile set used when no --qos is given. See docs/qos.md.
+  Profiles: "teleop_participant" for the participant; a data_writer / data_reader profile
+  named like a topic ("teleop/hand/command") applies to that topic; the is_default_profile
+  ones apply to the rest.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="teleop_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- Announce quickly at start so the pipeline matches within a second. -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Operator streams (100 Hz to 1 kHz): reliable on a healthy link, but only the
+         newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
+    <data_writer profile_name="teleop_default_writer" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop_default_reader" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,59 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  teleop-dds QoS: UDPv4 transport only (what crosses a network between two hosts).
+  Same profiles as default.xml; data-sharing is turned OFF on every writer and reader,
+  because Fast DDS delivers bounded types by data-sharing by default, which bypasses the
+  transport this file selects. See docs/qos.md.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>teleop_transport</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="teleop_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- Announce quickly at start so the pipeline matches within a second. -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports><transport_id>teleop_transport</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Operator streams (100 Hz to 1 kHz): reliable on a healthy link, but only the
+         newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
+    <data_writer profile_name="teleop_default_writer" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop_default_reader" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
