@@ -80,6 +80,7 @@ class HandServerComponent {
     log::info("driving the hand over ", bus_->describe(), "; ", dds::kHandCommand.name, " -> CAN, ",
               "CAN -> ", dds::kHandState.name, " (QoS: ", participant_.qos_source(), ")");
     std::int64_t next_heartbeat = monotonic_ns();
+    last_hand_heartbeat_ns_ = next_heartbeat;  // the hand gets one timeout to show up
     while (!shutdown_requested()) {
       if (const auto frame = bus_->receive(5)) on_frame(*frame);
       const std::int64_t now = monotonic_ns();
@@ -151,7 +152,7 @@ class HandServerComponent {
   HandStatus status() const {
     const std::int64_t now = monotonic_ns();
     const std::int64_t hb = last_hand_heartbeat_ns_.load();
-    if (hb == 0 || now - hb > static_cast<std::int64_t>(config_.hand_heartbeat_timeout_ms * 1e6)) {
+    if (now - hb > static_cast<std::int64_t>(config_.hand_heartbeat_timeout_ms * 1e6)) {
       return HAND_FAULT;
     }
     const std::int64_t last = last_command_ns_.load();

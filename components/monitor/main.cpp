@@ -15,6 +15,7 @@
 #include <string>
 
 #include "teleop/app/app.hpp"
+#include "teleop/config/config_node.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/stats.hpp"
@@ -220,6 +221,8 @@ int main(int argc, char** argv) {
   cli.add_flag("--require-flow", require_flow,
                "exit 3 unless every topic delivered samples and both states carried latency");
   return app::run(cli, argc, argv, "monitor", common, [&]() -> int {
+    // The monitor has no settings of its own yet: a config file may only be empty.
+    if (!common.config.empty()) config::ConfigNode::load_file(common.config).finish();
     nlohmann::json report;
     {
       MonitorComponent monitor({common.domain, common.qos, app::instance_name(common, "monitor")});

@@ -1,0 +1,159 @@
+// teleop-map: the offline mapping. Runs the same teleop::mapping functions as teleop-mapper
+// over a CSV file, with no DDS (formats in ../shared/spec/interfaces.md and docs/).
+//
+//   input:  stamp_ns,v0,...,vN-1            one glove sample a line
+//   output: stamp_ns,mode,gt,alpha0,...,alpha8,progress,j0,...,jM-1
+//
+// A malformed line fails the run with its line number; the output is written to a temporary
+// file and renamed at the end, so a failed run leaves no output behind.
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "teleop/app/app.hpp"
+#include "teleop/config/mapping_config.hpp"
+#include "teleop/core/error.hpp"
+#include "teleop/core/log.hpp"
+#include "teleop/mapping/joint_space.hpp"
+
+namespace teleop::map {
+namespace {
+
+/// A problem with the input file at a line.
+class InputError : public Error {
+ public:
+  InputError(const std::string& file, std::size_t line, const std::string& what)
+      : Error(file + ":" + std::to_string(line) + ": " + what) {}
+};
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    fields.push_back(line.substr(start, comma - start));
+    if (comma == std::string_view::npos) break;
+    start = comma + 1;
+  }
+  return fields;
+}
+
+template <typename T>
+bool parse_number(std::string_view field, T& out) {
+  while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+  while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.remove_suffix(1);
+  const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), out);
+  return ec == std::errc() && end == field.data() + field.size();
+}
+
+struct Counts {
+  std::size_t samples = 0;
+};
+
+Counts run_joint_mapping(const config::MappingConfig& config, const std::string& in_path,
+                         const std::string& out_path) {
+  std::ifstream in(in_path);
+  if (!in) throw Error(in_path + ": cannot open the input file");
+  const std::size_t channels = config.joint_space.layout.channel_count;
+
+  std::string line;
+  std::size_t line_no = 1;
+  if (!std::getline(in, line)) throw InputError(in_path, 1, "empty file, expected a header line");
+  const auto header = split(line);
+  if (header.size() != channels + 1 || header[0] != "stamp_ns") {
+    throw InputError(in_path, 1,
+                     "expected the header stamp_ns,v0,...,v" + std::to_string(channels - 1) +
+                         " (" + std::to_string(channels + 1) + " columns), got " +
+                         std::to_string(header.size()) + " columns");
+  }
+
+  const std::string tmp_path = out_path + ".tmp";
+  std::ofstream out(tmp_path, std::ios::trunc);
+  if (!out) throw Error(out_path + ": cannot write the output file");
+  out << "stamp_ns,mode,gt";
+  for (int i = 0; i < 9; ++i) out << ",alpha" << i;
+  out << ",progress";
+  for (std::size_t j = 0; j < mapping::kSahJointCount; ++j) out << ",j" << j;
+  out << "\n";
+
+  Counts counts;
+  std::vector<double> values(channels);
+  char buffer[32];
+  try {
+    while (std::getline(in, line)) {
+      ++line_no;
+      if (line.empty() || line == "\r") continue;
+      const auto fields = split(line);
+      if (fields.size() != channels + 1) {
+        throw InputError(in_path, line_no,
+                         "expected " + std::to_string(channels + 1) + " fields, got " +
+                             std::to_string(fields.size()));
+      }
+      long long stamp = 0;
+      if (!parse_number(fields[0], stamp)) {
+        throw InputError(in_path, line_no, "stamp_ns is not an integer: '" +
+                                               std::string(fields[0]) + "'");
+      }
+      for (std::size_t c = 0; c < channels; ++c) {
+        if (!parse_number(fields[c + 1], values[c])) {
+          throw InputError(in_path, line_no,
+                           "v" + std::to_string(c) + " is not a number: '" +
+                               std::string(fields[c + 1]) + "'");
+        }
+      }
+      const auto joints = mapping::joint_space_mapping(values, config.joint_space);
+      if (!joints) throw InputError(in_path, line_no, "a channel the mapping reads is not finite");
+      out << stamp << ",joint,0";
+      for (int i = 0; i < 9; ++i) out << ",0";
+      out << ",0";
+      for (double j : *joints) {
+        const auto res = std::to_chars(buffer, buffer + sizeof buffer, j);
+        out << ',' << std::string_view(buffer, static_cast<std::size_t>(res.ptr - buffer));
+      }
+      out << '\n';
+      ++counts.samples;
+    }
+    out.close();
+    if (!out) throw Error(out_path + ": writing the output failed");
+    if (std::rename(tmp_path.c_str(), out_path.c_str()) != 0) {
+      throw Error(out_path + ": cannot rename the finished output into place");
+    }
+  } catch (...) {
+    std::remove(tmp_path.c_str());
+    throw;
+  }
+  return counts;
+}
+
+}  // namespace
+}  // namespace teleop::map
+
+int main(int argc, char** argv) {
+  using namespace teleop;
+  CLI::App cli{"teleop-map: the offline mapping of a glove CSV into hand commands (no DDS)"};
+  app::CommonOptions common;
+  app::add_common_options(cli, common);
+  std::string mapping_name = "joint";
+  std::string in_path;
+  std::string out_path;
+  cli.add_option("--mapping", mapping_name, "mapping: joint (paper 1, Algorithms 1-4)")
+      ->check(CLI::IsMember({"joint"}))
+      ->capture_default_str();
+  cli.add_option("--in", in_path, "input CSV: stamp_ns,v0,...,vN-1")->required();
+  cli.add_option("--out", out_path, "output CSV of commands")->required();
+  return app::run(cli, argc, argv, "map", common, [&]() -> int {
+    const config::MappingConfig config = config::load_mapping_config(common.config);
+    try {
+      const auto counts = map::run_joint_mapping(config, in_path, out_path);
+      log::info("mapped ", counts.samples, " samples (", mapping_name, ") -> ", out_path);
+    } catch (const Error& e) {
+      log::error(e.what());
+      return app::kExitFailure;
+    }
+    return app::kExitOk;
+  });
+}

@@ -1,0 +1,8 @@
+# teleop-tracker configuration (--config). Values shown are the built-in defaults.
+source: synthetic        # synthetic: a scripted wrist circling with the dead-man switch held
+rate_hz: 100.0           # Hz
+duration_s: 0.0          # s; 0: until SIGINT/SIGTERM
+synthetic:
+  radius_m: 0.10         # circle radius, m
+  period_s: 8.0          # one circle, s
+  release_every_s: 5.0   # the dead-man switch is released for 1 s in every this many s

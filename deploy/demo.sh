@@ -1,0 +1,116 @@
+#!/usr/bin/env bash
+# The main job: the whole pipeline on this machine, bounded in time, then a summary.
+#   deploy/demo.sh [--duration S] [--qos FILE] [--mapping joint] [--domain N]
+#                  [--build-dir DIR] [--report FILE] [--no-setup] [--no-build]
+# Installs what is missing (Debian packages), builds, starts the simulated hand and arm,
+# the servers, the mapper and the synthetic operator (glove + tracker), stops them all
+# cleanly, fails loudly if any died, and prints what flowed and how late.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+duration=10
+qos=""
+mapping="joint"
+domain=0
+build_dir="$TELEOP_ROOT/build"
+report=""
+setup=1
+build=1
+
+usage() { sed -n '2,7p' "$0" | sed 's/^# \{0,1\}//'; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --duration) duration="$2"; shift 2 ;;
+    --qos) qos="$(realpath "$2")"; shift 2 ;;
+    --mapping) mapping="$2"; shift 2 ;;
+    --domain) domain="$2"; shift 2 ;;
+    --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
+    --report) report="$(realpath -m "$2")"; shift 2 ;;
+    --no-setup) setup=0; shift ;;
+    --no-build) build=0; shift ;;
+    -h|--help) usage; exit 0 ;;
+    *) echo "demo: unknown option '$1'" >&2; usage >&2; exit 2 ;;
+  esac
+done
+
+if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh"; fi
+if [ "$build" = 1 ]; then
+  echo "demo: building in $build_dir"
+  teleop_build "$build_dir" >"$TELEOP_ROOT/.demo-build.log" 2>&1 ||
+    { tail -n 30 "$TELEOP_ROOT/.demo-build.log" >&2; echo "demo: FAILED: build (log: $TELEOP_ROOT/.demo-build.log)" >&2; exit 1; }
+fi
+for exe in teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper teleop-glove teleop-tracker; do
+  [ -x "$build_dir/bin/$exe" ] || { echo "demo: FAILED: $build_dir/bin/$exe is missing (build first)" >&2; exit 1; }
+done
+
+bin="$build_dir/bin"
+run_dir="$build_dir/demo/$(date +%Y%m%d-%H%M%S)"
+mkdir -p "$run_dir"
+[ -n "$report" ] || report="$run_dir/report.json"
+common=(--domain "$domain")
+[ -n "$qos" ] && common+=(--qos "$qos")
+
+declare -A pids=()
+start() {  # start NAME ARGS...: a component in the background, its log in run_dir
+  local name="$1"
+  shift
+  "$@" >"$run_dir/$name.log" 2>&1 &
+  pids[$name]=$!
+}
+stop_all() {
+  for name in "${!pids[@]}"; do kill -TERM "${pids[$name]}" 2>/dev/null || true; done
+}
+trap 'stop_all' EXIT
+check_alive() {
+  for name in "${!pids[@]}"; do
+    if ! kill -0 "${pids[$name]}" 2>/dev/null; then
+      wait "${pids[$name]}" && rc=0 || rc=$?
+      echo "demo: FAILED: $name exited early with code $rc; its log ($run_dir/$name.log):" >&2
+      tail -n 20 "$run_dir/$name.log" >&2
+      exit 1
+    fi
+  done
+}
+
+echo "demo: domain $domain, ${duration} s, mapping $mapping, QoS ${qos:-built-in default.xml}; logs in $run_dir"
+start monitor "$bin/teleop-monitor" "${common[@]}" --report "$report" --require-flow
+start hand-sim "$bin/teleop-hand-sim" "${common[@]}"
+start hand-server "$bin/teleop-hand-server" "${common[@]}"
+start arm-server "$bin/teleop-arm-server" "${common[@]}"
+start mapper "$bin/teleop-mapper" "${common[@]}" --mapping "$mapping"
+sleep 1  # let discovery match the servers before the operator starts
+check_alive
+start glove "$bin/teleop-glove" "${common[@]}" --duration "$duration"
+start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration"
+
+# Run until the operator is done; a component that dies fails the demo at once.
+deadline=$(( $(date +%s) + ${duration%.*} + 30 ))
+while kill -0 "${pids[glove]}" 2>/dev/null || kill -0 "${pids[tracker]}" 2>/dev/null; do
+  for name in "${!pids[@]}"; do
+    case "$name" in glove|tracker) continue ;; esac
+    kill -0 "${pids[$name]}" 2>/dev/null || check_alive
+  done
+  [ "$(date +%s)" -lt "$deadline" ] || { echo "demo: FAILED: the operator did not finish" >&2; exit 1; }
+  sleep 0.2
+done
+sleep 0.5  # let the last commands reach the hand and the arm
+
+failed=0
+for name in glove tracker mapper arm-server hand-server hand-sim monitor; do
+  kill -TERM "${pids[$name]}" 2>/dev/null || true
+  if wait "${pids[$name]}"; then rc=0; else rc=$?; fi
+  unset "pids[$name]"
+  if [ "$rc" -ne 0 ]; then
+    echo "demo: FAILED: $name exited with code $rc; its log ($run_dir/$name.log):" >&2
+    tail -n 20 "$run_dir/$name.log" >&2
+    failed=1
+  fi
+done
+trap - EXIT
+
+cat "$run_dir/monitor.log" | grep -v '^\[monitor\] info'
+echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
+echo "report: $report"
+echo "logs:   $run_dir"
+if [ "$failed" -ne 0 ]; then echo "demo: FAILED" >&2; exit 1; fi
+echo "demo: OK"

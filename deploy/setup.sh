@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs what teleop-dds needs to build and run, from Debian 12 packages. Idempotent:
+# installs only what is missing. Run as root (or with sudo).
+set -euo pipefail
+
+PACKAGES=(
+  g++ cmake ninja-build pkg-config          # toolchain
+  libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev                 # tests
+  procps                                    # pgrep/pkill used by the scripts
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "setup: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+if [ "$(id -u)" -ne 0 ]; then
+  echo "setup: missing packages: ${missing[*]}; run as root or: sudo apt-get install ${missing[*]}" >&2
+  exit 1
+fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -q
+apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds, and runs every test: once in a normal build with
+# warnings as errors, then again with AddressSanitizer and UndefinedBehaviorSanitizer.
+#   deploy/test.sh [--no-sanitize] [ctest args...]
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+sanitize=1
+if [ "${1:-}" = "--no-sanitize" ]; then sanitize=0; shift; fi
+
+"$TELEOP_ROOT/deploy/setup.sh"
+jobs=$(nproc)
+
+echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
+teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON
+echo "=== tests ==="
+(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@")
+
+if [ "$sanitize" = 1 ]; then
+  echo "=== build: $TELEOP_ROOT/build-asan (AddressSanitizer + UndefinedBehaviorSanitizer) ==="
+  teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON \
+    -DCMAKE_BUILD_TYPE=Debug
+  echo "=== tests under sanitizers ==="
+  (cd "$TELEOP_ROOT/build-asan" &&
+    ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
+      ctest --output-on-failure -j "$jobs" "$@")
+fi

@@ -1,0 +1,135 @@
+// Every executable: exits 0 on SIGTERM within 2 s; refuses bad configuration with exit
+// code 2 and exactly one line on stderr naming the file and the key.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <thread>
+
+#include "support/process.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Component {
+  const char* executable;
+  const char* typed_key;  // a numeric key of its config, for the wrong-type case
+  std::vector<std::string> extra_args;  // arguments it needs besides the common ones
+};
+
+void PrintTo(const Component& c, std::ostream* os) { *os << c.executable; }
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = temp_path(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
+/// Nested keys are written as YAML paths: "joint_space.mu_deg" -> "joint_space:\n  mu_deg: v".
+std::string yaml_for(const std::string& key, const std::string& value) {
+  const auto dot = key.find('.');
+  if (dot == std::string::npos) return key + ": " + value + "\n";
+  return key.substr(0, dot) + ":\n  " + key.substr(dot + 1) + ": " + value + "\n";
+}
+
+class LongRunning : public ::testing::TestWithParam<Component> {};
+
+TEST_P(LongRunning, ExitsZeroOnSigtermWithinTwoSeconds) {
+  TestDomain domain;
+  Process p(GetParam().executable, {"--domain", domain.str()});
+  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(p.running()) << "exited early: " << p.stderr_text();
+  EXPECT_EQ(p.stop(2s, SIGTERM), 0) << p.stderr_text();
+}
+
+TEST_P(LongRunning, ExitsZeroOnSigintWithinTwoSeconds) {
+  TestDomain domain;
+  Process p(GetParam().executable, {"--domain", domain.str()});
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(p.stop(2s, SIGINT), 0) << p.stderr_text();
+}
+
+class BadConfig : public ::testing::TestWithParam<Component> {
+ protected:
+  /// Runs the executable with `--config path`; expects exit 2 and one stderr line that
+  /// contains every one of `needles`.
+  void expect_refused(const std::string& config_path, const std::vector<std::string>& needles) {
+    TestDomain domain;
+    std::vector<std::string> args{"--domain", domain.str(), "--config", config_path};
+    args.insert(args.end(), GetParam().extra_args.begin(), GetParam().extra_args.end());
+    Process p(GetParam().executable, args);
+    const auto code = p.wait(10s);
+    ASSERT_TRUE(code.has_value()) << "still running with a bad config";
+    EXPECT_EQ(*code, 2);
+    const auto lines = lines_of(p.stderr_text());
+    ASSERT_EQ(lines.size(), 1u) << p.stderr_text();
+    for (const auto& needle : needles) {
+      EXPECT_NE(lines[0].find(needle), std::string::npos)
+          << "'" << needle << "' not in: " << lines[0];
+    }
+  }
+};
+
+TEST_P(BadConfig, MissingFileIsNamed) {
+  const std::string path = temp_path("does-not-exist.yaml");
+  expect_refused(path, {path, "cannot open"});
+}
+
+TEST_P(BadConfig, BrokenYamlNamesFileAndLine) {
+  const std::string path = write_file("broken.yaml", "# comment\nrate: [1, 2\n");
+  expect_refused(path, {path, "line"});
+}
+
+TEST_P(BadConfig, UnknownKeyIsNamed) {
+  const std::string path = write_file("unknown.yaml", "no_such_setting: 1\n");
+  expect_refused(path, {path, "no_such_setting", "unknown key"});
+}
+
+TEST_P(BadConfig, WrongTypeNamesKeyAndValue) {
+  if (std::string(GetParam().typed_key).empty()) {
+    GTEST_SKIP() << GetParam().executable << " has no configuration keys";
+  }
+  const std::string key = GetParam().typed_key;
+  const std::string path = write_file("wrong-type.yaml", yaml_for(key, "fast"));
+  expect_refused(path, {path, key, "'fast'", "expected"});
+}
+
+const Component kLongRunning[] = {
+    {"teleop-glove", "rate_hz", {}},
+    {"teleop-tracker", "rate_hz", {}},
+    {"teleop-mapper", "joint_space.mu_deg", {}},
+    {"teleop-hand-server", "command_timeout_ms", {}},
+    {"teleop-hand-sim", "max_speed_rad_s", {}},
+    {"teleop-arm-server", "rate_hz", {}},
+    {"teleop-monitor", "", {}},
+};
+
+const auto kName = [](const auto& param_info) {
+  std::string n = param_info.param.executable;
+  for (char& c : n) {
+    if (c == '-') c = '_';
+  }
+  return n;
+};
+
+INSTANTIATE_TEST_SUITE_P(Components, LongRunning, ::testing::ValuesIn(kLongRunning), kName);
+INSTANTIATE_TEST_SUITE_P(Components, BadConfig, ::testing::ValuesIn(kLongRunning), kName);
+INSTANTIATE_TEST_SUITE_P(Offline, BadConfig,
+                         ::testing::Values(Component{"teleop-map", "joint_space.mu_deg",
+                                                     {"--in", "in.csv", "--out", "out.csv"}}),
+                         kName);
+
+}  // namespace
+}  // namespace teleop::testing

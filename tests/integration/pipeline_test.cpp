@@ -1,0 +1,185 @@
+// The real executables over real Fast DDS on this machine: hand state follows glove input,
+// arm state follows wrist input, origin stamps preserved, no gaps at 100 Hz. Parameterised
+// over the shared-memory transport and UDPv4 only (both with data-sharing off, so the
+// transport under test is the one that carries the samples).
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <mutex>
+#include <set>
+#include <thread>
+
+#include "support/process.hpp"
+#include "teleop/dds/participant.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// Of the 400 samples of a 4 s run at 100 Hz, at least this many must flow end to end.
+constexpr std::size_t kMinFlowing = 200;
+
+struct Transport {
+  const char* name;
+  const char* qos_file;  // under config/qos/
+};
+
+void PrintTo(const Transport& t, std::ostream* os) { *os << t.name; }
+
+std::string qos_path(const Transport& t) {
+  return source_dir() + "/config/qos/" + t.qos_file;
+}
+
+/// Waits until `pred` holds or `timeout` passes; returns pred().
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+/// Applied command seqs seen in states, in arrival order of first appearance, with origins.
+struct StateLog {
+  std::mutex mutex;
+  std::vector<std::uint64_t> applied;            // first appearance order
+  std::map<std::uint64_t, std::int64_t> origin;  // applied seq -> origin stamp
+  std::size_t samples = 0;
+  void add(std::uint64_t seq, std::int64_t origin_ns) {
+    const std::lock_guard lock(mutex);
+    ++samples;
+    if (origin_ns == 0) return;  // nothing applied yet
+    if (origin.emplace(seq, origin_ns).second) applied.push_back(seq);
+  }
+};
+
+class PipelineTest : public ::testing::TestWithParam<Transport> {};
+
+TEST_P(PipelineTest, HandStateFollowsGloveWithOriginStampsAndNoGaps) {
+  TestDomain domain;
+  const std::vector<std::string> common{"--domain", domain.str(), "--qos", qos_path(GetParam())};
+  const auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+
+  dds::Participant participant({domain.id(), qos_path(GetParam()), "pipeline-test"});
+  std::mutex glove_mutex;
+  std::map<std::int64_t, std::uint64_t> glove_stamps;  // stamp -> seq
+  dds::Reader<GloveSamplePubSubType> glove_reader(
+      participant, dds::kGlove, [&](const GloveSample& s, const dds::SampleMeta&) {
+        const std::lock_guard lock(glove_mutex);
+        glove_stamps.emplace(s.header().stamp_ns(), s.header().seq());
+      });
+  StateLog states;
+  std::mutex joints_mutex;
+  std::size_t bad_joint_vectors = 0;
+  dds::Reader<HandStatePubSubType> state_reader(
+      participant, dds::kHandState, [&](const HandState& s, const dds::SampleMeta&) {
+        states.add(s.applied_command_seq(), s.header().origin_stamp_ns());
+        const std::lock_guard lock(joints_mutex);
+        if (s.joints().size() != 13) ++bad_joint_vectors;
+      });
+
+  Process sim("teleop-hand-sim", with({}));
+  Process server("teleop-hand-server", with({}));
+  Process mapper("teleop-mapper", with({}));
+  ASSERT_TRUE(eventually([&] { return state_reader.matched() >= 1; }, 10s))
+      << "the hand server's state writer never matched";
+  std::this_thread::sleep_for(500ms);  // let the mapper match the hand server
+  Process glove("teleop-glove", with({"--rate", "100", "--duration", "4"}));
+
+  ASSERT_EQ(glove.wait(15s), 0) << glove.stderr_text();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
+
+  const std::lock_guard lock(states.mutex);
+  const std::lock_guard glock(glove_mutex);
+  // 400 samples published. Discovery of the new glove participant may cost the first
+  // second or so on a loaded machine (start-up time is a benchmark's figure, not a test's).
+  EXPECT_GE(glove_stamps.size(), kMinFlowing);
+  ASSERT_GE(states.applied.size(), kMinFlowing) << "hand states carried too few commands";
+  // Every applied command's origin is a glove sample's stamp: origin_stamp_ns travelled.
+  // (The mapper may match the glove before this test's reader does: skip what came earlier.)
+  ASSERT_FALSE(glove_stamps.empty());
+  const std::int64_t first_seen = glove_stamps.begin()->first;
+  std::size_t matched_origins = 0;
+  for (const auto& [seq, origin] : states.origin) {
+    if (origin < first_seen) continue;
+    ++matched_origins;
+    EXPECT_TRUE(glove_stamps.count(origin)) << "command " << seq << " has origin " << origin
+                                             << ", which no glove sample carried";
+  }
+  EXPECT_GE(matched_origins, kMinFlowing);
+  // Once the stream flows, no command is missing and none is out of order.
+  for (std::size_t i = 1; i < states.applied.size(); ++i) {
+    ASSERT_EQ(states.applied[i], states.applied[i - 1] + 1) << "gap after command "
+                                                            << states.applied[i - 1];
+  }
+  EXPECT_EQ(bad_joint_vectors, 0u);
+}
+
+TEST_P(PipelineTest, ArmStateFollowsWristWithOriginStampsAndNoGaps) {
+  TestDomain domain;
+  const std::vector<std::string> common{"--domain", domain.str(), "--qos", qos_path(GetParam())};
+  const auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+
+  dds::Participant participant({domain.id(), qos_path(GetParam()), "pipeline-test"});
+  std::mutex wrist_mutex;
+  std::set<std::int64_t> wrist_stamps;
+  dds::Reader<WristPosePubSubType> wrist_reader(
+      participant, dds::kWrist, [&](const WristPose& s, const dds::SampleMeta&) {
+        const std::lock_guard lock(wrist_mutex);
+        wrist_stamps.insert(s.header().stamp_ns());
+      });
+  StateLog states;
+  dds::Reader<ArmStatePubSubType> state_reader(
+      participant, dds::kArmState, [&](const ArmState& s, const dds::SampleMeta&) {
+        states.add(s.applied_command_seq(), s.header().origin_stamp_ns());
+      });
+
+  Process server("teleop-arm-server", with({}));
+  Process mapper("teleop-mapper", with({}));
+  ASSERT_TRUE(eventually([&] { return state_reader.matched() >= 1; }, 10s));
+  std::this_thread::sleep_for(500ms);
+  Process tracker("teleop-tracker", with({"--rate", "100", "--duration", "4"}));
+
+  ASSERT_EQ(tracker.wait(15s), 0) << tracker.stderr_text();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+
+  const std::lock_guard lock(states.mutex);
+  const std::lock_guard wlock(wrist_mutex);
+  EXPECT_GE(wrist_stamps.size(), kMinFlowing);
+  ASSERT_GE(states.applied.size(), kMinFlowing);
+  ASSERT_FALSE(wrist_stamps.empty());
+  std::size_t matched_origins = 0;
+  for (const auto& [seq, origin] : states.origin) {
+    if (origin < *wrist_stamps.begin()) continue;
+    ++matched_origins;
+    EXPECT_TRUE(wrist_stamps.count(origin)) << "arm command " << seq << " origin " << origin;
+  }
+  EXPECT_GE(matched_origins, kMinFlowing);
+  for (std::size_t i = 1; i < states.applied.size(); ++i) {
+    ASSERT_EQ(states.applied[i], states.applied[i - 1] + 1)
+        << "gap after arm command " << states.applied[i - 1];
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest,
+                         ::testing::Values(Transport{"SharedMemory", "shm_only.xml"},
+                                           Transport{"UDPv4", "udp_only.xml"}),
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
+
+}  // namespace
+}  // namespace teleop::testing

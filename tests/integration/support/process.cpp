@@ -1,0 +1,133 @@
+#include "process.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace teleop::testing {
+
+std::string bin_dir() { return TELEOP_BIN_DIR; }
+std::string source_dir() { return TELEOP_SOURCE_DIR; }
+
+std::string temp_path(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string dir = ::testing::TempDir() + "teleop-" + std::to_string(getpid());
+  if (info != nullptr) {
+    dir += std::string("-") + info->test_suite_name() + "-" + info->name();
+  }
+  for (char& c : dir) {
+    if (c == '/' && &c != dir.data()) continue;
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '/' &&
+        c != '.') {
+      c = '_';
+    }
+  }
+  std::filesystem::create_directories(dir);
+  return dir + "/" + name;
+}
+
+namespace {
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+Process::Process(const std::string& executable, std::vector<std::string> args)
+    : name_(executable) {
+  static int counter = 0;
+  const std::string base = temp_path(executable + "-" + std::to_string(counter++));
+  out_path_ = base + ".out";
+  err_path_ = base + ".err";
+  const std::string path = executable.find('/') == std::string::npos
+                               ? bin_dir() + "/" + executable
+                               : executable;
+  args.insert(args.begin(), path);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_ = fork();
+  if (pid_ == 0) {
+    const int out = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(out, STDOUT_FILENO);
+    dup2(err, STDERR_FILENO);
+    execv(path.c_str(), argv.data());
+    _exit(127);
+  }
+  if (pid_ < 0) throw std::runtime_error("fork failed");
+}
+
+Process::~Process() {
+  if (running()) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+}
+
+bool Process::running() {
+  if (exit_code_) return false;
+  int status = 0;
+  const pid_t r = waitpid(pid_, &status, WNOHANG);
+  if (r == 0) return true;
+  exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return false;
+}
+
+std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (running()) {
+    if (std::chrono::steady_clock::now() >= end) return std::nullopt;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return exit_code_;
+}
+
+std::optional<int> Process::stop(std::chrono::milliseconds timeout, int signal) {
+  if (running()) kill(pid_, signal);
+  const auto code = wait(timeout);
+  if (!code) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    exit_code_ = 128 + SIGKILL;
+  }
+  return code;
+}
+
+std::string Process::stderr_text() const { return read_file(err_path_); }
+std::string Process::stdout_text() const { return read_file(out_path_); }
+
+TestDomain::TestDomain() {
+  const std::string dir = "/tmp/teleop-dds-test-domains";
+  mkdir(dir.c_str(), 0777);
+  // Domains 100..232 belong to the tests; each is held by an flock for a test's lifetime.
+  for (int d = 100 + static_cast<int>(getpid() % 133), n = 0; n < 133; ++n, ++d) {
+    const int id = 100 + (d - 100) % 133;
+    const std::string path = dir + "/" + std::to_string(id) + ".lock";
+    const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      id_ = id;
+      lock_fd_ = fd;
+      return;
+    }
+    close(fd);
+  }
+  throw std::runtime_error("no free DDS test domain in 100..232");
+}
+
+TestDomain::~TestDomain() {
+  if (lock_fd_ >= 0) close(lock_fd_);  // releases the flock
+}
+
+}  // namespace teleop::testing
