@@ -15,3 +15,11 @@ add_dependencies(integration_pipeline ${components})
 teleop_test(integration_lifecycle SOURCES lifecycle_test.cpp
   LIBS teleop_test_support LABELS integration TIMEOUT 30)
 add_dependencies(integration_lifecycle ${components})
+
+teleop_test(integration_map SOURCES map_test.cpp
+  LIBS teleop_test_support teleop::mapping LABELS integration TIMEOUT 30)
+add_dependencies(integration_map ${components})
+
+teleop_test(integration_demo SOURCES demo_test.cpp
+  LIBS teleop_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 90)
+add_dependencies(integration_demo ${components})

@@ -46,7 +46,8 @@ std::string read_file(const std::string& path) {
 Process::Process(const std::string& executable, std::vector<std::string> args)
     : name_(executable) {
   static int counter = 0;
-  const std::string base = temp_path(executable + "-" + std::to_string(counter++));
+  const std::string base = temp_path(std::filesystem::path(executable).filename().string() + "-" +
+                                    std::to_string(counter++));
   out_path_ = base + ".out";
   err_path_ = base + ".err";
   const std::string path = executable.find('/') == std::string::npos

@@ -1,0 +1,53 @@
+// deploy/demo.sh, as a user runs it (without the install and build steps, which the test
+// build has done): exits 0, prints the summary, and writes a report in which every topic
+// flowed and both robot states carry operator-to-robot latency.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "support/process.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(Demo, RunsThePipelineAndReportsEveryTopicWithLatency) {
+  TestDomain domain;
+  const std::string report = temp_path("report.json");
+  Process demo(source_dir() + "/deploy/demo.sh",
+               {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..",
+                "--duration", "3", "--domain", domain.str(), "--report", report});
+  const auto code = demo.wait(60s);
+  ASSERT_TRUE(code.has_value()) << "the demo did not finish";
+  ASSERT_EQ(*code, 0) << demo.stdout_text() << demo.stderr_text();
+  const std::string out = demo.stdout_text();
+  EXPECT_NE(out.find("teleop-dds summary"), std::string::npos) << out;
+  EXPECT_NE(out.find("demo: OK"), std::string::npos) << out;
+
+  std::ifstream in(report);
+  ASSERT_TRUE(in) << "no report at " << report;
+  const nlohmann::json r = nlohmann::json::parse(in);
+  ASSERT_EQ(r["topics"].size(), 6u);
+  for (const auto& t : r["topics"]) {
+    EXPECT_GT(t["samples"].get<std::uint64_t>(), 100u) << t["topic"];
+  }
+  for (const auto& t : r["topics"]) {
+    const std::string name = t["topic"];
+    if (name == "teleop/hand/state" || name == "teleop/arm/state") {
+      EXPECT_GT(t["latency_ms"]["count"].get<std::size_t>(), 100u) << name;
+      EXPECT_GT(t["latency_ms"]["p50"].get<double>(), 0.0) << name;
+    }
+  }
+}
+
+TEST(Demo, RefusesAnUnknownOption) {
+  Process demo(source_dir() + "/deploy/demo.sh", {"--no-setup", "--frobnicate"});
+  EXPECT_EQ(demo.wait(10s), 2);
+  EXPECT_NE(demo.stderr_text().find("unknown option '--frobnicate'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace teleop::testing
