@@ -21,7 +21,11 @@ if [ "$sanitize" = 1 ]; then
   teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON \
     -DCMAKE_BUILD_TYPE=Debug
   echo "=== tests under sanitizers ==="
+  # new_delete_type_mismatch=0: Debian's libfastrtps 2.9.1 itself deletes an RTPSWriter
+  # through a base of another size (RTPSWriter::~RTPSWriter, on every delete_datawriter);
+  # that is Fast DDS's, not ours, and ASan has no per-library suppression for this check.
   (cd "$TELEOP_ROOT/build-asan" &&
-    ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1" \
+    ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0" \
+    UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j "$jobs" "$@")
 fi
