@@ -97,10 +97,10 @@ TEST_P(BadConfig, UnknownKeyIsNamed) {
   expect_refused(path, {path, "no_such_setting", "unknown key"});
 }
 
-TEST_P(BadConfig, WrongTypeNamesKeyAndValue) {
-  if (std::string(GetParam().typed_key).empty()) {
-    GTEST_SKIP() << GetParam().executable << " has no configuration keys";
-  }
+/// The components that have configuration keys.
+class BadTypedConfig : public BadConfig {};
+
+TEST_P(BadTypedConfig, WrongTypeNamesKeyAndValue) {
   const std::string key = GetParam().typed_key;
   const std::string path = write_file("wrong-type.yaml", yaml_for(key, "fast"));
   expect_refused(path, {path, key, "'fast'", "expected"});
@@ -113,6 +113,7 @@ const Component kLongRunning[] = {
     {"teleop-hand-server", "command_timeout_ms", {}},
     {"teleop-hand-sim", "max_speed_rad_s", {}},
     {"teleop-arm-server", "rate_hz", {}},
+    // Last, so that BadTypedConfig can leave it out: no keys of its own, only an empty file.
     {"teleop-monitor", "", {}},
 };
 
@@ -126,10 +127,12 @@ const auto kName = [](const auto& param_info) {
 
 INSTANTIATE_TEST_SUITE_P(Components, LongRunning, ::testing::ValuesIn(kLongRunning), kName);
 INSTANTIATE_TEST_SUITE_P(Components, BadConfig, ::testing::ValuesIn(kLongRunning), kName);
-INSTANTIATE_TEST_SUITE_P(Offline, BadConfig,
-                         ::testing::Values(Component{"teleop-map", "joint_space.mu_deg",
-                                                     {"--in", "in.csv", "--out", "out.csv"}}),
+const Component kOffline{"teleop-map", "joint_space.mu_deg", {"--in", "in.csv", "--out", "out.csv"}};
+INSTANTIATE_TEST_SUITE_P(Offline, BadConfig, ::testing::Values(kOffline), kName);
+INSTANTIATE_TEST_SUITE_P(Components, BadTypedConfig,
+                         ::testing::ValuesIn(std::begin(kLongRunning), std::end(kLongRunning) - 1),
                          kName);
+INSTANTIATE_TEST_SUITE_P(Offline, BadTypedConfig, ::testing::Values(kOffline), kName);
 
 }  // namespace
 }  // namespace teleop::testing

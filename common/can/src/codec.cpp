@@ -7,6 +7,7 @@ namespace teleop::can {
 
 EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
                            std::span<const double> joints, std::vector<Frame>& frames) {
+  frames.clear();  // a refused vector leaves nothing to send
   if (joints.size() > kMaxJoints) return EncodeStatus::kTooManyJoints;
   std::uint8_t stream[2 * kMaxJoints] = {};
   for (std::size_t i = 0; i < joints.size(); ++i) {

@@ -1,6 +1,7 @@
 #include "teleop/config/config_node.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -58,6 +59,37 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
                        std::string path)
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
+namespace {
+/// Every mapping key must be a scalar and appear once (yaml-cpp keeps duplicates and
+/// would let the first one win silently).
+void check_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_keys(node[i], file, path + "[" + std::to_string(i) + "]");
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::set<std::string> seen;
+  for (const auto& entry : node) {
+    const std::string where = path.empty() ? "(top level)" : path;
+    if (!entry.first.IsScalar()) {
+      throw ConfigError(file, where, "a key that is " + describe(entry.first) + " (line " +
+                                         std::to_string(entry.first.Mark().line + 1) + ")",
+                        "plain keys");
+    }
+    const std::string key = entry.first.Scalar();
+    const std::string key_path = path.empty() ? key : path + "." + key;
+    if (!seen.insert(key).second) {
+      throw ConfigError(file, key_path,
+                        "a second value at line " + std::to_string(entry.first.Mark().line + 1),
+                        "each key once");
+    }
+    check_keys(entry.second, file, key_path);
+  }
+}
+}  // namespace
+
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
@@ -70,14 +102,21 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
   if (!root.IsMap()) {
     throw ConfigError(file, "(top level)", describe(root), "a mapping of keys");
   }
+  check_keys(root, file, "");
   return ConfigNode(root, std::make_shared<const std::string>(file), "");
 }
 
 ConfigNode ConfigNode::load_file(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw ConfigError(path, std::filesystem::exists(path, ec) ? "cannot open the file: not a file"
+                                                              : "cannot open the file");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(path, "cannot open the file");
   std::stringstream buffer;
   buffer << in.rdbuf();
+  if (in.bad()) throw ConfigError(path, "cannot read the file");
   return parse(buffer.str(), path);
 }
 
@@ -107,7 +146,7 @@ ConfigNode ConfigNode::child(const std::string& key) {
 void ConfigNode::finish() const {
   if (!node_.IsMap()) return;
   for (const auto& entry : node_) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = entry.first.Scalar();  // parse() checked keys are scalars
     if (!used_.count(key)) {
       throw ConfigError(*file_, path_of(key), "an unknown key", "one of the documented keys");
     }

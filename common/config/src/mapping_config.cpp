@@ -13,6 +13,11 @@ void read_layout(ConfigNode glove, mapping::GloveLayout& l) {
   const auto index = [&](const char* key, std::size_t& field) {
     int v = static_cast<int>(field);
     layout.get<int>(key, v, int_in_range(0, channels - 1));
+    // A default index can fall outside a smaller glove too: name the key either way.
+    if (v >= channels) {
+      layout.fail(key, std::to_string(v) + " (the default)",
+                  "a channel below glove.channels = " + std::to_string(channels));
+    }
     field = static_cast<std::size_t>(v);
   };
   index("thumb_base", l.thumb_base);
@@ -30,13 +35,6 @@ void read_layout(ConfigNode glove, mapping::GloveLayout& l) {
   index("ring_proximal", l.ring_proximal);
   index("ring_medium", l.ring_medium);
   index("ring_distal", l.ring_distal);
-  // A layout that does not fit the channel count is caught even when only `channels` changed.
-  for (std::size_t c : l.channels()) {
-    if (c >= l.channel_count) {
-      layout.fail("(channel " + std::to_string(c) + ")", std::to_string(c),
-                  "channel indexes below glove.channels = " + std::to_string(l.channel_count));
-    }
-  }
   layout.finish();
   glove.finish();
 }

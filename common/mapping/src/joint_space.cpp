@@ -35,7 +35,7 @@ std::optional<NormalisedGlove> normalise_glove(std::span<const double> raw,
     return std::nullopt;
   }
   for (std::size_t channel : l.channels()) {
-    if (!std::isfinite(raw[channel])) return std::nullopt;
+    if (channel >= raw.size() || !std::isfinite(raw[channel])) return std::nullopt;
   }
   const auto n = [&](std::size_t channel) {
     return normalise(raw[channel], config.channel_ranges[channel]);

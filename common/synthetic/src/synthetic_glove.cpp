@@ -7,7 +7,8 @@
 namespace teleop::synthetic {
 
 SyntheticGlove::SyntheticGlove(const SyntheticGloveConfig& config)
-    : config_(config), rng_(config.seed), noise_(0.0, config.noise_counts) {}
+    // normal_distribution needs a positive deviation; 0 noise is then a deviation of 1e-12.
+    : config_(config), rng_(config.seed), noise_(0.0, std::max(config.noise_counts, 1e-12)) {}
 
 std::vector<double> SyntheticGlove::sample(double t_s) {
   constexpr double two_pi = 2.0 * std::numbers::pi;

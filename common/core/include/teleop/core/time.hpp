@@ -20,6 +20,7 @@ void sleep_until_monotonic(std::int64_t deadline_ns);
 /// start + k * period. After an overrun it skips the missed ticks instead of bursting.
 class RateTimer {
  public:
+  /// Requires rate_hz > 0 and finite (callers validate user input first).
   explicit RateTimer(double rate_hz);
   /// Sleeps until the next tick is due; returns the number of ticks skipped (0 when on time).
   std::int64_t wait();

@@ -41,8 +41,9 @@ struct NormalisedGlove {
 };
 
 /// Normalises the channels of one raw glove sample. Returns nullopt when the sample has the
-/// wrong number of channels or a channel the mapping reads is not finite (garbage is never
-/// mapped).
+/// wrong number of channels, the layout names a channel beyond it, or a channel the mapping
+/// reads is not finite (garbage is never mapped). Requires x_max > x_min for every channel
+/// (the loader checks it).
 [[nodiscard]] std::optional<NormalisedGlove> normalise_glove(std::span<const double> raw,
                                                              const JointSpaceConfig& config);
 

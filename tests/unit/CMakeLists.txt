@@ -1,0 +1,27 @@
+# Unit tests, one folder per library under test, one executable per test file.
+
+# core
+teleop_test(unit_core_error SOURCES core/error_test.cpp LIBS teleop::core)
+teleop_test(unit_core_log SOURCES core/log_test.cpp LIBS teleop::core)
+teleop_test(unit_core_shutdown SOURCES core/shutdown_test.cpp LIBS teleop::core)
+teleop_test(unit_core_stats SOURCES core/stats_test.cpp LIBS teleop::core)
+teleop_test(unit_core_time SOURCES core/time_test.cpp LIBS teleop::core)
+
+# config
+teleop_test(unit_config_config_node SOURCES config/config_node_test.cpp LIBS teleop::config)
+teleop_test(unit_config_mapping_config SOURCES config/mapping_config_test.cpp
+            LIBS teleop::config teleop::mapping)
+teleop_test(unit_config_bus_config SOURCES config/bus_config_test.cpp LIBS teleop::config)
+
+# mapping
+teleop_test(unit_mapping_joint_space SOURCES mapping/joint_space_test.cpp LIBS teleop::mapping)
+teleop_test(unit_mapping_wrist SOURCES mapping/wrist_test.cpp LIBS teleop::mapping)
+
+# can
+teleop_test(unit_can_codec SOURCES can/codec_test.cpp LIBS teleop::can)
+teleop_test(unit_can_udp_loopback_bus SOURCES can/udp_loopback_bus_test.cpp LIBS teleop::can)
+teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can)
+
+# synthetic
+teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)
+teleop_test(unit_synthetic_wrist SOURCES synthetic/synthetic_wrist_test.cpp LIBS teleop::synthetic)

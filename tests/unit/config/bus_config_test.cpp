@@ -1,0 +1,62 @@
+// config::read_bus_config: the `can` section of teleop-hand-server and teleop-hand-sim.
+
+#include "teleop/config/bus_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "teleop/core/error.hpp"
+
+namespace teleop::config {
+namespace {
+
+/// Reads the `can` section of `text`; returns the ConfigError message, or "" when it loaded.
+std::string read(const std::string& text, can::BusConfig& out) {
+  try {
+    ConfigNode root = ConfigNode::parse(text, "hand.yaml");
+    read_bus_config(root.child("can"), out);
+    root.finish();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ReadBusConfig, ReadsInterfaceAndHostPort) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can:\n  interface: udp\n  host_port: 49100\n", c), "");
+  EXPECT_EQ(c.interface, "udp");
+  EXPECT_EQ(c.host_port, 49100);
+}
+
+TEST(ReadBusConfig, KeepsTheDefaultsWithoutACanSection) {
+  can::BusConfig c;
+  EXPECT_EQ(read("", c), "");
+  EXPECT_EQ(c.interface, "udp");
+  EXPECT_EQ(c.host_port, 0);
+}
+
+TEST(ReadBusConfig, RejectsAnInterfaceOtherThanUdp) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {interface: socketcan}\n", c),
+            "hand.yaml: can.interface: got 'socketcan', expected one of udp");
+  EXPECT_EQ(c.interface, "udp");
+}
+
+TEST(ReadBusConfig, RejectsAHostPortWithNoRoomForTheHandPort) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {host_port: 65535}\n", c),
+            "hand.yaml: can.host_port: got '65535', expected an integer in [0, 65534]");
+  EXPECT_EQ(read("can: {host_port: -1}\n", c),
+            "hand.yaml: can.host_port: got '-1', expected an integer in [0, 65534]");
+}
+
+TEST(ReadBusConfig, RejectsAnUnknownKey) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {interface: udp, bitrate: 1000000}\n", c),
+            "hand.yaml: can.bitrate: got an unknown key, expected one of the documented keys");
+}
+
+}  // namespace
+}  // namespace teleop::config
