@@ -6,6 +6,7 @@ file(READ ${default_qos} TELEOP_DEFAULT_QOS_XML)
 configure_file(src/default_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_qos.cpp @ONLY)
 
 add_library(teleop_dds STATIC
+  src/delay.cpp
   src/participant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_qos.cpp)
 add_library(teleop::dds ALIAS teleop_dds)

@@ -3,6 +3,8 @@
 // The model is a point-and-orientation end effector that moves toward the commanded target
 // at bounded linear and angular speed, integrated at a fixed rate. Real arm kinematics (DH
 // parameters, differential IK) are separate work. States:
+// Every command becomes the target on arrival and is answered by a state at once; between
+// commands the state goes out at idle_publish_hz. States:
 //   NO_COMMAND --engaged command--> TRACKING <--engaged / released--> HOLDING
 //   any --no command for command_timeout_ms--> STALE_COMMAND (stops, holds) --command--> ...
 
@@ -67,27 +69,20 @@ class ArmServerComponent {
     RateTimer timer(config_.rate_hz);
     const double dt = 1.0 / config_.rate_hz;
     const auto idle_period = static_cast<std::int64_t>(1e9 / config_.idle_publish_hz);
-    std::int64_t last_publish = 0;
     while (!shutdown_requested()) {
-      Target t;
-      bool fresh = false;
       {
         const std::lock_guard lock(mutex_);
-        t = target_;
-        fresh = fresh_;
-        fresh_ = false;
-      }
-      const ArmStatus st = status(t);
-      if (st == ARM_TRACKING) step_toward(t, dt);
-      const std::int64_t now = monotonic_ns();
-      if (fresh || now - last_publish >= idle_period) {
-        publish(t, st);
-        last_publish = now;
+        const ArmStatus st = status();
+        if (st == ARM_TRACKING) step_toward(dt);
+        if (monotonic_ns() - last_publish_ns_ >= idle_period) publish(st);
       }
       timer.wait();
     }
     log::info("received ", commands_.load(), " commands (", rejected_.load(),
               " rejected); published ", seq_, " states");
+    if (const auto d = command_reader_.delay_stats()) {
+      log::info("injected delay on ", dds::kArmCommand.name, ": ", dds::describe(*d));
+    }
   }
 
  private:
@@ -111,21 +106,26 @@ class ArmServerComponent {
     const std::lock_guard lock(mutex_);
     target_ = {pos, rot.normalized(), c.engaged(), c.header().seq(),
                c.header().origin_stamp_ns()};
-    fresh_ = true;
     last_command_ns_ = monotonic_ns();
     ++commands_;
+    // Every command is applied (becomes the target) on arrival: say so at once, so that
+    // each command's latency is measured and none is hidden behind the next.
+    publish(status());
   }
 
-  ArmStatus status(const Target& t) const {
-    const std::int64_t last = last_command_ns_.load();
-    if (last == 0) return ARM_NO_COMMAND;
-    if (monotonic_ns() - last > static_cast<std::int64_t>(config_.command_timeout_ms * 1e6)) {
+  /// Requires mutex_.
+  ArmStatus status() const {
+    if (last_command_ns_ == 0) return ARM_NO_COMMAND;
+    if (monotonic_ns() - last_command_ns_ >
+        static_cast<std::int64_t>(config_.command_timeout_ms * 1e6)) {
       return ARM_STALE_COMMAND;
     }
-    return t.engaged ? ARM_TRACKING : ARM_HOLDING;
+    return target_.engaged ? ARM_TRACKING : ARM_HOLDING;
   }
 
-  void step_toward(const Target& t, double dt) {
+  /// Requires mutex_.
+  void step_toward(double dt) {
+    const Target& t = target_;
     const Eigen::Vector3d err = t.position - position_;
     const double max_step = config_.max_linear_speed * dt;
     position_ += err.norm() > max_step ? Eigen::Vector3d(err.normalized() * max_step) : err;
@@ -135,7 +135,10 @@ class ArmServerComponent {
                                     : t.orientation;
   }
 
-  void publish(const Target& t, ArmStatus st) {
+  /// Requires mutex_.
+  void publish(ArmStatus st) {
+    const Target& t = target_;
+    last_publish_ns_ = monotonic_ns();
     ArmState s;
     s.header().seq(seq_++);
     s.header().stamp_ns(realtime_ns());
@@ -155,14 +158,14 @@ class ArmServerComponent {
 
   ArmServerConfig config_;
   std::string name_;
-  Eigen::Vector3d position_;        // m, main loop only
-  Eigen::Quaterniond orientation_;  // main loop only
-  std::mutex mutex_;
-  Target target_;                   // under mutex_
-  bool fresh_ = false;              // under mutex_
-  std::atomic<std::int64_t> last_command_ns_{0};
+  std::mutex mutex_;                // guards everything of the model below
+  Eigen::Vector3d position_;        // m
+  Eigen::Quaterniond orientation_;
+  Target target_;
+  std::int64_t last_command_ns_ = 0;  // CLOCK_MONOTONIC; 0: none yet
+  std::int64_t last_publish_ns_ = 0;  // CLOCK_MONOTONIC
   std::atomic<std::uint64_t> commands_{0}, rejected_{0};
-  std::uint64_t seq_ = 0;
+  std::uint64_t seq_ = 0;            // under mutex_
   dds::Participant participant_;
   dds::Writer<ArmStatePubSubType> state_writer_;
   dds::Reader<ArmCommandPubSubType> command_reader_;  // last: calls into everything above

@@ -92,6 +92,9 @@ class HandServerComponent {
     log::info("sent ", commands_sent_.load(), " commands (", rejected_.load(), " rejected, ",
               saturated_.load(), " saturated, ", frames_dropped_.load(),
               " frames dropped); published ", states_published_, " states");
+    if (const auto d = command_reader_.delay_stats()) {
+      log::info("injected delay on ", dds::kHandCommand.name, ": ", dds::describe(*d));
+    }
   }
 
  private:

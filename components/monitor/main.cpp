@@ -102,6 +102,9 @@ const char* arm_status_name(ArmStatus s) {
   return "UNKNOWN";
 }
 
+/// The monitor observes the wire as it is: it never applies a profile's injected delay.
+constexpr dds::ReaderOptions kWire{.apply_delay = false};
+
 class MonitorComponent {
  public:
   explicit MonitorComponent(const dds::ParticipantOptions& options)
@@ -111,29 +114,35 @@ class MonitorComponent {
         glove_(participant_, dds::kGlove,
                [this](const GloveSample& s, const dds::SampleMeta&) {
                  glove_stats_.record(s.header(), std::nullopt);
-               }),
+               },
+               kWire),
         wrist_(participant_, dds::kWrist,
                [this](const WristPose& s, const dds::SampleMeta&) {
                  wrist_stats_.record(s.header(), std::nullopt);
-               }),
+               },
+               kWire),
         hand_cmd_(participant_, dds::kHandCommand,
                   [this](const HandCommand& s, const dds::SampleMeta&) {
                     hand_cmd_stats_.record(s.header(), std::nullopt);
-                  }),
+                  },
+                  kWire),
         arm_cmd_(participant_, dds::kArmCommand,
                  [this](const ArmCommand& s, const dds::SampleMeta&) {
                    arm_cmd_stats_.record(s.header(), std::nullopt);
-                 }),
+                 },
+                 kWire),
         hand_state_(participant_, dds::kHandState,
                     [this](const HandState& s, const dds::SampleMeta&) {
                       hand_state_stats_.record(s.header(), s.applied_command_seq());
                       hand_state_stats_.count_status(hand_status_name(s.status()));
-                    }),
+                    },
+                    kWire),
         arm_state_(participant_, dds::kArmState,
                    [this](const ArmState& s, const dds::SampleMeta&) {
                      arm_state_stats_.record(s.header(), s.applied_command_seq());
                      arm_state_stats_.count_status(arm_status_name(s.status()));
-                   }) {}
+                   },
+                   kWire) {}
   MonitorComponent(const MonitorComponent&) = delete;
   MonitorComponent& operator=(const MonitorComponent&) = delete;
 

@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!--
   teleop-dds default QoS (Fast DDS 2.9 XML profiles). Compiled into every executable as the
-  profile set used when no --qos is given. See docs/qos.md.
+  profile set used when no QoS file is given. See docs/qos.md.
   Profiles: "teleop_participant" for the participant; a data_writer / data_reader profile
   named like a topic ("teleop/hand/command") applies to that topic; the is_default_profile
   ones apply to the rest.
@@ -34,6 +34,13 @@
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
       </qos>
     </data_writer>
 
@@ -44,6 +51,13 @@
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
       </qos>
     </data_reader>
   </profiles>

@@ -23,3 +23,7 @@ add_dependencies(integration_map ${components})
 teleop_test(integration_demo SOURCES demo_test.cpp
   LIBS teleop_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 90)
 add_dependencies(integration_demo ${components})
+
+teleop_test(integration_delay SOURCES delay_test.cpp
+  LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
+add_dependencies(integration_delay ${components})

@@ -25,3 +25,6 @@ teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can
 # synthetic
 teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)
 teleop_test(unit_synthetic_wrist SOURCES synthetic/synthetic_wrist_test.cpp LIBS teleop::synthetic)
+
+# dds
+teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)

@@ -21,10 +21,14 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/log.hpp"
+#include "teleop/dds/delay_line.hpp"
 #include "teleop/dds/topics.hpp"
 
 namespace teleop::dds {
@@ -123,24 +127,40 @@ class Writer {
   fdds::DataWriter* writer_ = nullptr;
 };
 
-/// What the middleware says about a received sample.
-struct SampleMeta {
-  std::int64_t source_stamp_ns;     // writer's source timestamp, CLOCK_REALTIME
-  std::int64_t reception_stamp_ns;  // reception time, CLOCK_REALTIME
+struct ReaderOptions {
+  /// Apply the profile's teleop.delay.* properties (see delay.hpp). An observer that must see
+  /// the wire as it is (teleop-monitor) turns this off.
+  bool apply_delay = true;
 };
 
-/// A typed DataReader that calls `on_sample` for every valid sample, on a Fast DDS thread.
+/// A typed DataReader that calls `on_sample` for every valid sample: on a Fast DDS thread,
+/// or, when the profile injects delay, on the delay line's thread when the sample is due.
+/// Either way one thread at a time.
 template <typename PubSubType>
 class Reader {
  public:
   using Sample = typename PubSubType::type;
   using Callback = std::function<void(const Sample&, const SampleMeta&)>;
 
-  Reader(Participant& participant, const TopicSpec<PubSubType>& spec, Callback on_sample)
-      : participant_(participant), listener_(counters_, std::move(on_sample)) {
+  /// @throws ConfigError on a bad teleop.delay.* property; ResourceError.
+  Reader(Participant& participant, const TopicSpec<PubSubType>& spec, Callback on_sample,
+         ReaderOptions options = {})
+      : participant_(participant) {
+    const fdds::DataReaderQos qos = participant.reader_qos(spec.name);
+    const DelayPolicy policy = parse_delay_policy(
+        qos.properties(), participant.qos_source() + ": data_reader profile " + spec.name);
+    if (policy.active() && options.apply_delay) {
+      delay_line_ = std::make_unique<DelayLine<Sample>>(policy, on_sample);
+      log::info(spec.name, ": injecting ", policy.describe());
+      listener_.emplace(counters_, [line = delay_line_.get()](const Sample& s,
+                                                              const SampleMeta& m) {
+        line->push(s, m);
+      });
+    } else {
+      listener_.emplace(counters_, std::move(on_sample));
+    }
     fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
-    reader_ = participant.subscriber()->create_datareader(topic, participant.reader_qos(spec.name),
-                                                          &listener_);
+    reader_ = participant.subscriber()->create_datareader(topic, qos, &*listener_);
     if (reader_ == nullptr) {
       throw ResourceError(std::string("cannot create the DataReader of ") + spec.name +
                           " (check its QoS profile)");
@@ -155,6 +175,11 @@ class Reader {
 
   int matched() const { return counters_.matched.load(); }
   const EndpointCounters& counters() const { return counters_; }
+  /// The injected delay's counts and error; nullopt when no delay is injected.
+  std::optional<DelayStats> delay_stats() const {
+    if (!delay_line_) return std::nullopt;
+    return delay_line_->stats();
+  }
 
  private:
   class Listener : public fdds::DataReaderListener {
@@ -194,7 +219,8 @@ class Reader {
 
   Participant& participant_;
   EndpointCounters counters_;
-  Listener listener_;
+  std::unique_ptr<DelayLine<Sample>> delay_line_;  // destroyed after the reader is deleted
+  std::optional<Listener> listener_;
   fdds::DataReader* reader_ = nullptr;
 };
 

@@ -1,0 +1,116 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  teleop-dds QoS: a poor link: commands arrive 5 to 25 ms late (uniform jitter) and 5 % of them are lost (seeded).
+  Everything as in default.xml, plus data_reader profiles for the servers' command topics
+  (teleop/hand/command, teleop/arm/command) whose properties inject delay or faults in
+  the reader path (docs/qos.md). A profile named like a topic replaces the default reader
+  profile for that topic, so it repeats the default reader QoS.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <participant profile_name="teleop_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- Announce quickly at start so the pipeline matches within a second. -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- Operator streams (100 Hz to 1 kHz): reliable on a healthy link, but only the
+         newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
+    <data_writer profile_name="teleop_default_writer" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop_default_reader" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <data_reader profile_name="teleop/hand/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <!-- Fast DDS 2.9.1 reads propertiesPolicy only as a direct child of data_reader. -->
+      <propertiesPolicy>
+        <properties>
+          <property><name>teleop.delay.ms</name><value>5</value></property>
+          <property><name>teleop.delay.jitter_ms</name><value>20</value></property>
+          <property><name>teleop.delay.drop_ratio</name><value>0.05</value></property>
+          <property><name>teleop.delay.seed</name><value>7</value></property>
+        </properties>
+      </propertiesPolicy>
+    </data_reader>
+
+    <data_reader profile_name="teleop/arm/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+      <!-- Fast DDS 2.9.1 reads propertiesPolicy only as a direct child of data_reader. -->
+      <propertiesPolicy>
+        <properties>
+          <property><name>teleop.delay.ms</name><value>5</value></property>
+          <property><name>teleop.delay.jitter_ms</name><value>20</value></property>
+          <property><name>teleop.delay.drop_ratio</name><value>0.05</value></property>
+          <property><name>teleop.delay.seed</name><value>7</value></property>
+        </properties>
+      </propertiesPolicy>
+    </data_reader>
+  </profiles>
+</dds>
