@@ -93,7 +93,13 @@ while kill -0 "${pids[glove]}" 2>/dev/null || kill -0 "${pids[tracker]}" 2>/dev/
   [ "$(date +%s)" -lt "$deadline" ] || { echo "demo: FAILED: the operator did not finish" >&2; exit 1; }
   sleep 0.2
 done
-sleep 0.5  # let the last commands reach the hand and the arm
+# Let the last commands reach the hand and the arm: 0.5 s, plus any delay the QoS injects.
+injected_ms=0
+if [ -n "$qos" ]; then
+  injected_ms=$(grep -oE '<name>teleop\.delay\.(ms|jitter_ms)</name>[[:space:]]*<value>[0-9.]+' "$qos" |
+    grep -oE '[0-9.]+$' | sort -g | tail -n 2 | paste -sd+ | bc 2>/dev/null || echo 0)
+fi
+sleep "$(echo "0.5 + ${injected_ms:-0} / 1000" | bc -l)"
 
 failed=0
 for name in glove tracker mapper arm-server hand-server hand-sim monitor; do
@@ -110,6 +116,10 @@ trap - EXIT
 
 cat "$run_dir/monitor.log" | grep -v '^\[monitor\] info'
 echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
+for server in hand-server arm-server; do
+  # The delay a QoS profile injected, as the server's delay line measured it.
+  grep -o 'injected delay on .*' "$run_dir/$server.log" | sed "s/^/$server: /" || true
+done
 echo "report: $report"
 echo "logs:   $run_dir"
 if [ "$failed" -ne 0 ]; then echo "demo: FAILED" >&2; exit 1; fi

@@ -8,7 +8,7 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev                 # tests
-  procps                                    # pgrep/pkill used by the scripts
+  procps bc                                 # used by the scripts
 )
 
 missing=()
