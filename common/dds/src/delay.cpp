@@ -72,11 +72,11 @@ std::string describe(const DelayStats& s) {
   char buf[200];
   std::snprintf(buf, sizeof buf,
                 "released %llu, dropped %llu, overflow %llu; delay error mean %.3f ms, p99 %.3f "
-                "ms, max %.3f ms",
+                "ms, max %.3f ms (%s)",
                 static_cast<unsigned long long>(s.released),
                 static_cast<unsigned long long>(s.dropped),
                 static_cast<unsigned long long>(s.overflow), s.error_mean_ms, s.error_p99_ms,
-                s.error_max_ms);
+                s.error_max_ms, s.realtime ? "SCHED_FIFO release thread" : "SCHED_OTHER release thread");
   return buf;
 }
 

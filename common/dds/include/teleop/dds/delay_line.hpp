@@ -2,8 +2,11 @@
 // The delay line of a reader: holds every sample in flight, in arrival order, and hands
 // each to the component when its DelaySchedule says it is due, from a thread of its own.
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -29,6 +32,7 @@ struct DelayStats {
   std::uint64_t released = 0;
   std::uint64_t dropped = 0;   // by drop_ratio
   std::uint64_t overflow = 0;  // more than kMaxInFlight in flight: dropped, counted
+  bool realtime = false;       // the release thread runs at SCHED_FIFO priority
   double error_mean_ms = 0, error_p99_ms = 0, error_max_ms = 0;
 };
 
@@ -72,6 +76,7 @@ class DelayLine {
   DelayStats stats() const {
     const std::lock_guard lock(mutex_);
     DelayStats s;
+    s.realtime = realtime_;
     s.released = released_;
     s.dropped = schedule_.dropped();
     s.overflow = overflow_;
@@ -91,6 +96,11 @@ class DelayLine {
 
   void run() {
     prctl(PR_SET_TIMERSLACK, 1UL);  // wake within microseconds of the due time, not 50 us late
+    // A real-time priority, where the process may have one (root, CAP_SYS_NICE), keeps the
+    // release on time when the machine is busy; otherwise the thread stays SCHED_OTHER.
+    sched_param param{};
+    param.sched_priority = 10;
+    realtime_ = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
     std::unique_lock lock(mutex_);
     while (true) {
       wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
@@ -125,6 +135,7 @@ class DelayLine {
   std::uint64_t released_ = 0;    // under mutex_
   std::uint64_t overflow_ = 0;    // under mutex_
   bool stop_ = false;             // under mutex_
+  std::atomic<bool> realtime_{false};
   Deliver deliver_;
   std::thread thread_;            // last: starts after everything above exists
 };
