@@ -8,7 +8,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <array>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -79,6 +81,69 @@ class TopicStats {
   Series latency_ms_;
 };
 
+/// What the mapping recognised against what a synthetic operator performed: the glove sample
+/// says what it performs (GloveSample.performed, -1 when unknown) and the command derived
+/// from it says what was recognised (HandCommand.grasp_type); they are joined on the
+/// command's origin_stamp_ns. Thread-safe.
+class RecognitionStats {
+ public:
+  static constexpr int kClasses = 10;  // GT 0 (none) .. 9
+
+  void on_glove(std::int64_t stamp, int performed) {
+    const std::lock_guard lock(mutex_);
+    if (performed >= 0 && performed < kClasses) performed_.emplace(stamp, performed);
+  }
+  void on_command(std::int64_t origin, int gt, MappingMode mode) {
+    const std::lock_guard lock(mutex_);
+    ++modes_[mode_name(mode)];
+    if (gt >= 0 && gt < kClasses) recognised_.emplace(origin, gt);
+  }
+  /// Joins what can be joined; entries older than `keep_ns` that found no partner are
+  /// dropped, so that long runs use bounded memory.
+  void compact(std::int64_t now, std::int64_t keep_ns) {
+    const std::lock_guard lock(mutex_);
+    for (auto it = recognised_.begin(); it != recognised_.end();) {
+      if (auto p = performed_.find(it->first); p != performed_.end()) {
+        ++confusion_[static_cast<std::size_t>(p->second)][static_cast<std::size_t>(it->second)];
+        performed_.erase(p);
+        it = recognised_.erase(it);
+      } else {
+        it = it->first < now - keep_ns ? recognised_.erase(it) : std::next(it);
+      }
+    }
+    std::erase_if(performed_, [&](const auto& e) { return e.first < now - keep_ns; });
+  }
+  nlohmann::json report() {
+    compact(std::numeric_limits<std::int64_t>::max(), 0);
+    const std::lock_guard lock(mutex_);
+    nlohmann::json j;
+    j["modes"] = modes_;
+    std::uint64_t joined = 0;
+    for (const auto& row : confusion_) {
+      for (auto v : row) joined += v;
+    }
+    if (joined > 0) j["confusion"] = confusion_;  // [performed][recognised]
+    return j;
+  }
+
+  static const char* mode_name(MappingMode m) {
+    switch (m) {
+      case MODE_JOINT: return "joint";
+      case MODE_POSE: return "pose";
+      case MODE_GESTURE: return "gesture";
+      case MODE_DIRECT: return "direct";
+    }
+    return "unknown";
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::int64_t, int> performed_;   // glove stamp -> performed
+  std::map<std::int64_t, int> recognised_;  // command origin -> recognised
+  std::array<std::array<std::uint64_t, kClasses>, kClasses> confusion_{};
+  std::map<std::string, std::uint64_t> modes_;
+};
+
 const char* hand_status_name(HandStatus s) {
   switch (s) {
     case HAND_NO_COMMAND: return "NO_COMMAND";
@@ -114,6 +179,7 @@ class MonitorComponent {
         glove_(participant_, dds::kGlove,
                [this](const GloveSample& s, const dds::SampleMeta&) {
                  glove_stats_.record(s.header(), std::nullopt);
+                 recognition_.on_glove(s.header().stamp_ns(), s.performed());
                },
                kWire),
         wrist_(participant_, dds::kWrist,
@@ -124,6 +190,8 @@ class MonitorComponent {
         hand_cmd_(participant_, dds::kHandCommand,
                   [this](const HandCommand& s, const dds::SampleMeta&) {
                     hand_cmd_stats_.record(s.header(), std::nullopt);
+                    recognition_.on_command(s.header().origin_stamp_ns(), s.grasp_type(),
+                                            s.mode());
                   },
                   kWire),
         arm_cmd_(participant_, dds::kArmCommand,
@@ -148,11 +216,11 @@ class MonitorComponent {
 
   nlohmann::json run(double duration_s) {
     const std::int64_t start = monotonic_ns();
-    if (duration_s > 0) {
-      wait_for_shutdown(static_cast<std::int64_t>(duration_s * 1e9));
-    } else {
-      while (!wait_for_shutdown(kNsPerS)) {
-      }
+    const std::int64_t end = duration_s > 0 ? start + static_cast<std::int64_t>(duration_s * 1e9)
+                                            : std::numeric_limits<std::int64_t>::max();
+    while (!wait_for_shutdown(std::min<std::int64_t>(kNsPerS, end - monotonic_ns())) &&
+           monotonic_ns() < end) {
+      recognition_.compact(realtime_ns(), 5 * kNsPerS);
     }
     const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
     nlohmann::json j;
@@ -163,6 +231,7 @@ class MonitorComponent {
         {glove_stats_.report(elapsed), wrist_stats_.report(elapsed),
          hand_cmd_stats_.report(elapsed), arm_cmd_stats_.report(elapsed),
          hand_state_stats_.report(elapsed), arm_state_stats_.report(elapsed)});
+    j["recognition"] = recognition_.report();
     return j;
   }
 
@@ -172,6 +241,7 @@ class MonitorComponent {
   TopicStats glove_stats_{dds::kGlove.name}, wrist_stats_{dds::kWrist.name},
       hand_cmd_stats_{dds::kHandCommand.name}, arm_cmd_stats_{dds::kArmCommand.name},
       hand_state_stats_{dds::kHandState.name}, arm_state_stats_{dds::kArmState.name};
+  RecognitionStats recognition_;
   dds::Participant participant_;
   dds::Reader<GloveSamplePubSubType> glove_;
   dds::Reader<WristPosePubSubType> wrist_;
@@ -208,6 +278,35 @@ void print_summary(const nlohmann::json& r) {
       std::printf(" %s %llu", name.c_str(), count.get<unsigned long long>());
     }
     std::printf("\n");
+  }
+  const auto& rec = r["recognition"];
+  std::uint64_t total = 0;
+  for (const auto& [mode, count] : rec["modes"].items()) total += count.get<std::uint64_t>();
+  if (total > 0) {
+    std::printf("hand commands by mode:");
+    for (const auto& [mode, count] : rec["modes"].items()) {
+      std::printf(" %s %.1f %%", mode.c_str(),
+                  100.0 * static_cast<double>(count.get<std::uint64_t>()) /
+                      static_cast<double>(total));
+    }
+    std::printf("\n");
+  }
+  if (rec.contains("confusion")) {
+    static const char* kNames[] = {"none", "TIe", "TIf", "TIMe", "TIMf", "TIMRe",
+                                   "TIMRf", "tripod", "sphere", "disk"};
+    std::printf("performed (rows) vs recognised GT (columns), samples:\n%-8s", "");
+    for (const char* n : kNames) std::printf(" %7s", n);
+    std::printf("\n");
+    for (std::size_t p = 0; p < 10; ++p) {
+      std::uint64_t row_total = 0;
+      for (std::size_t g = 0; g < 10; ++g) row_total += rec["confusion"][p][g].get<std::uint64_t>();
+      if (row_total == 0) continue;
+      std::printf("%-8s", kNames[p]);
+      for (std::size_t g = 0; g < 10; ++g) {
+        std::printf(" %7llu", rec["confusion"][p][g].get<unsigned long long>());
+      }
+      std::printf("\n");
+    }
   }
   std::fflush(stdout);
 }
