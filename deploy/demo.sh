@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job: the whole pipeline on this machine, bounded in time, then a summary.
-#   deploy/demo.sh [--duration S] [--qos FILE] [--mapping joint] [--domain N]
+#   deploy/demo.sh [--duration S] [--qos FILE] [--mapping joint|fuzzy|hybrid] [--domain N]
 #                  [--build-dir DIR] [--report FILE] [--no-setup] [--no-build]
 # Installs what is missing (Debian packages), builds, starts the simulated hand and arm,
 # the servers, the mapper and the synthetic operator (glove + tracker), stops them all
@@ -8,9 +8,10 @@
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
-duration=10
+duration=12
 qos=""
-mapping="joint"
+mapping="hybrid"
+glove_config="$TELEOP_ROOT/config/components/glove_demo.yaml"
 domain=0
 build_dir="$TELEOP_ROOT/build"
 report=""
@@ -23,6 +24,7 @@ while [ $# -gt 0 ]; do
     --duration) duration="$2"; shift 2 ;;
     --qos) qos="$(realpath "$2")"; shift 2 ;;
     --mapping) mapping="$2"; shift 2 ;;
+    --glove-config) glove_config="$(realpath "$2")"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
     --report) report="$(realpath -m "$2")"; shift 2 ;;
@@ -80,7 +82,7 @@ start arm-server "$bin/teleop-arm-server" "${common[@]}"
 start mapper "$bin/teleop-mapper" "${common[@]}" --mapping "$mapping"
 sleep 1  # let discovery match the servers before the operator starts
 check_alive
-start glove "$bin/teleop-glove" "${common[@]}" --duration "$duration"
+start glove "$bin/teleop-glove" "${common[@]}" --config "$glove_config" --duration "$duration"
 start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration"
 
 # Run until the operator is done; a component that dies fails the demo at once.

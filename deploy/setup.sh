@@ -7,7 +7,7 @@ PACKAGES=(
   g++ cmake ninja-build pkg-config          # toolchain
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev                 # tests
+  libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
   procps bc                                 # used by the scripts
 )
 

@@ -1,6 +1,9 @@
 # Pure mapping code: a sample in, a command out. No DDS, no clocks, no I/O.
 add_library(teleop_mapping STATIC
+  src/fuzzy.cpp
+  src/hybrid.cpp
   src/joint_space.cpp
+  src/pose.cpp
   src/wrist.cpp)
 add_library(teleop::mapping ALIAS teleop_mapping)
 target_include_directories(teleop_mapping PUBLIC include)

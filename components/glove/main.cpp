@@ -5,6 +5,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/config_node.hpp"
@@ -37,6 +38,10 @@ GloveConfig load_config(const std::string& path) {
   c.synthetic.seed = static_cast<std::uint64_t>(seed);
   syn.get<double>("period_s", c.synthetic.period_s, config::in_range(0.1, 600.0));
   syn.get<double>("noise_counts", c.synthetic.noise_counts, config::in_range(0.0, 50.0));
+  syn.get<double>("hand_size", c.synthetic.hand_size, config::in_range(0.85, 1.15));
+  syn.get<double>("free_motion_s", c.synthetic.free_motion_s, config::in_range(0.0, 600.0));
+  syn.get<double>("grasp_s", c.synthetic.grasp_s, config::in_range(0.5, 600.0));
+  syn.get<bool>("grasps", c.synthetic.grasps);
   syn.finish();
   root.finish();
   return c;
@@ -74,7 +79,7 @@ class GloveComponent {
 
  private:
   void step(double t_s) {
-    const std::vector<double> raw = source_.sample(t_s);
+    synthetic::SyntheticGloveSample sample = source_.labelled_sample(t_s);
     GloveSample s;
     const std::int64_t now = realtime_ns();
     s.header().seq(seq_++);
@@ -82,8 +87,8 @@ class GloveComponent {
     s.header().origin_stamp_ns(now);
     s.header().source(name_);
     s.model(GLOVE_CYBERGLOVE_RAW22);
-    s.values(raw);
-    s.performed(-1);
+    s.values(std::move(sample.raw));
+    s.performed(sample.performed);  // GT the scripted operator performs: 0 free, 1..9 grasps
     if (!writer_.write(s)) log::warn("write failed for sample ", seq_ - 1);
   }
 

@@ -8,6 +8,7 @@
 // file and renamed at the end, so a failed run leaves no output behind.
 
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -18,7 +19,7 @@
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
-#include "teleop/mapping/joint_space.hpp"
+#include "teleop/mapping/hybrid.hpp"
 
 namespace teleop::map {
 namespace {
@@ -52,10 +53,18 @@ bool parse_number(std::string_view field, T& out) {
 
 struct Counts {
   std::size_t samples = 0;
+  std::size_t pose_samples = 0;
 };
 
-Counts run_joint_mapping(const config::MappingConfig& config, const std::string& in_path,
-                         const std::string& out_path) {
+/// Appends `,v` in the shortest form that reads back as the same double.
+void put_number(std::ofstream& out, double v) {
+  char buffer[32];
+  const auto res = std::to_chars(buffer, buffer + sizeof buffer, v);
+  out << ',' << std::string_view(buffer, static_cast<std::size_t>(res.ptr - buffer));
+}
+
+Counts run_mapping(const config::MappingConfig& config, mapping::MappingKind kind,
+                   const std::string& in_path, const std::string& out_path) {
   std::ifstream in(in_path);
   if (!in) throw Error(in_path + ": cannot open the input file");
   const std::size_t channels = config.joint_space.layout.channel_count;
@@ -80,9 +89,11 @@ Counts run_joint_mapping(const config::MappingConfig& config, const std::string&
   for (std::size_t j = 0; j < mapping::kSahJointCount; ++j) out << ",j" << j;
   out << "\n";
 
+  // The same object teleop-mapper runs; time is each sample's stamp_ns.
+  mapping::HybridMapping mapper(kind, config.joint_space, config.fuzzy, config.poses,
+                                config.hybrid);
   Counts counts;
   std::vector<double> values(channels);
-  char buffer[32];
   try {
     while (std::getline(in, line)) {
       ++line_no;
@@ -105,16 +116,14 @@ Counts run_joint_mapping(const config::MappingConfig& config, const std::string&
                                std::string(fields[c + 1]) + "'");
         }
       }
-      const auto joints = mapping::joint_space_mapping(values, config.joint_space);
-      if (!joints) throw InputError(in_path, line_no, "a channel the mapping reads is not finite");
-      out << stamp << ",joint,0";
-      for (int i = 0; i < 9; ++i) out << ",0";
-      out << ",0";
-      for (double j : *joints) {
-        const auto res = std::to_chars(buffer, buffer + sizeof buffer, j);
-        out << ',' << std::string_view(buffer, static_cast<std::size_t>(res.ptr - buffer));
-      }
+      const auto r = mapper.step(values, static_cast<std::int64_t>(stamp));
+      if (!r) throw InputError(in_path, line_no, "a channel the mapping reads is not finite");
+      out << stamp << ',' << mapping::output_mode_name(r->mode) << ',' << mapping::gt_of(r->gt);
+      for (double a : r->alpha) put_number(out, a);
+      put_number(out, r->progress);
+      for (double j : r->joints) put_number(out, j);
       out << '\n';
+      if (r->mode == mapping::OutputMode::kPose) ++counts.pose_samples;
       ++counts.samples;
     }
     out.close();
@@ -137,19 +146,24 @@ int main(int argc, char** argv) {
   CLI::App cli{"teleop-map: the offline mapping of a glove CSV into hand commands (no DDS)"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
-  std::string mapping_name = "joint";
+  std::string mapping_name = "hybrid";
   std::string in_path;
   std::string out_path;
-  cli.add_option("--mapping", mapping_name, "mapping: joint (paper 1, Algorithms 1-4)")
-      ->check(CLI::IsMember({"joint"}))
+  cli.add_option("--mapping", mapping_name,
+                 "mapping: joint (paper 1, Algorithms 1-4), fuzzy (grasp recognition + pose "
+                 "mapping only), hybrid (Section V, switched as the config's hybrid section says)")
+      ->check(CLI::IsMember({"joint", "fuzzy", "hybrid"}))
       ->capture_default_str();
   cli.add_option("--in", in_path, "input CSV: stamp_ns,v0,...,vN-1")->required();
   cli.add_option("--out", out_path, "output CSV of commands")->required();
   return app::run(cli, argc, argv, "map", common, [&]() -> int {
     const config::MappingConfig config = config::load_mapping_config(common.config);
     try {
-      const auto counts = map::run_joint_mapping(config, in_path, out_path);
-      log::info("mapped ", counts.samples, " samples (", mapping_name, ") -> ", out_path);
+      const auto counts =
+          map::run_mapping(config, *mapping::mapping_kind_from_name(mapping_name), in_path,
+                           out_path);
+      log::info("mapped ", counts.samples, " samples (", mapping_name, ", ", counts.pose_samples,
+                " in pose mode) -> ", out_path);
     } catch (const Error& e) {
       log::error(e.what());
       return app::kExitFailure;

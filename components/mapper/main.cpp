@@ -3,6 +3,8 @@
 // only moves samples between DDS and those functions.
 
 #include <atomic>
+#include <mutex>
+#include <optional>
 #include <string>
 
 #include "teleop/app/app.hpp"
@@ -11,7 +13,7 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
-#include "teleop/mapping/joint_space.hpp"
+#include "teleop/mapping/hybrid.hpp"
 #include "teleop/mapping/wrist.hpp"
 
 namespace teleop::mapper {
@@ -19,8 +21,11 @@ namespace {
 
 class MapperComponent {
  public:
-  MapperComponent(const config::MappingConfig& config, const dds::ParticipantOptions& options)
+  MapperComponent(const config::MappingConfig& config, mapping::MappingKind kind,
+                  const dds::ParticipantOptions& options)
       : config_(config),
+        kind_(kind),
+        hand_mapping_(kind, config.joint_space, config.fuzzy, config.poses, config.hybrid),
         name_(options.name),
         participant_(options),
         hand_writer_(participant_, dds::kHandCommand),
@@ -34,11 +39,12 @@ class MapperComponent {
 
   void run() {
     log::info("mapping ", dds::kGlove.name, " -> ", dds::kHandCommand.name,
-              " (joint-space mapping) and ", dds::kWrist.name, " -> ", dds::kArmCommand.name,
+              " (", mapping::mapping_kind_name(kind_), " mapping) and ", dds::kWrist.name, " -> ", dds::kArmCommand.name,
               " (QoS: ", participant_.qos_source(), ")");
     while (!wait_for_shutdown(kNsPerS)) {
     }
-    log::info("mapped ", hand_seq_.load(), " glove samples and ", arm_seq_.load(),
+    log::info("mapped ", hand_seq_.load(), " glove samples (", pose_samples_.load(),
+              " in pose mode) and ", arm_seq_.load(),
               " wrist samples; rejected ", rejected_glove_.load(), " glove and ",
               rejected_wrist_.load(), " wrist samples");
   }
@@ -46,15 +52,22 @@ class MapperComponent {
  private:
   void on_glove(const GloveSample& in) {
     if (in.model() != GLOVE_CYBERGLOVE_RAW22) return reject_glove(in, "not a raw CyberGlove");
-    const auto joints = mapping::joint_space_mapping(in.values(), config_.joint_space);
-    if (!joints) return reject_glove(in, "wrong channel count or non-finite value");
+    std::optional<mapping::MappingResult> r;
+    {
+      // The same HybridMapping teleop-map runs, timed by the glove's stamp; its state is
+      // guarded in case the reader ever calls back from more than one thread.
+      const std::lock_guard<std::mutex> lock(hand_mutex_);
+      r = hand_mapping_.step(in.values(), in.header().stamp_ns());
+    }
+    if (!r) return reject_glove(in, "wrong channel count or non-finite value");
     HandCommand out;
     fill_header(out.header(), hand_seq_, in.header().origin_stamp_ns());
-    out.mode(MODE_JOINT);
-    out.grasp_type(0);
-    out.progress(0.0);
-    out.alpha({});
-    out.joints(std::vector<double>(joints->begin(), joints->end()));
+    out.mode(r->mode == mapping::OutputMode::kPose ? MODE_POSE : MODE_JOINT);
+    out.grasp_type(mapping::gt_of(r->gt));
+    out.progress(r->progress);
+    out.alpha(r->alpha);
+    out.joints(std::vector<double>(r->joints.begin(), r->joints.end()));
+    if (r->mode == mapping::OutputMode::kPose) ++pose_samples_;
     if (!hand_writer_.write(out)) log::warn("hand command write failed");
   }
 
@@ -100,9 +113,13 @@ class MapperComponent {
   }
 
   config::MappingConfig config_;
+  mapping::MappingKind kind_;
+  std::mutex hand_mutex_;
+  mapping::HybridMapping hand_mapping_;
   std::string name_;
   std::atomic<std::uint64_t> hand_seq_{0};
   std::atomic<std::uint64_t> arm_seq_{0};
+  std::atomic<std::uint64_t> pose_samples_{0};
   std::atomic<std::uint64_t> rejected_glove_{0};
   std::atomic<std::uint64_t> rejected_wrist_{0};
   // DDS entities last: readers call back into the members above, and are destroyed first.
@@ -122,14 +139,17 @@ int main(int argc, char** argv) {
   CLI::App cli{"teleop-mapper: glove -> teleop/hand/command, wrist -> teleop/arm/command"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
-  std::string mapping = "joint";
-  cli.add_option("--mapping", mapping, "hand mapping: joint (paper 1, Algorithms 1-4)")
-      ->check(CLI::IsMember({"joint"}))
+  std::string mapping = "hybrid";
+  cli.add_option("--mapping", mapping,
+                 "hand mapping: joint (paper 1, Algorithms 1-4), fuzzy (grasp recognition + "
+                 "pose mapping only), hybrid (Section V, switched as the config's hybrid "
+                 "section says)")
+      ->check(CLI::IsMember({"joint", "fuzzy", "hybrid"}))
       ->capture_default_str();
   return app::run(cli, argc, argv, "mapper", common, [&] {
     const config::MappingConfig config = config::load_mapping_config(common.config);
-    MapperComponent mapper(config, {common.domain, common.qos,
-                                    app::instance_name(common, "mapper")});
+    MapperComponent mapper(config, *mapping::mapping_kind_from_name(mapping),
+                           {common.domain, common.qos, app::instance_name(common, "mapper")});
     mapper.run();
     return app::kExitOk;
   });

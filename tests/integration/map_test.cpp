@@ -6,9 +6,12 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <string>
+#include <vector>
 #include <sstream>
 
 #include "support/process.hpp"
+#include "teleop/mapping/hybrid.hpp"
 #include "teleop/mapping/joint_space.hpp"
 
 namespace teleop::testing {
@@ -118,6 +121,153 @@ TEST(TeleopMap, WrongHeaderIsRefused) {
   ASSERT_EQ(p.wait(10s), 1);
   EXPECT_NE(p.stderr_text().find(in + ":1:"), std::string::npos) << p.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+// --- --mapping fuzzy and hybrid: teleop-map runs the library's HybridMapping ------------------
+
+/// Raw counts (default calibration) of a hand performing TIe (k = `k`), or free motion.
+std::vector<double> posture(bool grasp, double k, double jitter) {
+  std::vector<double> raw(22, 0.0);
+  const auto set = [&](std::size_t c, double n) { raw[c] = std::round(255.0 * n * 100.0) / 100.0; };
+  set(2, grasp ? 0.6 : 0.1);  // thumb roll
+  set(3, 0.2);                // thumb-index abduction
+  set(4, 0.1 + jitter);       // thumb medium, distal
+  set(5, 0.1 + jitter);
+  set(6, k);             // index proximal
+  set(7, 0.1 + jitter);  // index medium, distal
+  set(8, 0.1);
+  set(9, 0.5);  // abductions
+  set(13, 0.5);
+  for (std::size_t c : {10u, 14u}) set(c, 0.95);  // middle and ring curled
+  for (std::size_t c : {11u, 12u, 15u, 16u}) set(c, 0.9 - jitter);
+  return raw;
+}
+
+/// A session alternating free motion and TIe grasps, with random samples mixed in.
+std::vector<std::vector<double>> grasp_session(std::size_t n) {
+  int seed{42};
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const auto noise = random_samples(n);
+  std::vector<std::vector<double>> samples;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t phase = (i / 20) % 3;  // 20 samples free, 20 grasping, 20 random
+    if (phase == 2) {
+      samples.push_back(noise[i]);
+    } else {
+      samples.push_back(posture(phase == 1, u(rng), 0.1 * u(rng)));
+    }
+  }
+  return samples;
+}
+
+std::string write_session_csv(const std::string& name,
+                              const std::vector<std::vector<double>>& samples) {
+  const std::string path = temp_path(name);
+  std::ofstream out(path);
+  out << "stamp_ns";
+  for (int c = 0; c < 22; ++c) out << ",v" << c;
+  out << "\n";
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    out << 1'000'000'000 + static_cast<long long>(i) * 10'000'000;  // 100 Hz
+    for (double v : samples[i]) out << "," << v;
+    out << "\n";
+  }
+  return path;
+}
+
+/// Runs teleop-map and checks every output line against `expected` (the library's
+/// HybridMapping on the same samples and stamps). Returns the number of pose-mode lines.
+std::size_t expect_map_output_equals_library(const std::vector<std::string>& args,
+                                             const std::vector<std::vector<double>>& samples,
+                                             mapping::HybridMapping expected) {
+  const std::string in = write_session_csv("session.csv", samples);
+  const std::string out = temp_path("commands.csv");
+  std::vector<std::string> all = args;
+  for (const std::string& a : {std::string("--in"), in, std::string("--out"), out}) {
+    all.push_back(a);
+  }
+  Process p("teleop-map", all);
+  const auto code = p.wait(10s);
+  EXPECT_EQ(code, 0) << p.stderr_text();
+  std::ifstream file(out);
+  std::string line;
+  EXPECT_TRUE(std::getline(file, line));
+  std::size_t pose = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (!std::getline(file, line)) {
+      ADD_FAILURE() << "missing output line " << i;
+      return pose;
+    }
+    const auto fields = split(line);
+    if (fields.size() != 26u) {
+      ADD_FAILURE() << "line " << i << ": " << line;
+      return pose;
+    }
+    const auto r =
+        expected.step(samples[i], 1'000'000'000 + static_cast<long long>(i) * 10'000'000);
+    if (!r) {
+      ADD_FAILURE() << "the library refused sample " << i;
+      return pose;
+    }
+    EXPECT_EQ(fields[1], mapping::output_mode_name(r->mode)) << "sample " << i;
+    EXPECT_EQ(std::stoi(fields[2]), mapping::gt_of(r->gt)) << "sample " << i;
+    for (std::size_t a = 0; a < 9; ++a) {
+      EXPECT_EQ(std::stod(fields[3 + a]), r->alpha[a]) << "sample " << i << " alpha" << a;
+    }
+    EXPECT_EQ(std::stod(fields[12]), r->progress) << "sample " << i;
+    for (std::size_t j = 0; j < 13; ++j) {
+      EXPECT_EQ(std::stod(fields[13 + j]), r->joints[j]) << "sample " << i << " joint " << j;
+    }
+    pose += r->mode == mapping::OutputMode::kPose ? 1 : 0;
+  }
+  EXPECT_FALSE(std::getline(file, line)) << "extra output: " << line;
+  return pose;
+}
+
+mapping::HybridMapping library(mapping::MappingKind kind, const mapping::HybridConfig& h = {}) {
+  return mapping::HybridMapping(kind, mapping::JointSpaceConfig{}, mapping::FuzzyConfig{},
+                                mapping::PoseConfig{}, h);
+}
+
+TEST(TeleopMap, FuzzyMappingWritesWhatTheLibrarysHybridMappingComputes) {
+  const auto samples = grasp_session(300);
+  const std::size_t pose = expect_map_output_equals_library({"--mapping", "fuzzy"}, samples,
+                                                            library(mapping::MappingKind::kFuzzy));
+  EXPECT_EQ(pose, samples.size());  // fuzzy is pose mapping throughout
+}
+
+TEST(TeleopMap, HybridMappingWritesWhatTheLibrarysHybridMappingComputes) {
+  const auto samples = grasp_session(300);
+  const std::size_t pose = expect_map_output_equals_library({"--mapping", "hybrid"}, samples,
+                                                            library(mapping::MappingKind::kHybrid));
+  EXPECT_GT(pose, 50u);
+  EXPECT_LT(pose, samples.size());
+}
+
+TEST(TeleopMap, HybridIsTheDefaultMapping) {
+  const auto samples = grasp_session(120);
+  expect_map_output_equals_library({}, samples, library(mapping::MappingKind::kHybrid));
+}
+
+TEST(TeleopMap, LatchedBlendedHybridFromTheConfigMatchesTheLibrary) {
+  const std::string config = temp_path("latched.yaml");
+  std::ofstream(config) << "hybrid:\n  mode: latched\n  tau_enter: 0.6\n  tau_exit: 0.3\n"
+                           "  enter_samples: 3\n  k_release: 0.15\n  blend_s: 0.08\n"
+                           "  max_joint_speed_rad_s: 4.0\n";
+  mapping::HybridConfig h;
+  h.mode = mapping::SwitchMode::kLatched;
+  h.tau_enter = 0.6;
+  h.tau_exit = 0.3;
+  h.enter_samples = 3;
+  h.k_release = 0.15;
+  h.blend_s = 0.08;
+  h.max_joint_speed_rad_s = 4.0;
+  const auto samples = grasp_session(300);
+  const std::size_t pose =
+      expect_map_output_equals_library({"--mapping", "hybrid", "--config", config}, samples,
+                                       library(mapping::MappingKind::kHybrid, h));
+  EXPECT_GT(pose, 20u);
 }
 
 }  // namespace

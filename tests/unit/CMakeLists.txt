@@ -11,11 +11,16 @@ teleop_test(unit_core_time SOURCES core/time_test.cpp LIBS teleop::core)
 teleop_test(unit_config_config_node SOURCES config/config_node_test.cpp LIBS teleop::config)
 teleop_test(unit_config_mapping_config SOURCES config/mapping_config_test.cpp
             LIBS teleop::config teleop::mapping)
+target_compile_definitions(unit_config_mapping_config PRIVATE
+                           TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 teleop_test(unit_config_bus_config SOURCES config/bus_config_test.cpp LIBS teleop::config)
 
 # mapping
 teleop_test(unit_mapping_joint_space SOURCES mapping/joint_space_test.cpp LIBS teleop::mapping)
 teleop_test(unit_mapping_wrist SOURCES mapping/wrist_test.cpp LIBS teleop::mapping)
+teleop_test(unit_mapping_fuzzy SOURCES mapping/fuzzy_test.cpp LIBS teleop::mapping)
+teleop_test(unit_mapping_pose SOURCES mapping/pose_test.cpp LIBS teleop::mapping)
+teleop_test(unit_mapping_hybrid SOURCES mapping/hybrid_test.cpp LIBS teleop::mapping)
 
 # can
 teleop_test(unit_can_codec SOURCES can/codec_test.cpp LIBS teleop::can)
@@ -25,6 +30,8 @@ teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can
 # synthetic
 teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)
 teleop_test(unit_synthetic_wrist SOURCES synthetic/synthetic_wrist_test.cpp LIBS teleop::synthetic)
+teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
+            LIBS teleop::synthetic teleop::mapping)
 
 # dds
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)

@@ -1,9 +1,183 @@
 #include "teleop/config/mapping_config.hpp"
 
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <sstream>
 
 namespace teleop::config {
 namespace {
+
+/// A number as the messages print it (shortest form that reads back the same).
+std::string number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  for (int precision = 1; precision <= 17; ++precision) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", precision, v);
+    if (std::stod(shorter) == v) return shorter;
+  }
+  return buffer;
+}
+
+std::string grasp_names() {
+  std::string list;
+  for (std::size_t i = 0; i < mapping::kGraspTypeCount; ++i) {
+    list += (i ? "|" : "") + std::string(mapping::grasp_name(mapping::grasp_at(i)));
+  }
+  return list;
+}
+
+void read_weights(ConfigNode weights, mapping::FuzzyConfig& f) {
+  constexpr std::array<const char*, 4> kFingers{"thumb", "index", "middle", "ring"};
+  for (std::size_t i = 0; i < kFingers.size(); ++i) {
+    mapping::FlexionWeights& w = f.weights[i];
+    std::array<double, 3> a{w.a1, w.a2, w.a3};
+    weights.get_array<double, 3>(kFingers[i], a, non_negative());
+    w = {a[0], a[1], a[2]};
+  }
+  weights.finish();
+}
+
+void read_edge(ConfigNode& sets, const char* key, mapping::Edge& e) {
+  std::array<double, 2> ab{e.a, e.b};
+  sets.get_array<double, 2>(key, ab, in_range(0.0, 1.0));
+  if (!(ab[0] < ab[1])) {
+    sets.fail(key, "[" + number(ab[0]) + ", " + number(ab[1]) + "]", "an edge [a, b] with a < b");
+  }
+  e = {ab[0], ab[1]};
+}
+
+void read_optional_edge(ConfigNode& sets, const char* key, std::optional<mapping::Edge>& e) {
+  if (!sets.has(key)) return;
+  mapping::Edge edge = e.value_or(mapping::Edge{});
+  read_edge(sets, key, edge);
+  e = edge;
+}
+
+void read_edges(ConfigNode edges, mapping::FuzzyConfig& f) {
+  for (std::size_t v = 0; v < mapping::kFuzzyVariableCount; ++v) {
+    ConfigNode sets = edges.child(std::string(mapping::fuzzy_variable_name(v)));
+    mapping::VariableSets& s = f.sets[v];
+    read_edge(sets, "a_falls", s.a_falls);
+    read_edge(sets, "b_rises", s.b_rises);
+    read_optional_edge(sets, "b_falls", s.b_falls);
+    read_optional_edge(sets, "c_rises", s.c_rises);
+    sets.finish();
+  }
+  edges.finish();
+}
+
+/// One rule from its text, "B A A C C - - -> TIe" (Fig. 14's row: seven antecedents in the
+/// order V_R^T, V_F^T, V_F^I, V_F^M, V_F^R, V_A^IM, V_A^MR, then the grasp).
+mapping::FuzzyRule parse_rule(const ConfigNode& fuzzy, const std::string& key,
+                              const std::string& text, const mapping::FuzzyConfig& f) {
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;) words.push_back(w);
+  const std::size_t n = mapping::kFuzzyVariableCount;
+  if (words.size() != n + 2 || words[n] != "->") {
+    fuzzy.fail(key, "'" + text + "'",
+               "7 antecedents (A, B, C or - for V_R^T V_F^T V_F^I V_F^M V_F^R V_A^IM V_A^MR), "
+               "'->' and a grasp type, e.g. 'B A A C C - - -> TIe'");
+  }
+  mapping::FuzzyRule rule;
+  bool any = false;
+  for (std::size_t v = 0; v < n; ++v) {
+    const std::string& w = words[v];
+    const std::string variable(mapping::fuzzy_variable_name(v));
+    const bool has_c = f.sets[v].c_rises.has_value();
+    const std::string letters = has_c ? "A|B|C|-" : "A|B|- (" + variable + " has no set C)";
+    if (w.size() != 1 || std::string("ABC-").find(w[0]) == std::string::npos ||
+        (w[0] == 'C' && !has_c)) {
+      fuzzy.fail(key, "'" + w + "' for " + variable, "one of " + letters);
+    }
+    rule.when[v] = static_cast<mapping::Term>(w[0]);
+    any = any || w[0] != '-';
+  }
+  if (!any) fuzzy.fail(key, "'" + text + "'", "at least one antecedent other than -");
+  const std::optional<mapping::GraspType> g = mapping::grasp_from_name(words[n + 1]);
+  if (!g || *g == mapping::GraspType::kNone) {
+    fuzzy.fail(key, "'" + words[n + 1] + "'", "a grasp type, one of " + grasp_names());
+  }
+  rule.then = *g;
+  return rule;
+}
+
+void read_fuzzy(ConfigNode fuzzy, mapping::FuzzyConfig& f) {
+  read_weights(fuzzy.child("weights"), f);
+  fuzzy.get<double>("proximal_gain", f.proximal_gain, in_range(0.0, 1000.0));
+  read_edges(fuzzy.child("edges"), f);
+  if (fuzzy.has("rules")) {
+    std::vector<std::string> texts;
+    fuzzy.get_list<std::string>("rules", texts, std::nullopt);
+    if (texts.empty()) fuzzy.fail("rules", "an empty list", "at least one rule");
+    std::vector<mapping::FuzzyRule> rules;
+    for (std::size_t i = 0; i < texts.size(); ++i) {
+      rules.push_back(parse_rule(fuzzy, "rules[" + std::to_string(i) + "]", texts[i], f));
+    }
+    f.rules = std::move(rules);
+  } else {
+    // The default rules may name a C that edited edges took away.
+    for (std::size_t i = 0; i < f.rules.size(); ++i) {
+      for (std::size_t v = 0; v < mapping::kFuzzyVariableCount; ++v) {
+        if (f.rules[i].when[v] == mapping::Term::kC && !f.sets[v].c_rises) {
+          fuzzy.fail("rules[" + std::to_string(i) + "]", "C for " +
+                         std::string(mapping::fuzzy_variable_name(v)) + " (the default)",
+                     "a set the variable has");
+        }
+      }
+    }
+  }
+  fuzzy.get<double>("tau", f.tau, in_range(0.0, 1.0));
+  fuzzy.finish();
+}
+
+void read_poses(ConfigNode poses, mapping::PoseConfig& p,
+                const std::array<mapping::Range, mapping::kSahJointCount>& ranges) {
+  for (std::size_t i = 0; i < mapping::kGraspTypeCount; ++i) {
+    const std::string name(mapping::grasp_name(mapping::grasp_at(i)));
+    const bool given = poses.has(name);
+    ConfigNode pose = poses.child(name);
+    mapping::GraspPose& gp = p.poses[i];
+    const auto limits = [&](const char* key, mapping::SahJoints& joints) {
+      const bool from_file = pose.has(key);
+      pose.get_array<double, mapping::kSahJointCount>(key, joints);
+      for (std::size_t j = 0; j < mapping::kSahJointCount; ++j) {
+        const mapping::Range& r = ranges[j];
+        if (!(joints[j] >= r.min && joints[j] <= r.max)) {
+          const std::string at = std::string(key) + "[" + std::to_string(j) + "]";
+          const ConfigNode& where = given ? pose : poses;
+          where.fail(given ? at : name + "." + at,
+                     number(joints[j]) + (from_file ? "" : " (the default)"),
+                     "a value within sah joint " + std::to_string(j) + "'s range [" +
+                         number(r.min) + ", " + number(r.max) + "] rad");
+        }
+      }
+    };
+    limits("open", gp.open);
+    limits("closed", gp.closed);
+    pose.finish();
+  }
+  poses.finish();
+}
+
+void read_hybrid(ConfigNode hybrid, mapping::HybridConfig& h) {
+  std::string mode(mapping::switch_mode_name(h.mode));
+  hybrid.get<std::string>("mode", mode, one_of({"stateless", "latched"}));
+  h.mode = *mapping::switch_mode_from_name(mode);
+  hybrid.get<double>("tau_enter", h.tau_enter, in_range(0.0, 1.0));
+  hybrid.get<double>("tau_exit", h.tau_exit, in_range(0.0, 1.0));
+  if (h.tau_exit > h.tau_enter) {
+    hybrid.fail("tau_exit", number(h.tau_exit),
+                "tau_exit <= tau_enter (tau_enter is " + number(h.tau_enter) + ")");
+  }
+  hybrid.get<int>("enter_samples", h.enter_samples, int_in_range(1, 10000));
+  hybrid.get<double>("k_release", h.k_release, in_range(0.0, 1.0));
+  hybrid.get<double>("blend_s", h.blend_s, in_range(0.0, 60.0));
+  hybrid.get<double>("max_joint_speed_rad_s", h.max_joint_speed_rad_s, non_negative());
+  hybrid.finish();
+}
 
 void read_layout(ConfigNode glove, mapping::GloveLayout& l) {
   int channels = static_cast<int>(l.channel_count);
@@ -89,6 +263,10 @@ void read_mapping_sections(ConfigNode& root, MappingConfig& out) {
   joint.get<double>("mu_deg", js.mu_deg, in_range(0.0, 30.0));
   joint.finish();
 
+  read_fuzzy(root.child("fuzzy"), out.fuzzy);
+  read_poses(root.child("poses"), out.poses, js.joint_ranges);
+  read_hybrid(root.child("hybrid"), out.hybrid);
+
   ConfigNode wrist = root.child("wrist");
   const auto vec3 = [&](const char* key, Eigen::Vector3d& v) {
     std::array<double, 3> a{v.x(), v.y(), v.z()};
@@ -107,6 +285,15 @@ void read_mapping_sections(ConfigNode& root, MappingConfig& out) {
     }
   }
   wrist.finish();
+}
+
+bool MappingConfig::operator==(const MappingConfig& o) const {
+  const auto& w = wrist;
+  const auto& v = o.wrist;
+  return joint_space == o.joint_space && fuzzy == o.fuzzy && poses == o.poses &&
+         hybrid == o.hybrid && w.tracker_origin == v.tracker_origin &&
+         w.arm_origin == v.arm_origin && w.translation_scale == v.translation_scale &&
+         w.workspace_min == v.workspace_min && w.workspace_max == v.workspace_max;
 }
 
 MappingConfig load_mapping_config(const std::string& path) {

@@ -91,16 +91,20 @@ void thumb_base_abduction_mapping(const NormalisedGlove& g, const JointSpaceConf
   out[kThumbAbduction] = scale(t, r[kThumbAbduction]);
 }
 
+SahJoints joint_space_mapping(const NormalisedGlove& g, const JointSpaceConfig& config) {
+  SahJoints out{};
+  flexion_mapping(g, config, out);
+  abduction_mapping(g, config, out);
+  thumb_flexion_mapping(g, config, out);
+  thumb_base_abduction_mapping(g, config, out);
+  return out;
+}
+
 std::optional<SahJoints> joint_space_mapping(std::span<const double> raw,
                                              const JointSpaceConfig& config) {
   const std::optional<NormalisedGlove> g = normalise_glove(raw, config);
   if (!g) return std::nullopt;
-  SahJoints out{};
-  flexion_mapping(*g, config, out);
-  abduction_mapping(*g, config, out);
-  thumb_flexion_mapping(*g, config, out);
-  thumb_base_abduction_mapping(*g, config, out);
-  return out;
+  return joint_space_mapping(*g, config);
 }
 
 }  // namespace teleop::mapping

@@ -101,5 +101,109 @@ TEST(SyntheticGlove, SweepsTheThumbRollAcrossTheMidpoint) {
   EXPECT_GT(hi, 0.6 * 255.0);
 }
 
+// --- The scripted grasps ----------------------------------------------------------------------
+
+TEST(SyntheticGlove, LabelsFreeMotionZeroAndThenEachGraspInGtOrder) {
+  SyntheticGloveConfig c;
+  SyntheticGlove glove(c);
+  const double cycle = glove.cycle_s();
+  EXPECT_DOUBLE_EQ(cycle, c.free_motion_s + 9 * c.grasp_s);
+  for (int n = 0; n < static_cast<int>(2 * cycle / kDt); ++n) {
+    const double t = n * kDt;
+    const SyntheticGloveSample s = glove.labelled_sample(t);
+    const double tau = std::fmod(t, cycle);
+    const int expected = tau < c.free_motion_s
+                             ? 0
+                             : 1 + static_cast<int>((tau - c.free_motion_s) / c.grasp_s);
+    ASSERT_EQ(s.performed, std::min(expected, 9)) << "t = " << t;
+    ASSERT_EQ(s.repetition, static_cast<int>(t / cycle)) << "t = " << t;
+    ASSERT_EQ(s.phase == SyntheticPhase::kFree, s.performed == 0) << "t = " << t;
+  }
+}
+
+TEST(SyntheticGlove, GoesThroughShapeCloseHoldOpenAndRelaxInEveryGrasp) {
+  SyntheticGloveConfig c;
+  SyntheticGlove glove(c);
+  const double start = c.free_motion_s + 4 * c.grasp_s;  // the fifth grasp, TIMRe
+  std::vector<SyntheticPhase> seen;
+  for (double t = start; t < start + c.grasp_s; t += kDt) {
+    const SyntheticGloveSample s = glove.labelled_sample(t);
+    EXPECT_EQ(s.performed, 5);
+    if (seen.empty() || seen.back() != s.phase) seen.push_back(s.phase);
+  }
+  EXPECT_EQ(seen, (std::vector<SyntheticPhase>{SyntheticPhase::kShape, SyntheticPhase::kClose,
+                                               SyntheticPhase::kHold, SyntheticPhase::kOpen,
+                                               SyntheticPhase::kRelax}));
+}
+
+TEST(SyntheticGlove, ClosesTheParticipatingFingersDuringTheClosePhase) {
+  SyntheticGloveConfig c;
+  c.noise_counts = 0.0;
+  SyntheticGlove glove(c);
+  const double start = c.free_motion_s;  // TIe
+  const double open = glove.labelled_sample(start + 0.13 * c.grasp_s).raw[6];
+  const double closed = glove.labelled_sample(start + 0.5 * c.grasp_s).raw[6];
+  EXPECT_LT(open, 0.2 * 255.0);
+  EXPECT_GT(closed, 0.6 * 255.0);
+}
+
+TEST(SyntheticGlove, GivesTheSameLabelledSamplesForTheSameSeed) {
+  SyntheticGloveConfig c;
+  c.seed = 99;
+  SyntheticGlove a(c);
+  SyntheticGlove b(c);
+  for (int n = 0; n < 6000; n += 3) {
+    const SyntheticGloveSample x = a.labelled_sample(n * kDt);
+    const SyntheticGloveSample y = b.labelled_sample(n * kDt);
+    ASSERT_EQ(x.raw, y.raw);
+    ASSERT_EQ(x.performed, y.performed);
+    ASSERT_EQ(x.phase, y.phase);
+  }
+}
+
+TEST(SyntheticGlove, VariesEachGraspBetweenRepetitions) {
+  SyntheticGloveConfig c;
+  c.noise_counts = 0.0;
+  SyntheticGlove glove(c);
+  const double hold = c.free_motion_s + 2 * c.grasp_s + 0.5 * c.grasp_s;  // TIMe, held
+  const SyntheticGloveSample first = glove.labelled_sample(hold);
+  const SyntheticGloveSample second = glove.labelled_sample(hold + glove.cycle_s());
+  ASSERT_EQ(first.performed, second.performed);
+  ASSERT_EQ(first.phase, SyntheticPhase::kHold);
+  EXPECT_NE(first.raw, second.raw);
+  EXPECT_EQ(second.repetition, 1);
+}
+
+TEST(SyntheticGlove, LetsAHandSizeStraightenOrBendTheSensorsButNotACurledFinger) {
+  SyntheticGloveConfig c;
+  c.noise_counts = 0.0;
+  const double hold = c.free_motion_s + 0.5 * c.grasp_s;  // TIe held: middle curled
+  SyntheticGlove nominal(c);
+  c.hand_size = 1.1;
+  SyntheticGlove large(c);
+  c.hand_size = 0.9;
+  SyntheticGlove small(c);
+  const auto n = nominal.labelled_sample(hold).raw;
+  const auto l = large.labelled_sample(hold).raw;
+  const auto s = small.labelled_sample(hold).raw;
+  EXPECT_LT(l[7], n[7]);  // index medium, nearly straight: straighter on a large hand
+  EXPECT_GT(s[7], n[7]);
+  EXPECT_EQ(l[10], 255.0);  // middle proximal, curled: saturated on every hand
+  EXPECT_EQ(s[10], 255.0);
+  EXPECT_EQ(l[9], n[9]);  // abduction does not scale
+}
+
+TEST(SyntheticGlove, PerformsOnlyFreeMotionWhenGraspsAreOff) {
+  SyntheticGloveConfig c;
+  c.grasps = false;
+  SyntheticGlove glove(c);
+  EXPECT_DOUBLE_EQ(glove.cycle_s(), c.period_s);
+  for (int n = 0; n < 6000; n += 7) {
+    const SyntheticGloveSample s = glove.labelled_sample(n * kDt);
+    ASSERT_EQ(s.performed, 0);
+    ASSERT_EQ(s.phase, SyntheticPhase::kFree);
+  }
+}
+
 }  // namespace
 }  // namespace teleop::synthetic

@@ -5,14 +5,22 @@
 #include <string>
 
 #include "teleop/config/config_node.hpp"
+#include "teleop/mapping/fuzzy.hpp"
+#include "teleop/mapping/hybrid.hpp"
 #include "teleop/mapping/joint_space.hpp"
+#include "teleop/mapping/pose.hpp"
 #include "teleop/mapping/wrist.hpp"
 
 namespace teleop::config {
 
 struct MappingConfig {
   mapping::JointSpaceConfig joint_space;  // glove, calibration, sah, joint_space sections
+  mapping::FuzzyConfig fuzzy;             // fuzzy section
+  mapping::PoseConfig poses;              // poses section
+  mapping::HybridConfig hybrid;           // hybrid section
   mapping::WristMappingConfig wrist;      // wrist section
+
+  bool operator==(const MappingConfig& o) const;
 };
 
 /// Loads `path`; an empty path gives the built-in defaults (the paper's values).

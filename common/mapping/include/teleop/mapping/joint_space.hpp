@@ -58,6 +58,10 @@ void thumb_flexion_mapping(const NormalisedGlove& g, const JointSpaceConfig& c, 
 void thumb_base_abduction_mapping(const NormalisedGlove& g, const JointSpaceConfig& c,
                                   SahJoints& out);
 
+/// Algorithms 1-4 on an already normalised sample: all 13 SAH joints in rad, each within its
+/// joint range.
+SahJoints joint_space_mapping(const NormalisedGlove& g, const JointSpaceConfig& config);
+
 /// The whole joint-space mapping: all 13 SAH joints in rad, each within its joint range.
 /// nullopt when the sample is rejected (see normalise_glove).
 [[nodiscard]] std::optional<SahJoints> joint_space_mapping(std::span<const double> raw,

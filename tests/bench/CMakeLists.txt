@@ -1,0 +1,11 @@
+# Benchmarks (Google Benchmark): timing figures are printed here, never asserted in tests.
+#   ninja -C build bench && build/tests/bench/teleop-bench-mapping
+find_package(benchmark REQUIRED)
+
+add_executable(teleop-bench-mapping mapping_bench.cpp)
+target_link_libraries(teleop-bench-mapping PRIVATE teleop::mapping teleop::synthetic
+                      benchmark::benchmark benchmark::benchmark_main teleop::warnings)
+set_target_properties(teleop-bench-mapping PROPERTIES
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bench)
+
+add_custom_target(bench DEPENDS teleop-bench-mapping)
