@@ -2,6 +2,7 @@
 add_library(teleop_can STATIC
   src/bus_config.cpp
   src/codec.cpp
+  src/socketcan_bus.cpp
   src/udp_loopback_bus.cpp)
 add_library(teleop::can ALIAS teleop_can)
 target_include_directories(teleop_can PUBLIC include)

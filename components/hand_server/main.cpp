@@ -1,13 +1,21 @@
 // teleop-hand-server: teleop/hand/command -> CAN setpoint frames to the hand; the hand's
 // state frames -> teleop/hand/state, carrying the applied command's seq and origin stamp.
 //
-// States (published in HandState.status):
-//   NO_COMMAND --command--> OK --no command for command_timeout_ms--> STALE_COMMAND
-//   (the hand holds its last setpoint) --command--> OK;  any --hand heartbeat lost--> FAULT
-//   --heartbeat back--> the state it would otherwise have.
+// State machine (HandState.status; docs/can-protocol.md has the full table):
+//   NO_COMMAND --command--> OK --no command for command_timeout_ms--> STALE_COMMAND (the hand
+//   holds its last setpoint) --still none after safe_pose_after_ms--> SAFE_POSE (setpoints
+//   ramp to safe_pose_rad at safe_pose_speed_rad_s, then hold) --command--> OK.
+//   Any --hand heartbeat lost, or the hand reports a fault--> FAULT --heartbeat back--> the
+//   state it would otherwise have.
+//   Any --bus-off error frame--> BUS_OFF: nothing is sent --controller restarted (or, with
+//   bus_off_recovery auto, bus_off_retry_ms later)--> the state it would otherwise have.
+// A command that is not 13 finite joints is refused and counted: the hand holds. Finite
+// setpoints beyond the joint limits are saturated and counted.
 
+#include <algorithm>
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <mutex>
 #include <string>
 
@@ -25,13 +33,21 @@
 namespace teleop::hand_server {
 namespace {
 
+using Joints = std::array<double, mapping::kSahJointCount>;
+
 struct HandServerConfig {
   /// Saturation limits per joint, rad: the SAH ranges by default.
   std::array<mapping::Range, mapping::kSahJointCount> joint_limits =
       mapping::JointSpaceConfig::default_sah_joint_ranges();
   double command_timeout_ms = 200.0;         // no command for this long: STALE_COMMAND
+  double safe_pose_after_ms = 1000.0;        // stale for this long more: SAFE_POSE
+  Joints safe_pose_rad = {};                 // all zero: an open hand, fingers centred
+  double safe_pose_speed_rad_s = 0.5;        // ramp speed to the safe pose, rad/s
   double hand_heartbeat_timeout_ms = 500.0;  // no hand heartbeat for this long: FAULT
   double heartbeat_period_ms = 100.0;        // host heartbeat period
+  double state_period_ms = 50.0;             // publish at least this often without hand state
+  std::string bus_off_recovery = "auto";     // auto: retry after bus_off_retry_ms; manual: never
+  double bus_off_retry_ms = 1000.0;
   can::BusConfig can;
 };
 
@@ -53,11 +69,30 @@ HandServerConfig load_config(const std::string& path) {
     c.joint_limits[j] = {lo[j], hi[j]};
   }
   root.get<double>("command_timeout_ms", c.command_timeout_ms, config::in_range(1.0, 60000.0));
+  root.get<double>("safe_pose_after_ms", c.safe_pose_after_ms, config::in_range(0.0, 600000.0));
+  root.get_array<double, mapping::kSahJointCount>("safe_pose_rad", c.safe_pose_rad,
+                                                  config::in_range(-3.2, 3.2));
+  root.get<double>("safe_pose_speed_rad_s", c.safe_pose_speed_rad_s, config::in_range(0.01, 10.0));
   root.get<double>("hand_heartbeat_timeout_ms", c.hand_heartbeat_timeout_ms,
                    config::in_range(10.0, 60000.0));
   root.get<double>("heartbeat_period_ms", c.heartbeat_period_ms, config::in_range(1.0, 10000.0));
+  root.get<double>("state_period_ms", c.state_period_ms, config::in_range(1.0, 10000.0));
+  root.get<std::string>("bus_off_recovery", c.bus_off_recovery, config::one_of({"auto", "manual"}));
+  root.get<double>("bus_off_retry_ms", c.bus_off_retry_ms, config::in_range(10.0, 600000.0));
   config::read_bus_config(root.child("can"), c.can);
   root.finish();
+  for (std::size_t j = 0; j < mapping::kSahJointCount; ++j) {
+    const auto& lim = c.joint_limits[j];
+    if (c.safe_pose_rad[j] < lim.min || c.safe_pose_rad[j] > lim.max) {
+      // The built-in safe pose (zeros) may need clamping into custom limits; a configured one
+      // must be inside them.
+      if (root.has("safe_pose_rad")) {
+        root.fail("safe_pose_rad[" + std::to_string(j) + "]", std::to_string(c.safe_pose_rad[j]),
+                  "a value within [y_min_rad, y_max_rad] of that joint");
+      }
+      c.safe_pose_rad[j] = std::clamp(c.safe_pose_rad[j], lim.min, lim.max);
+    }
+  }
   return c;
 }
 
@@ -72,26 +107,41 @@ class HandServerComponent {
         state_writer_(participant_, dds::kHandState),
         command_reader_(participant_, dds::kHandCommand,
                         [this](const HandCommand& c, const dds::SampleMeta&) { on_command(c); }) {
+    for (std::size_t j = 0; j < measured_.size(); ++j) measured_[j] = config_.joint_limits[j].min;
+    for (std::size_t j = 0; j < measured_.size(); ++j) {
+      const auto& lim = config_.joint_limits[j];
+      config_.safe_pose_rad[j] = std::clamp(config_.safe_pose_rad[j], lim.min, lim.max);
+    }
   }
   HandServerComponent(const HandServerComponent&) = delete;
   HandServerComponent& operator=(const HandServerComponent&) = delete;
 
   void run() {
-    log::info("driving the hand over ", bus_->describe(), "; ", dds::kHandCommand.name, " -> CAN, ",
-              "CAN -> ", dds::kHandState.name, " (QoS: ", participant_.qos_source(), ")");
-    std::int64_t next_heartbeat = monotonic_ns();
-    last_hand_heartbeat_ns_ = next_heartbeat;  // the hand gets one timeout to show up
+    log::info("driving the hand over ", bus_->describe(), "; ", dds::kHandCommand.name,
+              " -> CAN, CAN -> ", dds::kHandState.name, " (QoS: ", participant_.qos_source(), ")");
+    const std::int64_t start = monotonic_ns();
+    {
+      const std::lock_guard lock(mutex_);
+      last_hand_heartbeat_ns_ = start;  // the hand gets one timeout to show up
+    }
+    std::int64_t next_heartbeat = start, next_tick = start;
     while (!shutdown_requested()) {
-      if (const auto frame = bus_->receive(5)) on_frame(*frame);
+      if (const auto frame = bus_->receive(2)) on_frame(*frame);
       const std::int64_t now = monotonic_ns();
+      if (now >= next_tick) {  // 100 Hz: the safe-pose ramp, bus-off retry, idle states
+        tick(now, 0.01);
+        next_tick = now + 10 * kNsPerMs;
+      }
       if (now >= next_heartbeat) {
         send_heartbeat();
-        next_heartbeat = now + static_cast<std::int64_t>(config_.heartbeat_period_ms * 1e6);
+        next_heartbeat = now + ms(config_.heartbeat_period_ms);
       }
     }
+    const can::BusCounters bus = bus_->counters();
     log::info("sent ", commands_sent_.load(), " commands (", rejected_.load(), " rejected, ",
-              saturated_.load(), " saturated, ", frames_dropped_.load(),
-              " frames dropped); published ", states_published_, " states");
+              saturated_.load(), " saturated, ", suppressed_.load(), " held back while bus-off, ",
+              bus.dropped, " frames dropped); published ", states_published_, " states; ",
+              bad_frames_, " bad state frames, ", bus.error_frames, " error frames");
     if (const auto d = command_reader_.delay_stats()) {
       log::info("injected delay on ", dds::kHandCommand.name, ": ", dds::describe(*d));
     }
@@ -100,9 +150,10 @@ class HandServerComponent {
  private:
   struct InFlight {
     std::uint64_t command_seq = 0;
-    std::int64_t origin_stamp_ns = 0;
+    std::int64_t origin_stamp_ns = 0;  // 0 for the server's own safe-pose setpoints
     bool valid = false;
   };
+  static std::int64_t ms(double v) { return static_cast<std::int64_t>(v * 1e6); }
 
   void on_command(const HandCommand& cmd) {
     const auto& joints = cmd.joints();
@@ -110,103 +161,157 @@ class HandServerComponent {
     for (double v : joints) finite = finite && std::isfinite(v);
     if (!finite) {
       if (rejected_++ % 100 == 0) {
-        log::warn("rejected command seq ", cmd.header().seq(), ": ", joints.size(),
+        log::warn("refused command seq ", cmd.header().seq(), ": ", joints.size(),
                   " joints or a non-finite value (expected ", mapping::kSahJointCount,
-                  " finite joints); holding the last setpoint");
+                  " finite joints); the hand holds");
       }
       return;
     }
-    std::array<double, mapping::kSahJointCount> setpoint{};
+    Joints setpoint{};
     for (std::size_t j = 0; j < setpoint.size(); ++j) {
       const auto& lim = config_.joint_limits[j];
       setpoint[j] = std::clamp(joints[j], lim.min, lim.max);
       if (setpoint[j] != joints[j]) ++saturated_;
     }
-    const std::lock_guard lock(send_mutex_);
+    const std::lock_guard lock(mutex_);
+    last_command_ns_ = monotonic_ns();
+    last_command_seq_ = cmd.header().seq();
+    if (send_setpoint(setpoint, {cmd.header().seq(), cmd.header().origin_stamp_ns(), true})) {
+      ++commands_sent_;
+    }
+  }
+
+  /// Requires mutex_. Sends one setpoint vector unless the bus is off.
+  bool send_setpoint(const Joints& setpoint, const InFlight& what) {
+    if (bus_off_) {
+      ++suppressed_;
+      return false;
+    }
     const auto seq8 = static_cast<std::uint8_t>(next_seq8_++);
     if (can::encode_joints(can::kCommandBaseId, seq8, setpoint, frames_) != can::EncodeStatus::kOk) {
       ++rejected_;
-      return;
+      return false;
     }
-    {
-      const std::lock_guard in_flight_lock(in_flight_mutex_);
-      in_flight_[seq8] = {cmd.header().seq(), cmd.header().origin_stamp_ns(), true};
-    }
-    for (const can::Frame& f : frames_) {
-      if (bus_->send(f) != can::SendStatus::kSent) ++frames_dropped_;
-    }
-    ++commands_sent_;
-    last_command_ns_ = monotonic_ns();
+    in_flight_[seq8] = what;
+    for (const can::Frame& f : frames_) (void)bus_->send(f);  // drops are counted by the bus
+    last_setpoint_ = setpoint;
+    return true;
   }
 
   void on_frame(const can::Frame& frame) {
-    if (frame.id == can::kHandHeartbeatId) {
+    const std::lock_guard lock(mutex_);
+    if (frame.is_error()) {
+      if (frame.is_bus_off() && !bus_off_) {
+        bus_off_ = true;
+        bus_off_since_ns_ = monotonic_ns();
+        log::error("CAN bus-off: no setpoints are sent until the controller recovers");
+      }
+      if (frame.is_restarted() && bus_off_) {
+        bus_off_ = false;
+        log::info("CAN controller restarted: resuming");
+      }
+      if (frame.is_error_passive() && error_passive_++ % 100 == 0) {
+        log::warn("CAN controller error-passive");
+      }
+      return;
+    }
+    if (const auto hb = can::decode_heartbeat(can::kHandHeartbeatId, frame)) {
       last_hand_heartbeat_ns_ = monotonic_ns();
+      hand_condition_ = static_cast<can::HandCondition>(hb->state);
       return;
     }
     const can::FeedStatus st = state_assembler_.feed(frame);
     if (st == can::FeedStatus::kComplete) {
-      publish_state();
+      measured_ = {};
+      std::copy_n(state_assembler_.vector().begin(), measured_.size(), measured_.begin());
+      publish_state(in_flight_[state_assembler_.seq()]);
     } else if (st == can::FeedStatus::kBadLength || st == can::FeedStatus::kOutOfOrder) {
       ++bad_frames_;
     }
   }
 
-  HandStatus status() const {
-    const std::int64_t now = monotonic_ns();
-    const std::int64_t hb = last_hand_heartbeat_ns_.load();
-    if (now - hb > static_cast<std::int64_t>(config_.hand_heartbeat_timeout_ms * 1e6)) {
+  /// Requires mutex_.
+  HandStatus status(std::int64_t now) const {
+    if (bus_off_) return HAND_BUS_OFF;
+    if (now - last_hand_heartbeat_ns_ > ms(config_.hand_heartbeat_timeout_ms) ||
+        hand_condition_ == can::HandCondition::kFault) {
       return HAND_FAULT;
     }
-    const std::int64_t last = last_command_ns_.load();
-    if (last == 0) return HAND_NO_COMMAND;
-    if (now - last > static_cast<std::int64_t>(config_.command_timeout_ms * 1e6)) {
-      return HAND_STALE_COMMAND;
-    }
+    if (last_command_ns_ == 0) return HAND_NO_COMMAND;
+    const std::int64_t silent = now - last_command_ns_;
+    if (silent > ms(config_.command_timeout_ms + config_.safe_pose_after_ms)) return HAND_SAFE_POSE;
+    if (silent > ms(config_.command_timeout_ms)) return HAND_STALE_COMMAND;
     return HAND_OK;
   }
 
-  void publish_state() {
-    InFlight applied;
-    {
-      const std::lock_guard lock(in_flight_mutex_);
-      applied = in_flight_[state_assembler_.seq()];
+  void tick(std::int64_t now, double dt) {
+    const std::lock_guard lock(mutex_);
+    if (bus_off_ && config_.bus_off_recovery == "auto" &&
+        now - bus_off_since_ns_ > ms(config_.bus_off_retry_ms)) {
+      bus_off_ = false;
+      log::info("bus-off: retrying after ", config_.bus_off_retry_ms, " ms");
     }
+    if (status(now) == HAND_SAFE_POSE && last_setpoint_ != config_.safe_pose_rad) {
+      Joints next = last_setpoint_;
+      const double step = config_.safe_pose_speed_rad_s * dt;
+      for (std::size_t j = 0; j < next.size(); ++j) {
+        next[j] += std::clamp(config_.safe_pose_rad[j] - next[j], -step, step);
+      }
+      send_setpoint(next, {last_command_seq_, 0, true});
+    }
+    if (now - last_state_published_ns_ > ms(config_.state_period_ms)) {
+      publish_state(InFlight{last_command_seq_, 0, false});  // nothing from the hand lately
+    }
+  }
+
+  /// Requires mutex_.
+  void publish_state(const InFlight& applied) {
+    const std::int64_t now = monotonic_ns();
+    last_state_published_ns_ = now;
     HandState s;
     s.header().seq(states_published_++);
     s.header().stamp_ns(realtime_ns());
     s.header().origin_stamp_ns(applied.valid ? applied.origin_stamp_ns : 0);
     s.header().source(name_);
-    s.status(status());
+    s.status(status(now));
     s.applied_command_seq(applied.command_seq);
-    s.joints(state_assembler_.vector());
+    s.joints(std::vector<double>(measured_.begin(), measured_.end()));
     if (!state_writer_.write(s)) log::warn("hand state write failed");
   }
 
   void send_heartbeat() {
-    can::Frame hb;
-    hb.id = can::kHostHeartbeatId;
-    hb.dlc = 1;
-    hb.data[0] = static_cast<std::uint8_t>(heartbeat_counter_++);
-    const std::lock_guard lock(send_mutex_);
-    if (bus_->send(hb) != can::SendStatus::kSent) ++frames_dropped_;
+    const std::lock_guard lock(mutex_);
+    const HandStatus st = status(monotonic_ns());
+    const can::HostState host = st == HAND_OK               ? can::HostState::kCommanding
+                                : st == HAND_STALE_COMMAND ? can::HostState::kHolding
+                                : st == HAND_SAFE_POSE     ? can::HostState::kSafePose
+                                                           : can::HostState::kIdle;
+    if (bus_off_) return;
+    (void)bus_->send(can::encode_heartbeat(
+        can::kHostHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(host), 0}));
   }
 
   HandServerConfig config_;
   std::string name_;
   std::unique_ptr<can::Bus> bus_;
-  can::SegmentAssembler state_assembler_;     // main loop thread only
-  std::mutex send_mutex_;                     // serialises frames of one command on the bus
-  std::vector<can::Frame> frames_;            // under send_mutex_
-  unsigned next_seq8_ = 0;                    // under send_mutex_
-  std::mutex in_flight_mutex_;
-  std::array<InFlight, 256> in_flight_{};     // by 8-bit CAN sequence; under in_flight_mutex_
-  std::atomic<std::int64_t> last_command_ns_{0};
-  std::atomic<std::int64_t> last_hand_heartbeat_ns_{0};
-  std::atomic<std::uint64_t> commands_sent_{0}, rejected_{0}, saturated_{0}, frames_dropped_{0};
-  std::uint64_t bad_frames_ = 0;
-  std::uint64_t states_published_ = 0;
-  unsigned heartbeat_counter_ = 0;
+  // Everything below up to the DDS entities is under mutex_ (DDS thread and main loop).
+  std::mutex mutex_;
+  can::SegmentAssembler state_assembler_;
+  std::vector<can::Frame> frames_;
+  std::array<InFlight, 256> in_flight_{};  // by 8-bit CAN sequence number
+  Joints last_setpoint_{};
+  Joints measured_{};
+  unsigned next_seq8_ = 0;
+  std::int64_t last_command_ns_ = 0;  // CLOCK_MONOTONIC; 0: none yet
+  std::uint64_t last_command_seq_ = 0;
+  std::int64_t last_hand_heartbeat_ns_ = 0;
+  std::int64_t last_state_published_ns_ = 0;
+  can::HandCondition hand_condition_ = can::HandCondition::kOk;
+  bool bus_off_ = false;
+  std::int64_t bus_off_since_ns_ = 0;
+  std::uint64_t error_passive_ = 0, bad_frames_ = 0, states_published_ = 0;
+  std::uint8_t heartbeat_counter_ = 0;
+  std::atomic<std::uint64_t> commands_sent_{0}, rejected_{0}, saturated_{0}, suppressed_{0};
   dds::Participant participant_;
   dds::Writer<HandStatePubSubType> state_writer_;
   dds::Reader<HandCommandPubSubType> command_reader_;  // last: calls into everything above

@@ -1,10 +1,22 @@
-// teleop-hand-sim: the SIMULATED hand at the far end of the CAN bus. It applies setpoint
-// frames within joint ranges and a joint speed limit, answers each applied command with
-// state frames, sends state at a fixed rate when idle, and a heartbeat. No DDS: it talks CAN
+// teleop-hand-sim: the SIMULATED hand at the far end of the CAN bus (docs/can-protocol.md).
+// It applies complete setpoint vectors whose sequence number is newer than the last and
+// whose values lie in the joint ranges, moves each joint toward its setpoint at a bounded
+// speed (the distal joints follow the medium ones in the hardware, so they are not
+// modelled), answers each applied command with its state (at most one state per
+// min_state_period_ms), sends its state every state_period_ms when idle, and a heartbeat.
+// Without host heartbeats for host_timeout_ms it holds where it is. No DDS: it talks CAN
 // only, as the real hand does.
+//
+// Fault injection (flags), for the tests of the host's fail-safe behaviour:
+//   --stop-heartbeat-after S   stop sending heartbeats S s after start
+//   --drop-frames N --drop-after S   ignore the next N received frames after S s
+//   --bus-off-at S --bus-off-for D   (udp bus only) send a simulated bus-off error frame at
+//                              S s, and "controller restarted" D s later
+//   --freeze-after S           from S s on the joints stop following (the hand reports kFrozen)
 
 #include <algorithm>
 #include <array>
+#include <optional>
 #include <string>
 
 #include "teleop/app/app.hpp"
@@ -23,19 +35,35 @@ namespace {
 struct HandSimConfig {
   std::array<mapping::Range, mapping::kSahJointCount> joint_ranges =
       mapping::JointSpaceConfig::default_sah_joint_ranges();  // rad
+  double range_tolerance_rad = 0.01;  // setpoints this far beyond a range are still clamped
   double max_speed_rad_s = 6.0;       // joint speed limit, rad/s
   double state_period_ms = 10.0;      // state frames when no command arrives, ms
+  double min_state_period_ms = 0.0;   // at most one state per this, ms; 0: one per command
+                                      // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
   double heartbeat_period_ms = 100.0; // hand heartbeat period, ms
+  double host_timeout_ms = 500.0;     // no host heartbeat for this long: hold
   can::BusConfig can;
+};
+
+struct Faults {
+  std::optional<double> stop_heartbeat_after_s;
+  int drop_frames = 0;
+  double drop_after_s = 0.0;
+  std::optional<double> bus_off_at_s;
+  double bus_off_for_s = 0.5;
+  std::optional<double> freeze_after_s;
 };
 
 HandSimConfig load_config(const std::string& path) {
   HandSimConfig c;
   if (path.empty()) return c;
   config::ConfigNode root = config::ConfigNode::load_file(path);
+  root.get<double>("range_tolerance_rad", c.range_tolerance_rad, config::in_range(0.0, 0.5));
   root.get<double>("max_speed_rad_s", c.max_speed_rad_s, config::in_range(0.01, 100.0));
   root.get<double>("state_period_ms", c.state_period_ms, config::in_range(1.0, 10000.0));
+  root.get<double>("min_state_period_ms", c.min_state_period_ms, config::in_range(0.0, 1000.0));
   root.get<double>("heartbeat_period_ms", c.heartbeat_period_ms, config::in_range(1.0, 10000.0));
+  root.get<double>("host_timeout_ms", c.host_timeout_ms, config::in_range(10.0, 60000.0));
   config::read_bus_config(root.child("can"), c.can);
   root.finish();
   return c;
@@ -43,8 +71,9 @@ HandSimConfig load_config(const std::string& path) {
 
 class HandSimComponent {
  public:
-  HandSimComponent(const HandSimConfig& config, int domain)
+  HandSimComponent(const HandSimConfig& config, const Faults& faults, int domain)
       : config_(config),
+        faults_(faults),
         bus_(can::open_bus(config.can, can::BusEnd::kHand, domain)),
         assembler_(can::kCommandBaseId, mapping::kSahJointCount) {
     for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j] = config.joint_ranges[j].min;
@@ -55,52 +84,101 @@ class HandSimComponent {
 
   void run() {
     log::info("SIMULATED hand on ", bus_->describe());
-    last_update_ns_ = monotonic_ns();
-    std::int64_t next_state = last_update_ns_;
-    std::int64_t next_heartbeat = last_update_ns_;
+    start_ns_ = monotonic_ns();
+    last_update_ns_ = start_ns_;
+    last_host_heartbeat_ns_ = start_ns_;
+    std::int64_t next_state = start_ns_;
+    std::int64_t next_heartbeat = start_ns_;
     while (!shutdown_requested()) {
-      if (const auto frame = bus_->receive(2)) {
-        if (assembler_.feed(*frame) == can::FeedStatus::kComplete) {
-          apply(assembler_.vector());
-          send_state(assembler_.seq());
-          next_state = monotonic_ns() + period(config_.state_period_ms);
-        }
-      }
+      if (const auto frame = bus_->receive(1)) on_frame(*frame);
       const std::int64_t now = monotonic_ns();
+      if (state_pending_ && now - last_state_ns_ >= period(config_.min_state_period_ms)) {
+        send_state(last_seq_);
+        next_state = now + period(config_.state_period_ms);
+      }
+      inject_bus_faults(now);
+      if (now - last_host_heartbeat_ns_ > period(config_.host_timeout_ms) && !host_lost_) {
+        host_lost_ = true;  // hold where we are until the host speaks again
+        integrate();
+        setpoint_ = joints_;
+        error_ = can::HandError::kHostHeartbeatLost;
+        log::warn("no host heartbeat for ", config_.host_timeout_ms, " ms: holding");
+      }
       if (now >= next_state) {
         integrate();
         send_state(last_seq_);
         next_state = now + period(config_.state_period_ms);
       }
       if (now >= next_heartbeat) {
-        can::Frame hb;
-        hb.id = can::kHandHeartbeatId;
-        hb.dlc = 1;
-        hb.data[0] = 0;  // status: ok
-        (void)bus_->send(hb);
+        if (!faults_.stop_heartbeat_after_s || elapsed_s(now) < *faults_.stop_heartbeat_after_s) {
+          const can::HandCondition condition =
+              error_ == can::HandError::kFrozen ? can::HandCondition::kFault : can::HandCondition::kOk;
+          (void)bus_->send(can::encode_heartbeat(
+              can::kHandHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(condition),
+                                      static_cast<std::uint8_t>(error_)}));
+        }
         next_heartbeat = now + period(config_.heartbeat_period_ms);
       }
     }
-    log::info("applied ", applied_, " commands");
+    log::info("applied ", applied_, " commands; refused ", refused_range_, " out of range and ",
+              refused_stale_, " stale; ", bad_segments_, " bad segments, ", dropped_,
+              " frames dropped by fault injection");
   }
 
  private:
   static std::int64_t period(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
+  double elapsed_s(std::int64_t now) const { return static_cast<double>(now - start_ns_) * 1e-9; }
 
-  void apply(const std::vector<double>& setpoint) {
+  void on_frame(const can::Frame& frame) {
+    const std::int64_t now = monotonic_ns();
+    if (dropped_ < static_cast<std::uint64_t>(faults_.drop_frames) &&
+        elapsed_s(now) >= faults_.drop_after_s) {
+      ++dropped_;
+      return;
+    }
+    if (can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
+      last_host_heartbeat_ns_ = now;
+      return;
+    }
+    const can::FeedStatus st = assembler_.feed(frame);
+    if (st == can::FeedStatus::kBadLength || st == can::FeedStatus::kOutOfOrder) ++bad_segments_;
+    if (st != can::FeedStatus::kComplete) return;
+    if (have_applied_ && !can::seq_newer(assembler_.seq(), last_seq_)) {
+      ++refused_stale_;
+      error_ = can::HandError::kStaleSequence;
+      return;
+    }
+    const auto& v = assembler_.vector();
+    for (std::size_t j = 0; j < v.size(); ++j) {
+      const auto& r = config_.joint_ranges[j];
+      if (v[j] < r.min - config_.range_tolerance_rad || v[j] > r.max + config_.range_tolerance_rad) {
+        ++refused_range_;
+        error_ = can::HandError::kSetpointOutOfRange;
+        return;
+      }
+    }
     integrate();
     for (std::size_t j = 0; j < setpoint_.size(); ++j) {
-      setpoint_[j] = std::clamp(setpoint[j], config_.joint_ranges[j].min,
-                                config_.joint_ranges[j].max);
+      setpoint_[j] = std::clamp(v[j], config_.joint_ranges[j].min, config_.joint_ranges[j].max);
     }
     last_seq_ = assembler_.seq();
+    have_applied_ = true;
+    host_lost_ = false;
+    if (error_ != can::HandError::kFrozen) error_ = can::HandError::kNone;
     ++applied_;
+    state_pending_ = true;  // sent below, as soon as min_state_period_ms allows
   }
 
   /// Moves every joint toward its setpoint at most max_speed since the last update.
   void integrate() {
     const std::int64_t now = monotonic_ns();
-    const double step = config_.max_speed_rad_s * static_cast<double>(now - last_update_ns_) * 1e-9;
+    if (faults_.freeze_after_s && elapsed_s(now) >= *faults_.freeze_after_s) {
+      error_ = can::HandError::kFrozen;
+      last_update_ns_ = now;
+      return;
+    }
+    const double step =
+        config_.max_speed_rad_s * static_cast<double>(now - last_update_ns_) * 1e-9;
     last_update_ns_ = now;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       joints_[j] += std::clamp(setpoint_[j] - joints_[j], -step, step);
@@ -108,21 +186,54 @@ class HandSimComponent {
   }
 
   void send_state(std::uint8_t seq) {
+    last_state_ns_ = monotonic_ns();
+    state_pending_ = false;
     if (can::encode_joints(can::kStateBaseId, seq, joints_, frames_) != can::EncodeStatus::kOk) {
       return;
     }
     for (const can::Frame& f : frames_) (void)bus_->send(f);
   }
 
+  void inject_bus_faults(std::int64_t now) {
+    if (!faults_.bus_off_at_s) return;
+    const double t = elapsed_s(now);
+    if (!bus_off_sent_ && t >= *faults_.bus_off_at_s) {
+      bus_off_sent_ = true;
+      send_error(CAN_ERR_BUSOFF);
+      log::warn("fault injection: simulated bus-off");
+    }
+    if (bus_off_sent_ && !restart_sent_ && t >= *faults_.bus_off_at_s + faults_.bus_off_for_s) {
+      restart_sent_ = true;
+      send_error(CAN_ERR_RESTARTED);
+      log::warn("fault injection: simulated controller restart");
+    }
+  }
+
+  void send_error(std::uint32_t error_class) {
+    can::Frame f;
+    f.error_class = error_class;
+    f.dlc = 8;
+    (void)bus_->send(f);
+  }
+
   HandSimConfig config_;
+  Faults faults_;
   std::unique_ptr<can::Bus> bus_;
   can::SegmentAssembler assembler_;
   std::array<double, mapping::kSahJointCount> joints_{};    // measured, rad
   std::array<double, mapping::kSahJointCount> setpoint_{};  // rad
   std::vector<can::Frame> frames_;
-  std::int64_t last_update_ns_ = 0;
+  std::int64_t start_ns_ = 0, last_update_ns_ = 0, last_state_ns_ = 0;
+  std::int64_t last_host_heartbeat_ns_ = 0;
   std::uint8_t last_seq_ = 255;  // the host numbers from 0: nothing applied yet
-  std::uint64_t applied_ = 0;
+  bool have_applied_ = false;
+  bool host_lost_ = false;
+  bool state_pending_ = false;  // a command was applied and its state is not sent yet
+  bool bus_off_sent_ = false, restart_sent_ = false;
+  can::HandError error_ = can::HandError::kNone;
+  std::uint8_t heartbeat_counter_ = 0;
+  std::uint64_t applied_ = 0, refused_range_ = 0, refused_stale_ = 0, bad_segments_ = 0,
+                dropped_ = 0;
 };
 
 }  // namespace
@@ -134,9 +245,22 @@ int main(int argc, char** argv) {
   CLI::App cli{"teleop-hand-sim: a SIMULATED SAH hand at the far end of the CAN bus"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
+  Faults faults;
+  cli.add_option("--stop-heartbeat-after", faults.stop_heartbeat_after_s,
+                 "fault: stop the heartbeat S s after start")->check(CLI::NonNegativeNumber);
+  cli.add_option("--drop-frames", faults.drop_frames, "fault: ignore N received frames")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--drop-after", faults.drop_after_s, "fault: ... starting S s after start")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--bus-off-at", faults.bus_off_at_s,
+                 "fault (udp bus): simulated bus-off S s after start")->check(CLI::NonNegativeNumber);
+  cli.add_option("--bus-off-for", faults.bus_off_for_s,
+                 "fault: ... and controller restart D s later")->check(CLI::NonNegativeNumber);
+  cli.add_option("--freeze-after", faults.freeze_after_s,
+                 "fault: joints stop following S s after start")->check(CLI::NonNegativeNumber);
   return app::run(cli, argc, argv, "hand-sim", common, [&] {
     const HandSimConfig config = load_config(common.config);
-    HandSimComponent sim(config, common.domain);
+    HandSimComponent sim(config, faults, common.domain);
     sim.run();
     return app::kExitOk;
   });

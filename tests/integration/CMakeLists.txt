@@ -27,3 +27,7 @@ add_dependencies(integration_demo ${components})
 teleop_test(integration_delay SOURCES delay_test.cpp
   LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
 add_dependencies(integration_delay ${components})
+
+teleop_test(integration_hand_faults SOURCES hand_faults_test.cpp
+  LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
+add_dependencies(integration_hand_faults ${components})

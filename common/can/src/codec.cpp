@@ -34,6 +34,34 @@ EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
   return EncodeStatus::kOk;
 }
 
+Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb) {
+  Frame f;
+  f.id = id;
+  f.dlc = id == kHandHeartbeatId ? 3 : 2;
+  f.data[0] = hb.counter;
+  f.data[1] = hb.state;
+  f.data[2] = id == kHandHeartbeatId ? hb.error : 0;
+  return f;
+}
+
+std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame) {
+  if (frame.is_error() || frame.id != id) return std::nullopt;
+  if (id == kHostHeartbeatId) {
+    if (frame.dlc != 2 || frame.data[1] > static_cast<std::uint8_t>(HostState::kSafePose)) {
+      return std::nullopt;
+    }
+    return Heartbeat{frame.data[0], frame.data[1], 0};
+  }
+  if (id == kHandHeartbeatId) {
+    if (frame.dlc != 3 || frame.data[1] > static_cast<std::uint8_t>(HandCondition::kFault) ||
+        frame.data[2] > static_cast<std::uint8_t>(HandError::kFrozen)) {
+      return std::nullopt;
+    }
+    return Heartbeat{frame.data[0], frame.data[1], frame.data[2]};
+  }
+  return std::nullopt;
+}
+
 SegmentAssembler::SegmentAssembler(std::uint32_t base_id, std::size_t joint_count)
     : base_id_(base_id),
       joint_count_(joint_count),
@@ -42,6 +70,7 @@ SegmentAssembler::SegmentAssembler(std::uint32_t base_id, std::size_t joint_coun
       joints_(joint_count) {}
 
 FeedStatus SegmentAssembler::feed(const Frame& frame) {
+  if (frame.is_error()) return FeedStatus::kIgnored;
   if (frame.id < base_id_ || frame.id >= base_id_ + segments_) return FeedStatus::kIgnored;
   const std::size_t k = frame.id - base_id_;
   const std::size_t begin = 7 * k;

@@ -21,15 +21,39 @@ int pid_host_port(int attempt) {
   return 49000 + 2 * static_cast<int>((::getpid() + attempt) % 500);
 }
 
-TEST(OpenBus, RefusesAnInterfaceOtherThanUdp) {
+TEST(OpenBus, RefusesAnUnknownInterface) {
   BusConfig c;
-  c.interface = "socketcan";
+  c.interface = "serial";
   try {
     (void)open_bus(c, BusEnd::kHost, 0);
-    FAIL() << "open_bus accepted interface 'socketcan'";
+    FAIL() << "open_bus accepted interface 'serial'";
   } catch (const ResourceError& e) {
-    EXPECT_NE(std::string(e.what()).find("'socketcan'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'serial'"), std::string::npos) << e.what();
   }
+}
+
+TEST(OpenBus, SocketCanOnAMissingInterfaceNamesIt) {
+  BusConfig c;
+  c.interface = "socketcan";
+  c.device = "teleopnone0";
+  try {
+    (void)open_bus(c, BusEnd::kHost, 0);
+    FAIL() << "opened a SocketCAN interface that does not exist";
+  } catch (const ResourceError& e) {
+    // Without AF_CAN the socket fails first; with it, the interface lookup does.
+    const std::string what = e.what();
+    EXPECT_TRUE(what.find("no AF_CAN") != std::string::npos ||
+                what.find("teleopnone0: no such interface") != std::string::npos)
+        << what;
+  }
+}
+
+TEST(OpenBus, AutoFallsBackToUdpWhenTheDeviceIsMissing) {
+  BusConfig c;
+  c.device = "teleopnone0";
+  c.host_port = 49990;
+  const auto bus = open_bus(c, BusEnd::kHost, 0);
+  EXPECT_NE(bus->describe().find("simulated CAN over UDP"), std::string::npos) << bus->describe();
 }
 
 TEST(OpenBus, ConnectsTheHostEndToTheHandEndOnAdjacentPorts) {

@@ -270,3 +270,54 @@ TEST(SegmentAssembler, RoundTripsRandomVectorsWithinHalfACount) {
 
 }  // namespace
 }  // namespace teleop::can
+
+namespace teleop::can {
+namespace {
+
+TEST(SequenceNumbers, NewerIsUpTo127AheadModulo256) {
+  EXPECT_TRUE(seq_newer(1, 0));
+  EXPECT_TRUE(seq_newer(0, 255));    // wraps
+  EXPECT_TRUE(seq_newer(127, 0));
+  EXPECT_FALSE(seq_newer(128, 0));   // too far ahead: older, from the other side
+  EXPECT_FALSE(seq_newer(5, 5));     // a repeat is stale
+  EXPECT_FALSE(seq_newer(4, 5));
+}
+
+TEST(Heartbeat, RoundTripsBothDirections) {
+  const Frame host = encode_heartbeat(kHostHeartbeatId, {7, 1, 0});
+  EXPECT_EQ(host.dlc, 2);
+  const auto h = decode_heartbeat(kHostHeartbeatId, host);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(h->counter, 7);
+  EXPECT_EQ(h->state, 1);
+  const Frame hand = encode_heartbeat(kHandHeartbeatId, {9, 1, 4});
+  EXPECT_EQ(hand.dlc, 3);
+  const auto d = decode_heartbeat(kHandHeartbeatId, hand);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->error, 4);
+}
+
+TEST(Heartbeat, RejectsWrongIdDlcAndFieldsOutOfRange) {
+  Frame f = encode_heartbeat(kHandHeartbeatId, {1, 0, 0});
+  EXPECT_FALSE(decode_heartbeat(kHostHeartbeatId, f).has_value());  // another id
+  f.dlc = 2;
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());  // wrong DLC
+  f = encode_heartbeat(kHandHeartbeatId, {1, 2, 0});                // condition 2 unknown
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());
+  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 9});                // error 9 unknown
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());
+  Frame err;
+  err.error_class = CAN_ERR_BUSOFF;
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, err).has_value());  // an error frame
+}
+
+TEST(SegmentAssembler, IgnoresErrorFrames) {
+  SegmentAssembler a(kStateBaseId, 13);
+  Frame err;
+  err.error_class = CAN_ERR_BUSOFF;
+  err.id = kStateBaseId;  // meaningless for an error frame, and must not be read as data
+  EXPECT_EQ(a.feed(err), FeedStatus::kIgnored);
+}
+
+}  // namespace
+}  // namespace teleop::can

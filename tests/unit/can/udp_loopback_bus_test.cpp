@@ -216,3 +216,34 @@ TEST_F(UdpLoopbackBusTest, SaysItIsASimulationAndNamesItsPorts) {
 
 }  // namespace
 }  // namespace teleop::can
+
+namespace teleop::can {
+namespace {
+
+TEST(UdpLoopbackBusFilters, DeliversOnlyAcceptedIdsButEveryErrorFrame) {
+  const auto base = static_cast<std::uint16_t>(49500 + (getpid() % 200) * 2);
+  UdpLoopbackBus host(base, static_cast<std::uint16_t>(base + 1), {{0x180, 0x183}});
+  UdpLoopbackBus hand(static_cast<std::uint16_t>(base + 1), base);
+  Frame unwanted;
+  unwanted.id = 0x100;
+  unwanted.dlc = 1;
+  Frame wanted;
+  wanted.id = 0x181;
+  wanted.dlc = 1;
+  Frame err;
+  err.error_class = CAN_ERR_BUSOFF;
+  ASSERT_EQ(hand.send(unwanted), SendStatus::kSent);
+  ASSERT_EQ(hand.send(wanted), SendStatus::kSent);
+  ASSERT_EQ(hand.send(err), SendStatus::kSent);
+  std::vector<Frame> got;
+  for (int i = 0; i < 5; ++i) {
+    if (auto f = host.receive(50)) got.push_back(*f);
+  }
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].id, 0x181u);
+  EXPECT_TRUE(got[1].is_bus_off());
+  EXPECT_EQ(host.counters().error_frames, 1u);
+}
+
+}  // namespace
+}  // namespace teleop::can

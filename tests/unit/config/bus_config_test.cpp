@@ -33,15 +33,30 @@ TEST(ReadBusConfig, ReadsInterfaceAndHostPort) {
 TEST(ReadBusConfig, KeepsTheDefaultsWithoutACanSection) {
   can::BusConfig c;
   EXPECT_EQ(read("", c), "");
-  EXPECT_EQ(c.interface, "udp");
+  EXPECT_EQ(c.interface, "auto");
+  EXPECT_EQ(c.device, "vcan0");
   EXPECT_EQ(c.host_port, 0);
 }
 
-TEST(ReadBusConfig, RejectsAnInterfaceOtherThanUdp) {
+TEST(ReadBusConfig, ReadsASocketCanDevice) {
   can::BusConfig c;
-  EXPECT_EQ(read("can: {interface: socketcan}\n", c),
-            "hand.yaml: can.interface: got 'socketcan', expected one of udp");
-  EXPECT_EQ(c.interface, "udp");
+  EXPECT_EQ(read("can: {interface: socketcan, device: can0}\n", c), "");
+  EXPECT_EQ(c.interface, "socketcan");
+  EXPECT_EQ(c.device, "can0");
+}
+
+TEST(ReadBusConfig, RejectsAnUnknownInterface) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {interface: serial}\n", c),
+            "hand.yaml: can.interface: got 'serial', expected one of auto|socketcan|udp");
+  EXPECT_EQ(c.interface, "auto");
+}
+
+TEST(ReadBusConfig, RejectsADeviceNameTooLongForLinux) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {device: averyveryverylongname}\n", c),
+            "hand.yaml: can.device: got 'averyveryverylongname', expected an interface name of 1 "
+            "to 15 characters");
 }
 
 TEST(ReadBusConfig, RejectsAHostPortWithNoRoomForTheHandPort) {

@@ -13,12 +13,19 @@ namespace teleop::can {
 enum class BusEnd { kHost, kHand };
 
 struct BusConfig {
-  /// "udp": simulated CAN over UDP on 127.0.0.1, for machines without AF_CAN.
-  std::string interface = "udp";
+  /// socketcan: Linux SocketCAN on `device`; udp: CAN SIMULATED over UDP on 127.0.0.1 (for
+  /// kernels without AF_CAN); auto: socketcan when `device` exists, else udp.
+  std::string interface = "auto";
+  /// SocketCAN interface. The default is a virtual bus, so that nothing drives a real hand
+  /// on can0 unless the configuration names it.
+  std::string device = "vcan0";
   /// UDP port of the host (hand server) end; 0: 47000 + 2 * DDS domain, so that pipelines on
   /// different domains never share a bus. The hand end listens on host_port + 1.
   int host_port = 0;
 };
+
+/// The ids each end receives (the other end's frames); see docs/can-protocol.md.
+std::vector<IdRange> accepted_ids(BusEnd end);
 
 /// Opens the bus end `end` as configured. @throws ResourceError.
 std::unique_ptr<Bus> open_bus(const BusConfig& config, BusEnd end, int dds_domain);

@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -28,6 +29,41 @@ constexpr std::size_t kMaxJoints = 16;
 constexpr std::size_t segment_count(std::size_t joint_count) {
   return (2 * joint_count + 6) / 7;
 }
+constexpr std::uint32_t kMaxSegments = segment_count(kMaxJoints);
+
+/// True when 8-bit sequence number `seq` is newer than `last` (serial-number arithmetic:
+/// up to 127 ahead; an equal or older number is stale).
+constexpr bool seq_newer(std::uint8_t seq, std::uint8_t last) {
+  const auto ahead = static_cast<std::uint8_t>(seq - last);
+  return ahead >= 1 && ahead <= 127;
+}
+
+/// What the host says of itself in its heartbeat.
+enum class HostState : std::uint8_t { kIdle = 0, kCommanding = 1, kHolding = 2, kSafePose = 3 };
+/// What the hand says of itself in its heartbeat.
+enum class HandCondition : std::uint8_t { kOk = 0, kFault = 1 };
+/// Why the hand refused something or stopped following; the last one stays until the next
+/// applied command.
+enum class HandError : std::uint8_t {
+  kNone = 0,
+  kSetpointOutOfRange = 1,  // a setpoint beyond the joint range: command not applied
+  kStaleSequence = 2,       // a command whose sequence number is not newer: not applied
+  kHostHeartbeatLost = 3,   // no host heartbeat: holding the current position
+  kFrozen = 4,              // the joints do not follow the setpoints
+};
+
+struct Heartbeat {
+  std::uint8_t counter = 0;   // +1 per heartbeat
+  std::uint8_t state = 0;     // HostState (host) or HandCondition (hand)
+  std::uint8_t error = 0;     // HandError (hand); 0 from the host
+};
+
+/// Host heartbeat: id 0x700, DLC 2 (counter, HostState). Hand heartbeat: id 0x701, DLC 3
+/// (counter, HandCondition, HandError).
+Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb);
+/// nullopt when the frame is not a heartbeat of that id with the right DLC, or a field is out
+/// of range.
+[[nodiscard]] std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame);
 
 enum class EncodeStatus { kOk, kOutOfRange, kTooManyJoints };
 

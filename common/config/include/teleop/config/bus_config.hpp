@@ -6,7 +6,7 @@
 
 namespace teleop::config {
 
-/// can: { interface: udp, host_port: 0 }
+/// can: { interface: auto|socketcan|udp, device: vcan0, host_port: 0 }
 void read_bus_config(ConfigNode can_section, can::BusConfig& out);
 
 }  // namespace teleop::config

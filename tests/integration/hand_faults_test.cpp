@@ -1,0 +1,257 @@
+// The hand server's fail-safe behaviour over the simulated CAN bus (UDP loopback), with the
+// simulated hand injecting faults: command deadline missed, heartbeat lost, bus-off, frame
+// drops, and commands that must never move the hand. With TELEOP_TEST_CAN_DEVICE=vcan0 the
+// same tests run over SocketCAN (tests/vcan runs them so inside a VM; bus-off needs a
+// controller, which vcan has not, so that one is filtered out there).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "support/process.hpp"
+#include "teleop/core/time.hpp"
+#include "teleop/dds/participant.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(10ms);
+  }
+  return true;
+}
+
+struct StateRecord {
+  std::int64_t t_ns;  // CLOCK_MONOTONIC at reception
+  HandStatus status;
+  std::uint64_t applied;
+  std::int64_t origin;
+  std::vector<double> joints;
+};
+
+/// A hand pipeline on a domain of its own, and a record of every hand state.
+class HandFaults : public ::testing::Test {
+ protected:
+  HandFaults()
+      : participant_({domain_.id(), "", "hand-faults-test"}),
+        reader_(participant_, dds::kHandState, [this](const HandState& s, const dds::SampleMeta&) {
+          const std::lock_guard lock(mutex_);
+          states_.push_back({monotonic_ns(), s.status(), s.applied_command_seq(),
+                             s.header().origin_stamp_ns(),
+                             std::vector<double>(s.joints().begin(), s.joints().end())});
+        }) {}
+
+  /// The CAN section every end gets: SocketCAN when the environment names a device.
+  static std::string can_yaml() {
+    const char* device = std::getenv("TELEOP_TEST_CAN_DEVICE");
+    if (device == nullptr) return "";
+    return std::string("can: {interface: socketcan, device: ") + device + "}\n";
+  }
+  std::vector<std::string> common() const { return {"--domain", domain_.str()}; }
+  /// Arguments of the simulated hand.
+  std::vector<std::string> sim_args(std::vector<std::string> extra) {
+    const std::string path = temp_path("hand_sim.yaml");
+    std::ofstream(path) << can_yaml();
+    extra.insert(extra.end(), {"--config", path});
+    return with(extra);
+  }
+  std::vector<std::string> with(std::vector<std::string> extra) const {
+    auto args = common();
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  }
+  std::string server_config(const std::string& yaml) {
+    const std::string path = temp_path("hand_server.yaml");
+    std::ofstream(path) << can_yaml() << yaml;
+    return path;
+  }
+  bool saw(HandStatus status, std::int64_t after_ns = 0) {
+    const std::lock_guard lock(mutex_);
+    for (const auto& s : states_) {
+      if (s.status == status && s.t_ns >= after_ns) return true;
+    }
+    return false;
+  }
+  std::vector<StateRecord> states() {
+    const std::lock_guard lock(mutex_);
+    return states_;
+  }
+  void wait_for_server() {
+    ASSERT_TRUE(eventually([&] { return reader_.matched() >= 1; }, 10s));
+  }
+
+  TestDomain domain_;
+  dds::Participant participant_;
+  std::mutex mutex_;
+  std::vector<StateRecord> states_;
+  dds::Reader<HandStatePubSubType> reader_;
+};
+
+TEST_F(HandFaults, MissedCommandsHoldThenRampToTheSafePoseAndANewCommandResumes) {
+  const std::string cfg = server_config(
+      "command_timeout_ms: 200\nsafe_pose_after_ms: 300\nsafe_pose_speed_rad_s: 4.0\n");
+  Process sim("teleop-hand-sim", sim_args({}));
+  Process server("teleop-hand-server", with({"--config", cfg}));
+  Process mapper("teleop-mapper", with({}));
+  wait_for_server();
+  {
+    Process glove("teleop-glove", with({"--duration", "2"}));
+    ASSERT_EQ(glove.wait(10s), 0) << glove.stderr_text();
+  }
+  const std::int64_t stopped = monotonic_ns();
+  ASSERT_TRUE(eventually([&] { return saw(HAND_STALE_COMMAND, stopped); }, 2s));
+  ASSERT_TRUE(eventually([&] { return saw(HAND_SAFE_POSE, stopped); }, 2s));
+  // The ramp reaches the safe pose (all zeros, clamped into the ranges): 1.6 rad at 4 rad/s.
+  std::this_thread::sleep_for(1500ms);
+  {
+    const auto all = states();
+    ASSERT_FALSE(all.empty());
+    const auto& last = all.back();
+    EXPECT_EQ(last.status, HAND_SAFE_POSE);
+    ASSERT_EQ(last.joints.size(), 13u);
+    for (std::size_t j = 0; j < 13; ++j) EXPECT_NEAR(last.joints[j], 0.0, 0.02) << "joint " << j;
+    // STALE_COMMAND comes before SAFE_POSE, never the other way round.
+    std::int64_t first_stale = std::numeric_limits<std::int64_t>::max(), first_safe = first_stale;
+    for (const auto& s : all) {
+      if (s.t_ns < stopped) continue;
+      if (s.status == HAND_STALE_COMMAND) first_stale = std::min(first_stale, s.t_ns);
+      if (s.status == HAND_SAFE_POSE) first_safe = std::min(first_safe, s.t_ns);
+    }
+    EXPECT_LT(first_stale, first_safe);
+  }
+  const std::int64_t resumed = monotonic_ns();
+  Process glove("teleop-glove", with({"--duration", "1.5"}));
+  EXPECT_TRUE(eventually([&] { return saw(HAND_OK, resumed); }, 5s)) << "no resume after the safe pose";
+  EXPECT_EQ(glove.wait(10s), 0);
+  EXPECT_EQ(mapper.stop(2s), 0);
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0);
+}
+
+TEST_F(HandFaults, LostHandHeartbeatIsAFault) {
+  Process sim("teleop-hand-sim", sim_args({"--stop-heartbeat-after", "1"}));
+  Process server("teleop-hand-server", with({"--config", server_config("")}));
+  wait_for_server();
+  const std::int64_t start = monotonic_ns();
+  ASSERT_TRUE(eventually([&] { return saw(HAND_NO_COMMAND); }, 3s));
+  // 1 s of heartbeats, then the 500 ms timeout.
+  EXPECT_TRUE(eventually([&] { return saw(HAND_FAULT, start + 1000 * kNsPerMs); }, 4s));
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0);
+}
+
+TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
+  Process sim("teleop-hand-sim", sim_args({"--bus-off-at", "2.5", "--bus-off-for", "0.6"}));
+  Process server("teleop-hand-server", with({"--config", server_config("")}));
+  Process mapper("teleop-mapper", with({}));
+  wait_for_server();
+  Process glove("teleop-glove", with({"--duration", "5"}));
+  ASSERT_TRUE(eventually([&] { return saw(HAND_BUS_OFF); }, 6s));
+  ASSERT_TRUE(eventually([&] {
+    const auto all = states();
+    bool off = false;
+    for (const auto& s : all) {
+      off = off || s.status == HAND_BUS_OFF;
+      if (off && s.status == HAND_OK) return true;
+    }
+    return false;
+  }, 4s)) << "no recovery after the controller restart";
+  ASSERT_EQ(glove.wait(10s), 0);
+  EXPECT_EQ(mapper.stop(2s), 0);
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0);
+  // While bus-off nothing reached the hand: the applied command stayed what it was.
+  const auto all = states();
+  std::uint64_t before = 0;
+  bool in_off = false;
+  for (const auto& s : all) {
+    if (s.status == HAND_BUS_OFF && !in_off) in_off = true;
+    if (!in_off && s.origin != 0) before = s.applied;
+    if (in_off && s.status == HAND_BUS_OFF && s.origin != 0) {
+      EXPECT_LE(s.applied, before + 1) << "a command reached the hand while the bus was off";
+    }
+    if (in_off && s.status != HAND_BUS_OFF) break;
+  }
+}
+
+TEST_F(HandFaults, DroppedFramesNeverApplyAPartialVector) {
+  Process sim("teleop-hand-sim", sim_args({"--drop-frames", "2", "--drop-after", "2"}));
+  Process server("teleop-hand-server", with({"--config", server_config("")}));
+  Process mapper("teleop-mapper", with({}));
+  wait_for_server();
+  Process glove("teleop-glove", with({"--duration", "4"}));
+  ASSERT_EQ(glove.wait(10s), 0);
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(mapper.stop(2s), 0);
+  EXPECT_EQ(server.stop(2s), 0);
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
+  // The command whose segments were lost is missing from the applied sequence; the ones
+  // around it arrive whole, and the stream goes on.
+  std::vector<std::uint64_t> applied;
+  for (const auto& s : states()) {
+    if (s.origin != 0 && (applied.empty() || applied.back() != s.applied)) applied.push_back(s.applied);
+  }
+  ASSERT_GT(applied.size(), 100u);
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < applied.size(); ++i) gaps += applied[i] > applied[i - 1] + 1 ? 1 : 0;
+  EXPECT_GE(gaps, 1u) << "2 dropped frames must cost at least one command";
+  EXPECT_LE(gaps, 2u);
+  EXPECT_NE(sim.stderr_text().find("2 frames dropped by fault injection"), std::string::npos)
+      << sim.stderr_text();
+}
+
+TEST_F(HandFaults, GarbageCommandsNeverReachTheHand) {
+  Process sim("teleop-hand-sim", sim_args({}));
+  Process server("teleop-hand-server", with({"--config", server_config("")}));
+  wait_for_server();
+  dds::Writer<HandCommandPubSubType> writer(participant_, dds::kHandCommand);
+  ASSERT_TRUE(eventually([&] { return writer.matched() >= 1; }, 10s));
+  std::this_thread::sleep_for(300ms);
+  const auto send = [&](std::uint64_t seq, std::vector<double> joints) {
+    HandCommand c;
+    c.header().seq(seq);
+    c.header().stamp_ns(realtime_ns());
+    c.header().origin_stamp_ns(realtime_ns());
+    c.joints(joints);
+    ASSERT_TRUE(writer.write(c));
+    std::this_thread::sleep_for(20ms);
+  };
+  const std::vector<double> good(13, 0.3);
+  std::vector<double> nan = good;
+  nan[5] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> huge = good;
+  huge[5] = 50.0;  // finite but far beyond the joint range: saturated, never passed on
+  send(0, good);
+  send(1, nan);                         // refused
+  send(2, std::vector<double>(12, 0));  // refused: 12 joints
+  send(3, huge);
+  send(4, good);
+  ASSERT_TRUE(eventually([&] {
+    for (const auto& s : states()) {
+      if (s.applied == 4 && s.origin != 0) return true;
+    }
+    return false;
+  }, 3s));
+  for (const auto& s : states()) {
+    if (s.origin == 0) continue;
+    EXPECT_NE(s.applied, 1u) << "the NaN command was applied";
+    EXPECT_NE(s.applied, 2u) << "the 12-joint command was applied";
+    for (double v : s.joints) EXPECT_LE(v, 1.5708 + 1e-3);
+  }
+  EXPECT_EQ(server.stop(2s), 0);
+  EXPECT_EQ(sim.stop(2s), 0);
+}
+
+}  // namespace
+}  // namespace teleop::testing
