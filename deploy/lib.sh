@@ -10,3 +10,241 @@ teleop_build() {
   fi
   cmake --build "$dir"
 }
+
+# --- Host roles (deploy/operator.sh, deploy/robot.sh) -------------------------------------
+# teleop_role ROLE [options...]: runs the components of one host role, ROLE operator
+# (glove, tracker, mapper) or robot (hand-sim, hand-server, arm-server), until SIGINT or
+# SIGTERM or --duration; fails loudly (exit 1, with the log tail) if a component dies;
+# stops all cleanly. The options are those of teleop_role_usage; environment variables
+# (TELEOP_QOS, TELEOP_DOMAIN, ..., what systemd's EnvironmentFile sets) give the defaults.
+teleop_role_usage() {
+  local role="$1"
+  cat <<USAGE
+deploy/$role.sh [options]: the $role workstation's components, until Ctrl-C (or --duration).
+  --qos FILE              Fast DDS profiles (default config/qos/lan_multicast.xml)     [TELEOP_QOS]
+  --domain N              DDS domain (default 0)                                        [TELEOP_DOMAIN]
+  --peer ADDR             the other host's IPv4 address, fills @TELEOP_PEER@ in the
+                          QoS file (config/qos/unicast_peers.xml)                       [TELEOP_PEER]
+  --discovery-server ADDR[:PORT]
+                          the discovery server, fills @TELEOP_DISCOVERY_ADDR@/_PORT@
+                          (config/qos/discovery_server.xml; port default 11811)         [TELEOP_DISCOVERY_SERVER]
+  --run-discovery-server  also run 'fastdds discovery -i 0 -l ADDR -p PORT' here        [TELEOP_RUN_DISCOVERY_SERVER=1]
+  --duration S            stop after S seconds (default 0: until SIGINT/SIGTERM)        [TELEOP_DURATION]
+  --build-dir DIR         where bin/teleop-* are (default build/)                       [TELEOP_BUILD_DIR]
+  --config-dir DIR        component YAML files (default config/components/)             [TELEOP_CONFIG_DIR]
+  --log-dir DIR           logs and the QoS file used (default BUILD_DIR/deploy/$role-TIME/) [TELEOP_LOG_DIR]
+USAGE
+  if [ "$role" = operator ]; then
+    cat <<USAGE
+  --mapping NAME          hand mapping (default joint)                                  [TELEOP_MAPPING]
+  --mapping-config FILE   mapping YAML (default config/mapping/sah_cyberglove.yaml)     [TELEOP_MAPPING_CONFIG]
+USAGE
+  fi
+  echo "Exit: 0 after a clean stop, 1 if a component died or failed to stop, 2 on a bad option."
+}
+
+# teleop_fill_qos TEMPLATE OUT PEER DS_ADDR DS_PORT TAG: copies TEMPLATE to OUT, filling the
+# placeholders; fails (naming the option) if one is left without a value.
+teleop_fill_qos() {
+  local template="$1" out="$2" peer="$3" ds_addr="$4" ds_port="$5" tag="$6"
+  if grep -q '@TELEOP_PEER@' "$template"; then
+    [ -n "$peer" ] || { echo "$tag: FAILED: $template needs the other host's address: --peer ADDR" >&2; return 2; }
+  fi
+  if grep -q '@TELEOP_DISCOVERY_ADDR@\|@TELEOP_DISCOVERY_PORT@' "$template"; then
+    [ -n "$ds_addr" ] || { echo "$tag: FAILED: $template needs the discovery server: --discovery-server ADDR[:PORT]" >&2; return 2; }
+  fi
+  sed -e "s/@TELEOP_PEER@/$peer/g" -e "s/@TELEOP_DISCOVERY_ADDR@/$ds_addr/g" \
+      -e "s/@TELEOP_DISCOVERY_PORT@/$ds_port/g" "$template" >"$out"
+  if grep -q '@TELEOP_[A-Z_]*@' "$out"; then
+    echo "$tag: FAILED: $template has a placeholder this script does not know: $(grep -o '@TELEOP_[A-Z_]*@' "$out" | head -n 1)" >&2
+    return 2
+  fi
+}
+
+teleop_is_ipv4() {
+  [[ "$1" =~ ^([0-9]{1,3})\.([0-9]{1,3})\.([0-9]{1,3})\.([0-9]{1,3})$ ]] || return 1
+  local i
+  for i in 1 2 3 4; do [ "${BASH_REMATCH[$i]}" -le 255 ] || return 1; done
+}
+
+teleop_role() {
+  local role="$1"
+  shift
+  local tag="$role"
+  local qos="${TELEOP_QOS:-$TELEOP_ROOT/config/qos/lan_multicast.xml}"
+  local domain="${TELEOP_DOMAIN:-0}"
+  local peer="${TELEOP_PEER:-}"
+  local ds="${TELEOP_DISCOVERY_SERVER:-}"
+  local run_ds="${TELEOP_RUN_DISCOVERY_SERVER:-0}"
+  local duration="${TELEOP_DURATION:-0}"
+  local build_dir="${TELEOP_BUILD_DIR:-$TELEOP_ROOT/build}"
+  local config_dir="${TELEOP_CONFIG_DIR:-$TELEOP_ROOT/config/components}"
+  local log_dir="${TELEOP_LOG_DIR:-}"
+  local mapping="${TELEOP_MAPPING:-joint}"
+  local mapping_config="${TELEOP_MAPPING_CONFIG:-$TELEOP_ROOT/config/mapping/sah_cyberglove.yaml}"
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --qos|--domain|--peer|--discovery-server|--duration|--build-dir|--config-dir|--log-dir|--mapping|--mapping-config)
+        [ $# -ge 2 ] || { echo "$tag: option $1 needs a value" >&2; return 2; } ;;
+    esac
+    case "$1" in
+      --qos) qos="$2"; shift 2 ;;
+      --domain) domain="$2"; shift 2 ;;
+      --peer) peer="$2"; shift 2 ;;
+      --discovery-server) ds="$2"; shift 2 ;;
+      --run-discovery-server) run_ds=1; shift ;;
+      --duration) duration="$2"; shift 2 ;;
+      --build-dir) build_dir="$2"; shift 2 ;;
+      --config-dir) config_dir="$2"; shift 2 ;;
+      --log-dir) log_dir="$2"; shift 2 ;;
+      --mapping) [ "$role" = operator ] || { echo "$tag: --mapping is an operator option" >&2; return 2; }
+                 mapping="$2"; shift 2 ;;
+      --mapping-config) [ "$role" = operator ] || { echo "$tag: --mapping-config is an operator option" >&2; return 2; }
+                 mapping_config="$2"; shift 2 ;;
+      -h|--help) teleop_role_usage "$role"; return 0 ;;
+      *) echo "$tag: unknown option '$1'" >&2; teleop_role_usage "$role" >&2; return 2 ;;
+    esac
+  done
+
+  # Check everything before starting anything.
+  [[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] ||
+    { echo "$tag: FAILED: --domain '$domain': expected an integer in [0, 232]" >&2; return 2; }
+  [[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]] ||
+    { echo "$tag: FAILED: --duration '$duration': expected seconds >= 0" >&2; return 2; }
+  [ -f "$qos" ] || { echo "$tag: FAILED: --qos '$qos': no such file" >&2; return 2; }
+  if [ -n "$peer" ] && ! teleop_is_ipv4 "$peer"; then
+    echo "$tag: FAILED: --peer '$peer': expected an IPv4 address (Fast DDS initial peers take addresses, not names)" >&2
+    return 2
+  fi
+  local ds_addr="" ds_port=11811
+  if [ -n "$ds" ]; then
+    ds_addr="${ds%%:*}"
+    [ "$ds_addr" = "$ds" ] || ds_port="${ds#*:}"
+    teleop_is_ipv4 "$ds_addr" && [[ "$ds_port" =~ ^[0-9]+$ ]] && [ "$ds_port" -ge 1 ] && [ "$ds_port" -le 65535 ] ||
+      { echo "$tag: FAILED: --discovery-server '$ds': expected IPV4[:PORT]" >&2; return 2; }
+  fi
+  if [ "$run_ds" = 1 ] && [ -z "$ds_addr" ]; then
+    echo "$tag: FAILED: --run-discovery-server needs --discovery-server ADDR[:PORT] (the address it listens on)" >&2
+    return 2
+  fi
+  build_dir="$(realpath -m "$build_dir")"
+  config_dir="$(realpath -m "$config_dir")"
+  mapping_config="$(realpath -m "$mapping_config")"
+  [ "$(awk -v d="$duration" 'BEGIN { print (d > 0) }')" = 1 ] || duration=0
+  local bin="$build_dir/bin" exe
+  local -a exes
+  case "$role" in
+    operator) exes=(teleop-mapper teleop-glove teleop-tracker) ;;
+    robot) exes=(teleop-hand-sim teleop-hand-server teleop-arm-server) ;;
+    *) echo "teleop_role: unknown role '$role'" >&2; return 2 ;;
+  esac
+  for exe in "${exes[@]}"; do
+    [ -x "$bin/$exe" ] || { echo "$tag: FAILED: $bin/$exe is missing (build first: cmake -S . -B build -G Ninja && ninja -C build)" >&2; return 1; }
+  done
+  local ds_cmd=()
+  if [ "$run_ds" = 1 ]; then
+    # The server itself, not the python 'fastdds discovery' wrapper: SIGTERM to the wrapper
+    # leaves the server running.
+    if command -v fast-discovery-server >/dev/null; then ds_cmd=(fast-discovery-server)
+    elif command -v fastdds >/dev/null; then ds_cmd=(fastdds discovery)
+    else echo "$tag: FAILED: no fastdds discovery server (Debian package fastdds-tools; deploy/setup.sh)" >&2; return 1; fi
+    ds_cmd+=(-i 0 -l "$ds_addr" -p "$ds_port")
+  fi
+  [ -n "$log_dir" ] || log_dir="$build_dir/deploy/$role-$(date +%Y%m%d-%H%M%S)"
+  mkdir -p "$log_dir"
+  log_dir="$(realpath "$log_dir")"
+  local qos_used="$log_dir/qos.xml"
+  teleop_fill_qos "$qos" "$qos_used" "$peer" "$ds_addr" "$ds_port" "$tag" || return $?
+
+  local common=(--domain "$domain" --qos "$qos_used")
+  local -a names=() pids=()
+  _teleop_start() {  # NAME COMMAND...: in the background, its log in log_dir
+    local name="$1"
+    shift
+    echo "$name: $*" >>"$log_dir/commands.txt"
+    "$@" >"$log_dir/$name.log" 2>&1 &
+    names+=("$name")
+    pids+=($!)
+  }
+  _teleop_stop_all() {  # stops in reverse start order; 1 if any did not exit 0
+    local i rc failed=0 t sig
+    for ((i = ${#pids[@]} - 1; i >= 0; i--)); do
+      sig=TERM
+      # The discovery server shuts down cleanly on SIGINT only (SIGTERM kills it: 143).
+      [ "${names[$i]}" != discovery-server ] || sig=INT
+      kill -"$sig" "${pids[$i]}" 2>/dev/null || true
+      for ((t = 0; t < 50; t++)); do kill -0 "${pids[$i]}" 2>/dev/null || break; sleep 0.1; done
+      if kill -0 "${pids[$i]}" 2>/dev/null; then
+        echo "$tag: FAILED: ${names[$i]} did not stop within 5 s of SIG$sig; killing it" >&2
+        kill -KILL "${pids[$i]}" 2>/dev/null || true
+      fi
+      if wait "${pids[$i]}" 2>/dev/null; then rc=0; else rc=$?; fi
+      if [ "$rc" -ne 0 ]; then
+        echo "$tag: FAILED: ${names[$i]} exited with code $rc; its log ($log_dir/${names[$i]}.log):" >&2
+        tail -n 20 "$log_dir/${names[$i]}.log" >&2
+        failed=1
+      fi
+    done
+    pids=()
+    return "$failed"
+  }
+
+  local stop_requested=0
+  trap 'stop_requested=1' INT TERM
+  trap '_teleop_stop_all >/dev/null 2>&1 || true' EXIT
+  echo "$tag: domain $domain, QoS $qos -> $qos_used${peer:+, peer $peer}${ds:+, discovery server $ds_addr:$ds_port}; logs in $log_dir"
+  if [ "${#ds_cmd[@]}" -gt 0 ]; then
+    _teleop_start discovery-server "${ds_cmd[@]}"
+    sleep 0.5
+  fi
+  case "$role" in
+    operator)
+      _teleop_start mapper "$bin/teleop-mapper" "${common[@]}" --config "$mapping_config" --mapping "$mapping"
+      _teleop_start glove "$bin/teleop-glove" "${common[@]}" --config "$config_dir/glove.yaml"
+      _teleop_start tracker "$bin/teleop-tracker" "${common[@]}" --config "$config_dir/tracker.yaml"
+      ;;
+    robot)
+      # The hand first: the hand server reports FAULT until it hears the hand's heartbeat.
+      _teleop_start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --config "$config_dir/hand_sim.yaml"
+      _teleop_start hand-server "$bin/teleop-hand-server" "${common[@]}" --config "$config_dir/hand_server.yaml"
+      _teleop_start arm-server "$bin/teleop-arm-server" "${common[@]}" --config "$config_dir/arm_server.yaml"
+      ;;
+  esac
+  local i list=""
+  for i in "${!names[@]}"; do list+=" ${names[$i]} (pid ${pids[$i]})"; done
+  echo "$tag: running$list"
+  [ "$duration" = 0 ] || echo "$tag: stopping after $duration s"
+
+  # Supervise: a component that exits while the role runs fails the role at once.
+  local start_ns end_ns=0 died=""
+  start_ns=$(date +%s%N)
+  [ "$duration" = 0 ] || end_ns=$(( start_ns + $(awk -v d="$duration" 'BEGIN { printf "%d", d * 1000 }') * 1000000 ))  # mawk's %d stops at 2^31
+  while [ "$stop_requested" = 0 ]; do
+    for i in "${!pids[@]}"; do
+      kill -0 "${pids[$i]}" 2>/dev/null || { died="$i"; break; }
+    done
+    if [ -n "$died" ]; then
+      sleep 0.3  # a Ctrl-C reaches the components too: let our own trap run first
+      [ "$stop_requested" = 0 ] || { died=""; break; }
+      local rc
+      if wait "${pids[$died]}"; then rc=0; else rc=$?; fi
+      echo "$tag: FAILED: ${names[$died]} exited while the $role ran, with code $rc; its log ($log_dir/${names[$died]}.log):" >&2
+      tail -n 20 "$log_dir/${names[$died]}.log" >&2
+      unset "pids[$died]" "names[$died]"
+      pids=("${pids[@]}")
+      names=("${names[@]}")
+      _teleop_stop_all || true
+      trap - INT TERM EXIT
+      echo "$tag: FAILED; logs in $log_dir" >&2
+      return 1
+    fi
+    if [ "$end_ns" -gt 0 ] && [ "$(date +%s%N)" -ge "$end_ns" ]; then break; fi
+    sleep 0.2
+  done
+  echo "$tag: stopping"
+  local failed=0
+  _teleop_stop_all || failed=1
+  trap - INT TERM EXIT
+  if [ "$failed" -ne 0 ]; then echo "$tag: FAILED; logs in $log_dir" >&2; return 1; fi
+  echo "$tag: stopped cleanly; logs in $log_dir"
+}

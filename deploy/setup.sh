@@ -8,7 +8,8 @@ PACKAGES=(
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks
-  procps bc                                 # used by the scripts
+  procps bc python3 iproute2                # used by the scripts and the two-host test
+  qemu-system-x86 busybox-static cpio xz-utils zstd can-utils gcc  # vcan tests in a VM (tests/vcan)
 )
 
 missing=()

@@ -26,4 +26,6 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(integration)
+add_subdirectory(netns)
 add_subdirectory(bench)
+add_subdirectory(vcan)

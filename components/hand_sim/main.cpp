@@ -9,7 +9,7 @@
 //
 // Fault injection (flags), for the tests of the host's fail-safe behaviour:
 //   --stop-heartbeat-after S   stop sending heartbeats S s after start
-//   --drop-frames N --drop-after S   ignore the next N received frames after S s
+//   --drop-frames N --drop-after-commands M   ignore N setpoint frames once M commands applied
 //   --bus-off-at S --bus-off-for D   (udp bus only) send a simulated bus-off error frame at
 //                              S s, and "controller restarted" D s later
 //   --freeze-after S           from S s on the joints stop following (the hand reports kFrozen)
@@ -48,7 +48,7 @@ struct HandSimConfig {
 struct Faults {
   std::optional<double> stop_heartbeat_after_s;
   int drop_frames = 0;
-  double drop_after_s = 0.0;
+  int drop_after_commands = 0;
   std::optional<double> bus_off_at_s;
   double bus_off_for_s = 0.5;
   std::optional<double> freeze_after_s;
@@ -131,8 +131,11 @@ class HandSimComponent {
 
   void on_frame(const can::Frame& frame) {
     const std::int64_t now = monotonic_ns();
-    if (dropped_ < static_cast<std::uint64_t>(faults_.drop_frames) &&
-        elapsed_s(now) >= faults_.drop_after_s) {
+    const bool setpoint_frame =
+        !frame.is_error() && frame.id >= can::kCommandBaseId &&
+        frame.id < can::kCommandBaseId + can::segment_count(mapping::kSahJointCount);
+    if (setpoint_frame && dropped_ < static_cast<std::uint64_t>(faults_.drop_frames) &&
+        applied_ >= static_cast<std::uint64_t>(faults_.drop_after_commands)) {
       ++dropped_;
       return;
     }
@@ -248,10 +251,10 @@ int main(int argc, char** argv) {
   Faults faults;
   cli.add_option("--stop-heartbeat-after", faults.stop_heartbeat_after_s,
                  "fault: stop the heartbeat S s after start")->check(CLI::NonNegativeNumber);
-  cli.add_option("--drop-frames", faults.drop_frames, "fault: ignore N received frames")
+  cli.add_option("--drop-frames", faults.drop_frames, "fault: ignore N received setpoint frames")
       ->check(CLI::NonNegativeNumber);
-  cli.add_option("--drop-after", faults.drop_after_s, "fault: ... starting S s after start")
-      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--drop-after-commands", faults.drop_after_commands,
+                 "fault: ... once M commands were applied")->check(CLI::NonNegativeNumber);
   cli.add_option("--bus-off-at", faults.bus_off_at_s,
                  "fault (udp bus): simulated bus-off S s after start")->check(CLI::NonNegativeNumber);
   cli.add_option("--bus-off-for", faults.bus_off_for_s,

@@ -22,9 +22,17 @@ namespace {
 
 using namespace std::chrono_literals;
 
+/// Timeouts grow by TELEOP_TEST_TIMEOUT_SCALE (tests/vcan runs these under software
+/// emulation, several times slower); the behaviour checked does not change.
+std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
+  const char* s = std::getenv("TELEOP_TEST_TIMEOUT_SCALE");
+  const double k = s != nullptr ? std::max(1.0, std::atof(s)) : 1.0;
+  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(t.count()) * k));
+}
+
 template <typename Pred>
 bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
+  const auto end = std::chrono::steady_clock::now() + scaled(timeout);
   while (!pred()) {
     if (std::chrono::steady_clock::now() >= end) return false;
     std::this_thread::sleep_for(10ms);
@@ -107,7 +115,7 @@ TEST_F(HandFaults, MissedCommandsHoldThenRampToTheSafePoseAndANewCommandResumes)
   wait_for_server();
   {
     Process glove("teleop-glove", with({"--duration", "2"}));
-    ASSERT_EQ(glove.wait(10s), 0) << glove.stderr_text();
+    ASSERT_EQ(glove.wait(scaled(10s)), 0) << glove.stderr_text();
   }
   const std::int64_t stopped = monotonic_ns();
   ASSERT_TRUE(eventually([&] { return saw(HAND_STALE_COMMAND, stopped); }, 2s));
@@ -133,7 +141,7 @@ TEST_F(HandFaults, MissedCommandsHoldThenRampToTheSafePoseAndANewCommandResumes)
   const std::int64_t resumed = monotonic_ns();
   Process glove("teleop-glove", with({"--duration", "1.5"}));
   EXPECT_TRUE(eventually([&] { return saw(HAND_OK, resumed); }, 5s)) << "no resume after the safe pose";
-  EXPECT_EQ(glove.wait(10s), 0);
+  EXPECT_EQ(glove.wait(scaled(10s)), 0);
   EXPECT_EQ(mapper.stop(2s), 0);
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0);
@@ -167,7 +175,7 @@ TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
     }
     return false;
   }, 4s)) << "no recovery after the controller restart";
-  ASSERT_EQ(glove.wait(10s), 0);
+  ASSERT_EQ(glove.wait(scaled(10s)), 0);
   EXPECT_EQ(mapper.stop(2s), 0);
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0);
@@ -186,12 +194,12 @@ TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
 }
 
 TEST_F(HandFaults, DroppedFramesNeverApplyAPartialVector) {
-  Process sim("teleop-hand-sim", sim_args({"--drop-frames", "2", "--drop-after", "2"}));
+  Process sim("teleop-hand-sim", sim_args({"--drop-frames", "2", "--drop-after-commands", "50"}));
   Process server("teleop-hand-server", with({"--config", server_config("")}));
   Process mapper("teleop-mapper", with({}));
   wait_for_server();
   Process glove("teleop-glove", with({"--duration", "4"}));
-  ASSERT_EQ(glove.wait(10s), 0);
+  ASSERT_EQ(glove.wait(scaled(10s)), 0);
   std::this_thread::sleep_for(300ms);
   EXPECT_EQ(mapper.stop(2s), 0);
   EXPECT_EQ(server.stop(2s), 0);

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstring>
+#include <mutex>
+#include <set>
 
 namespace teleop::dds {
 
@@ -19,25 +21,35 @@ using eprosima::fastrtps::types::ReturnCode_t;
 Participant::Participant(const ParticipantOptions& options) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   // Load the profiles first: QoS read before this would be Fast DDS's built-in defaults.
-  if (options.qos_file.empty()) {
-    qos_source_ = "built-in config/qos/default.xml";
-    if (factory->load_XML_profiles_string(detail::kDefaultQosXml,
-                                          std::strlen(detail::kDefaultQosXml)) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw ConfigError("built-in default.xml", "Fast DDS rejected the XML profiles");
+  // Fast DDS refuses to load a profile name twice, so each source is loaded once a process.
+  qos_source_ = options.qos_file.empty() ? "built-in config/qos/default.xml" : options.qos_file;
+  static std::mutex loaded_mutex;
+  static std::set<std::string> loaded;
+  const std::lock_guard loaded_lock(loaded_mutex);
+  if (!loaded.count(qos_source_)) {
+    if (!loaded.empty()) {
+      throw ConfigError(qos_source_, "a second QoS profiles file in one process (" +
+                                         *loaded.begin() + " is loaded already)");
     }
-  } else {
-    qos_source_ = options.qos_file;
-    if (std::FILE* f = std::fopen(options.qos_file.c_str(), "r")) {
-      std::fclose(f);
+    if (options.qos_file.empty()) {
+      if (factory->load_XML_profiles_string(detail::kDefaultQosXml,
+                                            std::strlen(detail::kDefaultQosXml)) !=
+          ReturnCode_t::RETCODE_OK) {
+        throw ConfigError("built-in default.xml", "Fast DDS rejected the XML profiles");
+      }
     } else {
-      throw ConfigError(options.qos_file, "cannot open the QoS profiles file");
+      if (std::FILE* f = std::fopen(options.qos_file.c_str(), "r")) {
+        std::fclose(f);
+      } else {
+        throw ConfigError(options.qos_file, "cannot open the QoS profiles file");
+      }
+      if (factory->load_XML_profiles_file(options.qos_file) != ReturnCode_t::RETCODE_OK) {
+        throw ConfigError(options.qos_file,
+                          "Fast DDS could not load the XML profiles (missing file or invalid "
+                          "XML; Fast DDS logs the details above)");
+      }
     }
-    if (factory->load_XML_profiles_file(options.qos_file) != ReturnCode_t::RETCODE_OK) {
-      throw ConfigError(options.qos_file,
-                        "Fast DDS could not load the XML profiles (missing file or invalid "
-                        "XML; Fast DDS logs the details above)");
-    }
+    loaded.insert(qos_source_);
   }
   if (options.domain < 0 || options.domain > 232) {
     throw ConfigError("--domain", "domain", std::to_string(options.domain),

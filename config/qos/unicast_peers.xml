@@ -1,0 +1,94 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  teleop-dds QoS for two hosts WITHOUT multicast (Wi-Fi, switches that drop it): UDPv4 only,
+  SIMPLE discovery by unicast to initial peers, no multicast at all.
+  A TEMPLATE: deploy/operator.sh and deploy/robot.sh replace @TELEOP_PEER@ with the other
+  host's IPv4 address (deploy option peer ADDR) and pass the filled copy (in the run's log folder) to
+  every component. To use it by hand: sed 's/@TELEOP_PEER@/192.168.1.20/' unicast_peers.xml.
+  Initial peers: the other host, and 127.0.0.1 for the participants of this host (without
+  multicast, nothing else finds them). With no port given, Fast DDS announces to the
+  well-known unicast discovery ports (7410 + 250 x domain + 2 x p) of participant indices
+  p = 0 .. maxInitialPeersRange - 1; a role starts at most 5 participants.
+  Writer and reader QoS (reliability, history, durability, deadline, liveliness, publish mode)
+  are IDENTICAL to default.xml; only the transport and discovery differ. Data-sharing is
+  OFF on every writer and reader: Fast DDS delivers these bounded types by data-sharing on
+  one host by default, which would bypass the network this file selects (docs/qos.md).
+  Deployment on two hosts, ports and firewall: docs/deploy.md.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>teleop_transport</transport_id>
+        <type>UDPv4</type>
+        <!-- Participant indices announced to on each initial peer (Fast DDS default 4). -->
+        <maxInitialPeersRange>10</maxInitialPeersRange>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="teleop_participant" is_default_profile="true">
+      <rtps>
+        <builtin>
+          <discovery_config>
+            <!-- Announce quickly at start so the pipeline matches within a second. -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+          <!-- Listening on a unicast discovery locator of our own (port 0: the well-known
+               port of this participant's index) replaces the default multicast one. -->
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>0.0.0.0</address></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+          <initialPeersList>
+            <locator><udpv4><address>@TELEOP_PEER@</address></udpv4></locator>
+            <locator><udpv4><address>127.0.0.1</address></udpv4></locator>
+          </initialPeersList>
+        </builtin>
+        <userTransports><transport_id>teleop_transport</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Operator streams (100 Hz to 1 kHz): reliable on a healthy link, but only the
+         newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
+    <data_writer profile_name="teleop_default_writer" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop_default_reader" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>

@@ -1,0 +1,15 @@
+# Two hosts on one machine: network namespaces joined by a veth pair, the deploy scripts'
+# operator and robot roles in them (two_host_test.sh says what it checks). Needs root and
+# iproute2; elsewhere it exits 77 and ctest reports it SKIPPED, never passed.
+# Registered from tests/CMakeLists.txt with add_subdirectory(netns); run alone with
+# ctest -L netns.
+add_test(NAME netns_two_hosts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_host_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(netns_two_hosts PROPERTIES
+  LABELS netns
+  SKIP_RETURN_CODE 77
+  TIMEOUT 90
+  # Seven processes with 100 Hz streams and a latency check: do not share the CPUs with
+  # other tests under ctest -j.
+  PROCESSORS 2)
+
