@@ -117,6 +117,7 @@ done
 trap - EXIT
 
 cat "$run_dir/monitor.log" | grep -v '^\[monitor\] info'
+echo "hand bus: $(grep -o 'driving the hand over [^;]*' "$run_dir/hand-server.log" | sed 's/driving the hand over //' | head -n 1)"
 echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
 for server in hand-server arm-server; do
   # The delay a QoS profile injected, as the server's delay line measured it.
