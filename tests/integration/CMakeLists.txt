@@ -31,3 +31,7 @@ add_dependencies(integration_delay ${components})
 teleop_test(integration_hand_faults SOURCES hand_faults_test.cpp
   LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
 add_dependencies(integration_hand_faults ${components})
+
+teleop_test(integration_mapper_equivalence SOURCES mapper_equivalence_test.cpp
+  LIBS teleop_test_support teleop::dds teleop::synthetic LABELS integration TIMEOUT 60)
+add_dependencies(integration_mapper_equivalence ${components})

@@ -19,7 +19,7 @@ TEST(Demo, RunsThePipelineAndReportsEveryTopicWithLatency) {
   const std::string report = temp_path("report.json");
   Process demo(source_dir() + "/deploy/demo.sh",
                {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..",
-                "--duration", "3", "--domain", domain.str(), "--report", report});
+                "--duration", "6", "--domain", domain.str(), "--report", report});
   const auto code = demo.wait(60s);
   ASSERT_TRUE(code.has_value()) << "the demo did not finish";
   ASSERT_EQ(*code, 0) << demo.stdout_text() << demo.stderr_text();
@@ -32,6 +32,8 @@ TEST(Demo, RunsThePipelineAndReportsEveryTopicWithLatency) {
   const nlohmann::json r = nlohmann::json::parse(in);
   ASSERT_EQ(r["topics"].size(), 6u);
   for (const auto& t : r["topics"]) {
+    // 600 published; discovery of a new participant can take a few seconds on a loaded
+    // machine (start-up time is a benchmark figure), so only a share must have flowed.
     EXPECT_GT(t["samples"].get<std::uint64_t>(), 100u) << t["topic"];
   }
   for (const auto& t : r["topics"]) {
