@@ -58,6 +58,9 @@ start() {  # start NAME ARGS...: a component in the background, its log in run_d
   shift
   "$@" >"$run_dir/$name.log" 2>&1 &
   pids[$name]=$!
+  # Participants created at the same instant sometimes take seconds to discover each other
+  # (seen with Fast DDS 2.9 here); a short stagger avoids it.
+  sleep 0.1
 }
 stop_all() {
   for name in "${!pids[@]}"; do kill -TERM "${pids[$name]}" 2>/dev/null || true; done
