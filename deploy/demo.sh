@@ -85,8 +85,10 @@ start arm-server "$bin/teleop-arm-server" "${common[@]}"
 start mapper "$bin/teleop-mapper" "${common[@]}" --mapping "$mapping"
 sleep 1  # let discovery match the servers before the operator starts
 check_alive
-start glove "$bin/teleop-glove" "${common[@]}" --config "$glove_config" --duration "$duration"
-start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration"
+# The operator starts once the mapper and the monitor hear it (at most 10 s): discovery of a
+# new participant sometimes takes seconds here, and a bounded demo should not lose them.
+start glove "$bin/teleop-glove" "${common[@]}" --config "$glove_config" --duration "$duration" --wait-readers 2
+start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration" --wait-readers 2
 
 # Run until the operator is done; a component that dies fails the demo at once.
 deadline=$(( $(date +%s) + ${duration%.*} + 30 ))

@@ -36,8 +36,14 @@ deploy/$role.sh [options]: the $role workstation's components, until Ctrl-C (or 
 USAGE
   if [ "$role" = operator ]; then
     cat <<USAGE
-  --mapping NAME          hand mapping (default joint)                                  [TELEOP_MAPPING]
+  --mapping NAME          hand mapping: joint, fuzzy, hybrid (default hybrid)          [TELEOP_MAPPING]
   --mapping-config FILE   mapping YAML (default config/mapping/sah_cyberglove.yaml)     [TELEOP_MAPPING_CONFIG]
+USAGE
+  fi
+  if [ "$role" = robot ]; then
+    cat <<USAGE
+  --real-hand             do not start teleop-hand-sim: a real hand is on the bus that
+                          CONFIG_DIR/hand_server.yaml names (can.interface/can.device)   [TELEOP_REAL_HAND=1]
 USAGE
   fi
   echo "Exit: 0 after a clean stop, 1 if a component died or failed to stop, 2 on a bad option."
@@ -80,7 +86,8 @@ teleop_role() {
   local build_dir="${TELEOP_BUILD_DIR:-$TELEOP_ROOT/build}"
   local config_dir="${TELEOP_CONFIG_DIR:-$TELEOP_ROOT/config/components}"
   local log_dir="${TELEOP_LOG_DIR:-}"
-  local mapping="${TELEOP_MAPPING:-joint}"
+  local mapping="${TELEOP_MAPPING:-hybrid}"
+  local real_hand="${TELEOP_REAL_HAND:-0}"
   local mapping_config="${TELEOP_MAPPING_CONFIG:-$TELEOP_ROOT/config/mapping/sah_cyberglove.yaml}"
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -101,6 +108,8 @@ teleop_role() {
                  mapping="$2"; shift 2 ;;
       --mapping-config) [ "$role" = operator ] || { echo "$tag: --mapping-config is an operator option" >&2; return 2; }
                  mapping_config="$2"; shift 2 ;;
+      --real-hand) [ "$role" = robot ] || { echo "$tag: --real-hand is a robot option" >&2; return 2; }
+                 real_hand=1; shift ;;
       -h|--help) teleop_role_usage "$role"; return 0 ;;
       *) echo "$tag: unknown option '$1'" >&2; teleop_role_usage "$role" >&2; return 2 ;;
     esac
@@ -205,7 +214,9 @@ teleop_role() {
       ;;
     robot)
       # The hand first: the hand server reports FAULT until it hears the hand's heartbeat.
-      _teleop_start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --config "$config_dir/hand_sim.yaml"
+      if [ "$real_hand" != 1 ]; then
+        _teleop_start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --config "$config_dir/hand_sim.yaml"
+      fi
       _teleop_start hand-server "$bin/teleop-hand-server" "${common[@]}" --config "$config_dir/hand_server.yaml"
       _teleop_start arm-server "$bin/teleop-arm-server" "${common[@]}" --config "$config_dir/arm_server.yaml"
       ;;

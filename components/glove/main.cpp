@@ -21,7 +21,9 @@ namespace {
 struct GloveConfig {
   std::string source = "synthetic";  // synthetic
   double rate_hz = 100.0;            // publishing rate, Hz
-  double duration_s = 0.0;           // stop after this long, s; 0: until SIGINT/SIGTERM
+  double duration_s = 0.0;
+  int wait_readers = 0;           // --wait-readers: publish once this many readers matched
+  double wait_timeout_s = 10.0;   // ... or after this long, s           // stop after this long, s; 0: until SIGINT/SIGTERM
   synthetic::SyntheticGloveConfig synthetic;
 };
 
@@ -64,6 +66,18 @@ class GloveComponent {
               config_.rate_hz, " Hz",
               config_.duration_s > 0 ? " for " + std::to_string(config_.duration_s) + " s" : "",
               " (QoS: ", participant_.qos_source(), ")");
+    if (config_.wait_readers > 0) {
+      const std::int64_t t0 = monotonic_ns();
+      const bool matched = dds::wait_for_readers(writer_, config_.wait_readers,
+                                                 static_cast<std::int64_t>(config_.wait_timeout_s * 1e9));
+      const double waited = static_cast<double>(monotonic_ns() - t0) * 1e-9;
+      if (matched) {
+        log::info(config_.wait_readers, " readers matched after ", waited, " s");
+      } else if (!shutdown_requested()) {
+        log::warn("only ", writer_.matched(), " of ", config_.wait_readers, " readers matched after ",
+                  waited, " s; publishing anyway");
+      }
+    }
     RateTimer timer(config_.rate_hz);
     const std::int64_t start = monotonic_ns();
     const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
@@ -118,11 +132,20 @@ int main(int argc, char** argv) {
   cli.add_option("--rate", rate, "publishing rate in Hz")->check(CLI::Range(1.0, 5000.0));
   cli.add_option("--duration", duration, "stop after S seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);
+  int wait_readers = 0;
+  double wait_timeout = 10.0;
+  cli.add_option("--wait-readers", wait_readers,
+                 "start publishing once N readers matched (or --wait-timeout passed)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--wait-timeout", wait_timeout, "longest wait for --wait-readers, s")
+      ->check(CLI::NonNegativeNumber);
   return app::run(cli, argc, argv, "glove", common, [&] {
     GloveConfig config = load_config(common.config);
     if (source) config.source = *source;
     if (rate) config.rate_hz = *rate;
     if (duration) config.duration_s = *duration;
+    config.wait_readers = wait_readers;
+    config.wait_timeout_s = wait_timeout;
     GloveComponent glove(config, {common.domain, common.qos,
                                   app::instance_name(common, "glove")});
     glove.run();

@@ -38,16 +38,6 @@ std::string profile_with(const std::string& properties) {
   return path;
 }
 
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
 TEST(DelayProfile, ReaderSeesEverySampleAtItsSourceStampPlusTheDelayInOrder) {
   TestDomain domain;
   const std::string qos =

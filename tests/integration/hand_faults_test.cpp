@@ -22,24 +22,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// Timeouts grow by TELEOP_TEST_TIMEOUT_SCALE (tests/vcan runs these under software
-/// emulation, several times slower); the behaviour checked does not change.
-std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
-  const char* s = std::getenv("TELEOP_TEST_TIMEOUT_SCALE");
-  const double k = s != nullptr ? std::max(1.0, std::atof(s)) : 1.0;
-  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(t.count()) * k));
-}
-
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + scaled(timeout);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
 struct StateRecord {
   std::int64_t t_ns;  // CLOCK_MONOTONIC at reception
   HandStatus status;

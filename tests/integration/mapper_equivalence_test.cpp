@@ -27,16 +27,6 @@ struct Command {
   std::vector<double> joints;
 };
 
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
 class MapperAndMap : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {

@@ -32,17 +32,6 @@ std::string qos_path(const Transport& t) {
   return source_dir() + "/config/qos/" + t.qos_file;
 }
 
-/// Waits until `pred` holds or `timeout` passes; returns pred().
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(10ms);
-  }
-  return true;
-}
-
 /// Applied command seqs seen in states, in arrival order of first appearance, with origins.
 struct StateLog {
   std::mutex mutex;

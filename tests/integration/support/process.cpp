@@ -7,6 +7,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +17,12 @@
 namespace teleop::testing {
 
 std::string bin_dir() { return TELEOP_BIN_DIR; }
+
+std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
+  const char* s = std::getenv("TELEOP_TEST_TIMEOUT_SCALE");
+  const double k = s != nullptr ? std::max(1.0, std::atof(s)) : 1.0;
+  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(t.count()) * k));
+}
 std::string source_dir() { return TELEOP_SOURCE_DIR; }
 
 std::string temp_path(const std::string& name) {

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,21 @@ std::string bin_dir();
 std::string source_dir();
 /// A path for a file of this test, under a fresh per-test directory.
 std::string temp_path(const std::string& name);
+
+/// `t` times TELEOP_TEST_TIMEOUT_SCALE (at least 1): tests/vcan runs integration tests under
+/// software emulation, several times slower; what a test checks does not change.
+std::chrono::milliseconds scaled(std::chrono::milliseconds t);
+
+/// Polls `pred` every 10 ms until it holds or scaled(`timeout`) passes; returns pred().
+template <typename Pred>
+bool eventually(Pred pred, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + scaled(timeout);
+  while (!pred()) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
 
 /// A child process whose stdout and stderr go to files. Killed (SIGKILL) when destroyed
 /// if still running.

@@ -63,7 +63,8 @@ TEST(FallingEdge, IsMonotoneAndWithinTheUnitInterval) {
 }
 
 TEST(Memberships, ThumbRollHasOnlyAAndBWithBARisingEdgeAlone) {
-  const VariableSets& s = FuzzyConfig{}.sets[kThumbRoll];
+  const FuzzyConfig config;
+  const VariableSets& s = config.sets[kThumbRoll];
   // A falls 0.20-0.30, B rises 0.15-0.30 (Fig. 20 as pinned).
   const Memberships at_mid = memberships(0.25, s);
   EXPECT_NEAR(at_mid.a, 0.5, kEps);
@@ -76,7 +77,8 @@ TEST(Memberships, ThumbRollHasOnlyAAndBWithBARisingEdgeAlone) {
 }
 
 TEST(Memberships, BIsTheMinimumOfItsRisingAndFallingEdges) {
-  const VariableSets& s = FuzzyConfig{}.sets[kIndexFlexion];  // 0.22-0.35, 0.55-0.65
+  const FuzzyConfig config;
+  const VariableSets& s = config.sets[kIndexFlexion];  // 0.22-0.35, 0.55-0.65
   const Memberships core = memberships(0.45, s);
   EXPECT_EQ(core.a, 0.0);
   EXPECT_EQ(core.b, 1.0);
@@ -90,7 +92,8 @@ TEST(Memberships, BIsTheMinimumOfItsRisingAndFallingEdges) {
 }
 
 TEST(Memberships, AbductionSetsOverlapAsFig20IsRead) {
-  const VariableSets& s = FuzzyConfig{}.sets[kIndexMiddleSpread];
+  const FuzzyConfig config;
+  const VariableSets& s = config.sets[kIndexMiddleSpread];
   // A falls 0.50-0.60, B rises 0.40-0.60 and falls 0.75-0.95, C rises 0.70-0.80.
   const Memberships m = memberships(0.5, s);
   EXPECT_EQ(m.a, 1.0);

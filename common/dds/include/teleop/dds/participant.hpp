@@ -28,6 +28,8 @@
 
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
+#include "teleop/core/shutdown.hpp"
+#include "teleop/core/time.hpp"
 #include "teleop/dds/delay_line.hpp"
 #include "teleop/dds/topics.hpp"
 
@@ -223,5 +225,16 @@ class Reader {
   std::optional<Listener> listener_;
   fdds::DataReader* reader_ = nullptr;
 };
+
+/// Waits until `writer` has matched at least `readers` readers, up to `timeout_ns`, returning
+/// early on a shutdown request. True when they matched.
+template <typename WriterT>
+bool wait_for_readers(const WriterT& writer, int readers, std::int64_t timeout_ns) {
+  const std::int64_t end = monotonic_ns() + timeout_ns;
+  while (writer.matched() < readers) {
+    if (monotonic_ns() >= end || wait_for_shutdown(10 * kNsPerMs)) return false;
+  }
+  return true;
+}
 
 }  // namespace teleop::dds
