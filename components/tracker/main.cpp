@@ -54,16 +54,8 @@ class TrackerComponent {
     log::info("publishing ", dds::kWrist.name, " from the ", config_.source, " source at ",
               config_.rate_hz, " Hz (QoS: ", participant_.qos_source(), ")");
     if (config_.wait_readers > 0) {
-      const std::int64_t t0 = monotonic_ns();
-      const bool matched = dds::wait_for_readers(writer_, config_.wait_readers,
-                                                 static_cast<std::int64_t>(config_.wait_timeout_s * 1e9));
-      const double waited = static_cast<double>(monotonic_ns() - t0) * 1e-9;
-      if (matched) {
-        log::info(config_.wait_readers, " readers matched after ", waited, " s");
-      } else if (!shutdown_requested()) {
-        log::warn("only ", writer_.matched(), " of ", config_.wait_readers, " readers matched after ",
-                  waited, " s; publishing anyway");
-      }
+      (void)dds::wait_for_readers(writer_, config_.wait_readers,
+                                  static_cast<std::int64_t>(config_.wait_timeout_s * 1e9));
     }
     RateTimer timer(config_.rate_hz);
     const std::int64_t start = monotonic_ns();

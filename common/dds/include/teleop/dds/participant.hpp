@@ -227,13 +227,21 @@ class Reader {
 };
 
 /// Waits until `writer` has matched at least `readers` readers, up to `timeout_ns`, returning
-/// early on a shutdown request. True when they matched.
+/// early on a shutdown request; logs how long it took, or that it gave up. True when matched.
 template <typename WriterT>
 bool wait_for_readers(const WriterT& writer, int readers, std::int64_t timeout_ns) {
-  const std::int64_t end = monotonic_ns() + timeout_ns;
+  const std::int64_t start = monotonic_ns();
   while (writer.matched() < readers) {
-    if (monotonic_ns() >= end || wait_for_shutdown(10 * kNsPerMs)) return false;
+    if (monotonic_ns() - start >= timeout_ns || wait_for_shutdown(10 * kNsPerMs)) {
+      if (!shutdown_requested()) {
+        log::warn("only ", writer.matched(), " of ", readers, " readers matched after ",
+                  static_cast<double>(monotonic_ns() - start) * 1e-9, " s; publishing anyway");
+      }
+      return false;
+    }
   }
+  log::info(readers, " readers matched after ", static_cast<double>(monotonic_ns() - start) * 1e-9,
+            " s");
   return true;
 }
 
