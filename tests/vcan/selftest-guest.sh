@@ -10,14 +10,16 @@ ip -details link show vcan0 | grep -q vcan || fail "vcan0 missing"
 for t in candump cansend; do command -v $t >/dev/null || { echo "selftest: $t not found (install can-utils)"; exit 77; }; done
 
 log=/tmp/candump.log
-timeout 10 candump -L -n 1 vcan0 >"$log" 2>&1 &
+timeout 20 candump -L -n 1 vcan0 >"$log" 2>&1 &
 dump=$!
-# Wait until candump's socket is registered as a receiver on vcan0 (no race with cansend).
+# candump may not have bound its socket yet (and /proc/net/can/rcvlist_all names vcan0 even
+# with no receiver): send the frame every 0.2 s until candump has seen one and exited.
 i=0
-until grep -q vcan0 /proc/net/can/rcvlist_all 2>/dev/null; do
-    i=$((i + 1)); [ $i -le 100 ] || fail "candump never registered on vcan0"; sleep 0.05
+while kill -0 $dump 2>/dev/null; do
+    cansend vcan0 123#DEADBEEF || fail "cansend failed"
+    i=$((i + 1)); [ $i -le 90 ] || break
+    sleep 0.2
 done
-cansend vcan0 123#DEADBEEF || fail "cansend failed"
 wait $dump || fail "candump did not exit with one frame (rc $?): $(cat "$log")"
 echo "selftest: candump saw: $(cat "$log")"
 grep -q 'vcan0 123#DEADBEEF' "$log" || fail "frame 123#DEADBEEF not seen by candump"
