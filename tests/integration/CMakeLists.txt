@@ -8,30 +8,17 @@ target_link_libraries(teleop_test_support PUBLIC GTest::gtest PRIVATE teleop::wa
 set(components teleop-glove teleop-tracker teleop-mapper teleop-hand-server teleop-hand-sim
                teleop-arm-server teleop-map teleop-monitor)
 
-teleop_test(integration_pipeline SOURCES pipeline_test.cpp
-  LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
-add_dependencies(integration_pipeline ${components})
+# integration_test(NAME SOURCE TIMEOUT LIBS...): a test that starts the executables, so it
+# depends on all of them being built.
+function(integration_test name source timeout)
+  teleop_test(${name} SOURCES ${source} LIBS teleop_test_support ${ARGN} TIMEOUT ${timeout})
+  add_dependencies(${name} ${components})
+endfunction()
 
-teleop_test(integration_lifecycle SOURCES lifecycle_test.cpp
-  LIBS teleop_test_support LABELS integration TIMEOUT 30)
-add_dependencies(integration_lifecycle ${components})
-
-teleop_test(integration_map SOURCES map_test.cpp
-  LIBS teleop_test_support teleop::mapping LABELS integration TIMEOUT 30)
-add_dependencies(integration_map ${components})
-
-teleop_test(integration_demo SOURCES demo_test.cpp
-  LIBS teleop_test_support nlohmann_json::nlohmann_json LABELS integration TIMEOUT 90)
-add_dependencies(integration_demo ${components})
-
-teleop_test(integration_delay SOURCES delay_test.cpp
-  LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
-add_dependencies(integration_delay ${components})
-
-teleop_test(integration_hand_faults SOURCES hand_faults_test.cpp
-  LIBS teleop_test_support teleop::dds LABELS integration TIMEOUT 60)
-add_dependencies(integration_hand_faults ${components})
-
-teleop_test(integration_mapper_equivalence SOURCES mapper_equivalence_test.cpp
-  LIBS teleop_test_support teleop::dds teleop::synthetic LABELS integration TIMEOUT 60)
-add_dependencies(integration_mapper_equivalence ${components})
+integration_test(integration_pipeline pipeline_test.cpp 60 teleop::dds)
+integration_test(integration_lifecycle lifecycle_test.cpp 30)
+integration_test(integration_map map_test.cpp 30 teleop::mapping)
+integration_test(integration_demo demo_test.cpp 90 nlohmann_json::nlohmann_json)
+integration_test(integration_delay delay_test.cpp 60 teleop::dds)
+integration_test(integration_hand_faults hand_faults_test.cpp 60 teleop::dds)
+integration_test(integration_mapper_equivalence mapper_equivalence_test.cpp 60 teleop::dds teleop::synthetic)
