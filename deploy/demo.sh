@@ -51,10 +51,15 @@ done
 
 [ -f "$TELEOP_ROOT/config/arm/$arm.yaml" ] ||
   { echo "demo: --arm '$arm': expected fr3 or tx90 (config/arm/*.yaml)" >&2; exit 2; }
-if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh"; fi
+if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh" --runtime; fi
 if [ "$build" = 1 ]; then
   echo "demo: building in $build_dir"
-  teleop_build "$build_dir" >"$TELEOP_ROOT/.demo-build.log" 2>&1 ||
+  # Only what the demo runs (not the tests nor the benchmarks): a clean clone builds in a
+  # few minutes; deploy/test.sh builds everything.
+  demo_targets=(teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper
+                teleop-glove teleop-tracker teleop-record)
+  { { [ -f "$build_dir/build.ninja" ] || cmake -S "$TELEOP_ROOT" -B "$build_dir" -G Ninja; } &&
+    cmake --build "$build_dir" --target "${demo_targets[@]}"; } >"$TELEOP_ROOT/.demo-build.log" 2>&1 ||
     { tail -n 30 "$TELEOP_ROOT/.demo-build.log" >&2; echo "demo: FAILED: build (log: $TELEOP_ROOT/.demo-build.log)" >&2; exit 1; }
 fi
 for exe in teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper teleop-glove teleop-tracker; do

@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
 # Installs what teleop-dds needs to build and run, from Debian 12 packages. Idempotent:
 # installs only what is missing. Run as root (or with sudo).
+#   deploy/setup.sh            everything: build, tests, benchmarks, the two-host and VM tests
+#   deploy/setup.sh --runtime  only what building and running the pipeline needs (deploy/demo.sh)
 set -euo pipefail
 
+RUNTIME=(
+  g++ cmake ninja-build pkg-config          # toolchain
+  libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libsvm-dev                                # paper 2: SVM training (reference predictor)
+  procps bc python3 openssl                 # the deploy scripts; DDS Security certificates
+)
 PACKAGES=(
   g++ cmake ninja-build pkg-config          # toolchain
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
@@ -14,6 +23,13 @@ PACKAGES=(
   openssl                                   # DDS Security certificates (deploy/security/)
   qemu-system-x86 busybox-static cpio xz-utils zstd can-utils gcc  # vcan tests in a VM (tests/vcan)
 )
+
+case "${1:-}" in
+  --runtime) PACKAGES=("${RUNTIME[@]}") ;;
+  "") ;;
+  -h|--help) sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  *) echo "setup: unknown option '$1' (expected --runtime or nothing)" >&2; exit 2 ;;
+esac
 
 missing=()
 for p in "${PACKAGES[@]}"; do
