@@ -1,11 +1,12 @@
 # Shared by the deploy scripts. Source it; it defines TELEOP_ROOT and helpers.
 TELEOP_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
-# teleop_build DIR [cmake args...]: configures (first time) and builds DIR.
+# teleop_build DIR [cmake args...]: configures DIR (the first time, or again when cmake args
+# are given, so that a folder made by another script gets this one's options) and builds it.
 teleop_build() {
   local dir="$1"
   shift
-  if [ ! -f "$dir/build.ninja" ]; then
+  if [ ! -f "$dir/build.ninja" ] || [ $# -gt 0 ]; then
     cmake -S "$TELEOP_ROOT" -B "$dir" -G Ninja "$@"
   fi
   cmake --build "$dir"

@@ -2,26 +2,52 @@
 # Installs what is missing, builds, and runs every test: once in a normal build with
 # warnings as errors, then again with AddressSanitizer and UndefinedBehaviorSanitizer.
 #   deploy/test.sh [--no-sanitize] [ctest args...]
+# Prints how long each phase took, and the total, at the end.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 sanitize=1
 if [ "${1:-}" = "--no-sanitize" ]; then sanitize=0; shift; fi
 
+t0=$(date +%s)
+phases=()
+phase_start=$t0
+phase_done() {  # NAME: records how long the phase that just ended took
+  local now
+  now=$(date +%s)
+  phases+=("$(printf '%-28s %4d s' "$1" $((now - phase_start)))")
+  phase_start=$now
+}
+print_phases() {
+  echo "=== time per phase ==="
+  printf '  %s\n' "${phases[@]}"
+  printf '  %-28s %4d s\n' total $(($(date +%s) - t0))
+}
+trap print_phases EXIT
+
 "$TELEOP_ROOT/deploy/setup.sh"
 jobs=$(nproc)
+phase_done setup
 
 echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
-teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON
+# -g0: the tests need no debug info, and it is a third of the compile time (-O2 stays: the
+# tests' processes run as a user's do).
+teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG"
+phase_done build
 echo "=== tests ==="
 (cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@")
+phase_done tests
 
 if [ "$sanitize" = 1 ]; then
   echo "=== build: $TELEOP_ROOT/build-asan (AddressSanitizer + UndefinedBehaviorSanitizer) ==="
   # -O1 with assertions on (no NDEBUG): the usual sanitizer build; at -O0 the Eigen-heavy
   # kinematics and MLP-training tests ran tens of times slower for no extra checking.
+  # -g1 (line tables): the sanitizers' reports name file and line; full -g nearly doubled
+  # the compile time of this build.
   teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
+  phase_done "build (sanitizers)"
   echo "=== tests under sanitizers ==="
   # new_delete_type_mismatch=0: Debian's libfastrtps 2.9.1 itself deletes an RTPSWriter
   # through a base of another size (RTPSWriter::~RTPSWriter, on every delete_datawriter);
@@ -32,4 +58,5 @@ if [ "$sanitize" = 1 ]; then
     LSAN_OPTIONS="suppressions=$TELEOP_ROOT/tests/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j "$jobs" "$@")
+  phase_done "tests (sanitizers)"
 fi
