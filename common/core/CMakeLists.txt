@@ -1,6 +1,8 @@
 add_library(teleop_core STATIC
   src/error.cpp
+  src/histogram.cpp
   src/log.cpp
+  src/seq_window.cpp
   src/shutdown.cpp
   src/stats.cpp
   src/time.cpp)

@@ -2,7 +2,9 @@
 
 # core
 teleop_test(unit_core_error SOURCES core/error_test.cpp LIBS teleop::core)
+teleop_test(unit_core_histogram SOURCES core/histogram_test.cpp LIBS teleop::core)
 teleop_test(unit_core_log SOURCES core/log_test.cpp LIBS teleop::core)
+teleop_test(unit_core_seq_window SOURCES core/seq_window_test.cpp LIBS teleop::core)
 teleop_test(unit_core_shutdown SOURCES core/shutdown_test.cpp LIBS teleop::core)
 teleop_test(unit_core_stats SOURCES core/stats_test.cpp LIBS teleop::core)
 teleop_test(unit_core_time SOURCES core/time_test.cpp LIBS teleop::core)
