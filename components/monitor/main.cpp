@@ -4,6 +4,10 @@
 //
 // Latency of a state topic counts each applied command once, at the first state that carries
 // it: later states repeat the same origin and would only add the time since.
+//
+// Memory is bounded however long it runs: latencies go into fixed-bin histograms (count, min,
+// max and mean exact, percentiles within 1 %: teleop/core/histogram.hpp), the applied
+// commands already counted into a fixed window per server (teleop/core/seq_window.hpp).
 
 #include <nlohmann/json.hpp>
 
@@ -11,17 +15,20 @@
 #include <cstdio>
 #include <array>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <mutex>
-#include <set>
+#include <optional>
 #include <string>
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/config_node.hpp"
+#include "teleop/core/error.hpp"
+#include "teleop/core/histogram.hpp"
 #include "teleop/core/log.hpp"
+#include "teleop/core/seq_window.hpp"
 #include "teleop/core/shutdown.hpp"
-#include "teleop/core/stats.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/session/session.hpp"
@@ -29,26 +36,47 @@
 namespace teleop::monitor {
 namespace {
 
-/// What one topic delivered. Thread-safe: each reader's callback locks it.
+/// A histogram's summary as the report's JSON: count, min, max, mean exact; the percentiles
+/// (p50, p90, p99, p999) from fixed bins, within relative_error (teleop/core/histogram.hpp).
+nlohmann::json histogram_json(const Histogram& h) {
+  return nlohmann::json::parse(h.summary().to_json());
+}
+
+/// Latencies in ms: resolved from 1 us to 1000 s, percentiles within 1 %.
+constexpr Histogram::Options kLatencyMs{.lowest = 1e-3, .highest = 1e6, .relative_error = 0.01};
+
+/// What one topic delivered, over the whole run and since the last take_interval(). Memory
+/// is bounded: a fixed-bin histogram per series and, per publisher, its last seq and (state
+/// topics) a SeqWindow of the applied commands. Thread-safe: each reader's callback locks it.
 class TopicStats {
  public:
   explicit TopicStats(std::string name) : name_(std::move(name)) {}
 
-  /// Records a sample's header; `latency_key` is the applied command for state topics
-  /// (count latency once per key) or nullopt to count every sample.
-  void record(const Header& h, std::optional<std::uint64_t> latency_key) {
+  /// Records a sample's header; `applied` is the applied command's seq for state topics
+  /// (count latency once per applied command, at the first state that carries it) or nullopt
+  /// to count every sample.
+  void record(const Header& h, std::optional<std::uint64_t> applied) {
     const std::int64_t now = realtime_ns();
     const std::lock_guard lock(mutex_);
-    ++samples_;
-    auto [it, first] = last_seq_.try_emplace(h.source().to_string(), h.seq());
-    if (!first) {
-      if (h.seq() > it->second + 1) lost_ += h.seq() - it->second - 1;
-      if (h.seq() <= it->second) ++out_of_order_;
-      it->second = std::max(it->second, h.seq());
+    ++total_.samples;
+    ++interval_.samples;
+    auto [it, first] = publishers_.try_emplace(h.source().to_string());
+    Publisher& p = it->second;
+    if (first) {
+      p.last_seq = h.seq();
+    } else {
+      if (h.seq() > p.last_seq + 1) {
+        total_.lost += h.seq() - p.last_seq - 1;
+        interval_.lost += h.seq() - p.last_seq - 1;
+      }
+      if (h.seq() <= p.last_seq) ++out_of_order_;
+      p.last_seq = std::max(p.last_seq, h.seq());
     }
     if (h.origin_stamp_ns() == 0) return;  // nothing applied yet
-    if (latency_key && !latency_keys_[h.source().to_string()].insert(*latency_key).second) return;
-    latency_ms_.add(static_cast<double>(now - h.origin_stamp_ns()) * 1e-6);
+    if (applied && !p.applied.first_seen(*applied, h.origin_stamp_ns())) return;
+    const double ms = static_cast<double>(now - h.origin_stamp_ns()) * 1e-6;
+    total_.latency_ms.add(ms);
+    interval_.latency_ms.add(ms);
   }
 
   void count_status(const std::string& status) {
@@ -58,29 +86,57 @@ class TopicStats {
 
   nlohmann::json report(double duration_s) const {
     const std::lock_guard lock(mutex_);
-    nlohmann::json j;
-    j["topic"] = name_;
-    j["samples"] = samples_;
-    j["lost"] = lost_;
+    nlohmann::json j = counts_json(total_, duration_s);
     j["out_of_order"] = out_of_order_;
-    j["publishers"] = last_seq_.size();
-    j["rate_hz"] = duration_s > 0 ? static_cast<double>(samples_) / duration_s : 0.0;
-    j["latency_ms"] = {{"count", latency_ms_.count()},
-                       {"p50", latency_ms_.percentile(50)},
-                       {"p99", latency_ms_.percentile(99)},
-                       {"max", latency_ms_.max()}};
+    j["publishers"] = publishers_.size();
     if (!statuses_.empty()) j["status"] = statuses_;
     return j;
   }
 
+  /// The counts and latencies since the last call (or the start), and starts a new interval.
+  nlohmann::json take_interval(double duration_s) {
+    const std::lock_guard lock(mutex_);
+    nlohmann::json j = counts_json(interval_, duration_s);
+    interval_.samples = interval_.lost = 0;
+    interval_.latency_ms.clear();
+    return j;
+  }
+
+  /// The bytes this object holds: bounded by the number of publishers, not of samples.
+  std::size_t memory_bytes() const {
+    const std::lock_guard lock(mutex_);
+    std::size_t n = sizeof(*this) + total_.latency_ms.memory_bytes() +
+                    interval_.latency_ms.memory_bytes() - 2 * sizeof(Histogram);
+    for (const auto& [source, p] : publishers_) n += sizeof(p) + source.capacity() + 64;
+    return n;
+  }
+
  private:
+  struct Counts {
+    std::uint64_t samples = 0, lost = 0;
+    Histogram latency_ms{kLatencyMs};
+  };
+  struct Publisher {
+    std::uint64_t last_seq = 0;
+    SeqWindow applied;  // state topics: the applied commands already counted
+  };
+
+  nlohmann::json counts_json(const Counts& c, double duration_s) const {
+    nlohmann::json j;
+    j["topic"] = name_;
+    j["samples"] = c.samples;
+    j["lost"] = c.lost;
+    j["rate_hz"] = duration_s > 0 ? static_cast<double>(c.samples) / duration_s : 0.0;
+    j["latency_ms"] = histogram_json(c.latency_ms);
+    return j;
+  }
+
   std::string name_;
   mutable std::mutex mutex_;
-  std::uint64_t samples_ = 0, lost_ = 0, out_of_order_ = 0;
-  std::map<std::string, std::uint64_t> last_seq_;
-  std::map<std::string, std::set<std::uint64_t>> latency_keys_;
+  Counts total_, interval_;
+  std::uint64_t out_of_order_ = 0;
+  std::map<std::string, Publisher> publishers_;
   std::map<std::string, std::uint64_t> statuses_;
-  Series latency_ms_;
 };
 
 /// What the mapping recognised against what a synthetic operator performed: the glove sample
@@ -164,15 +220,9 @@ class ArmTrackingStats {
 
   nlohmann::json report() const {
     const std::lock_guard lock(mutex_);
-    const auto series = [](const Series& x) {
-      return nlohmann::json{{"count", x.count()},
-                            {"p50", x.percentile(50)},
-                            {"p99", x.percentile(99)},
-                            {"max", x.max()}};
-    };
     nlohmann::json j;
-    j["tracking_error_mm"] = series(position_mm_);
-    j["tracking_error_deg"] = series(orientation_deg_);
+    j["tracking_error_mm"] = histogram_json(position_mm_);
+    j["tracking_error_deg"] = histogram_json(orientation_deg_);
     if (!position_mm_.empty()) j["min_manipulability"] = min_manipulability_;
     Events total;
     for (const auto& [source, e] : events_) {
@@ -194,7 +244,8 @@ class ArmTrackingStats {
     std::uint64_t refused = 0, joint_limit = 0, velocity_limit = 0, singularity = 0;
   };
   mutable std::mutex mutex_;
-  Series position_mm_, orientation_deg_;
+  Histogram position_mm_{{.lowest = 1e-3, .highest = 1e6, .relative_error = 0.01}};
+  Histogram orientation_deg_{{.lowest = 1e-5, .highest = 360, .relative_error = 0.01}};
   double min_manipulability_ = std::numeric_limits<double>::infinity();
   std::map<std::string, Events> events_;  // per arm server
 };
@@ -248,13 +299,34 @@ class MonitorComponent {
   MonitorComponent(const MonitorComponent&) = delete;
   MonitorComponent& operator=(const MonitorComponent&) = delete;
 
-  nlohmann::json run(double duration_s) {
+  /// Runs for `duration_s` (0: until shutdown). With `interval_s` > 0, calls `on_interval`
+  /// every interval with what each topic delivered in it (JSON, as the report's topics).
+  nlohmann::json run(double duration_s, double interval_s = 0,
+                     const std::function<void(const nlohmann::json&)>& on_interval = {}) {
     const std::int64_t start = monotonic_ns();
     const std::int64_t end = duration_s > 0 ? start + static_cast<std::int64_t>(duration_s * 1e9)
                                             : std::numeric_limits<std::int64_t>::max();
-    while (!wait_for_shutdown(std::min<std::int64_t>(kNsPerS, end - monotonic_ns())) &&
+    const auto interval_ns = static_cast<std::int64_t>(interval_s * 1e9);
+    std::int64_t interval_start = start;
+    std::int64_t next_interval = interval_ns > 0 && on_interval
+                                     ? start + interval_ns
+                                     : std::numeric_limits<std::int64_t>::max();
+    while (!wait_for_shutdown(std::min<std::int64_t>(
+               {kNsPerS, end - monotonic_ns(), next_interval - monotonic_ns()})) &&
            monotonic_ns() < end) {
       recognition_.compact(realtime_ns(), 5 * kNsPerS);
+      if (const std::int64_t now = monotonic_ns(); now >= next_interval) {
+        const double span = static_cast<double>(now - interval_start) * 1e-9;
+        nlohmann::json j;
+        j["t_s"] = static_cast<double>(now - start) * 1e-9;
+        j["duration_s"] = span;
+        j["topics"] = nlohmann::json::array();
+        for (TopicStats* t : topics()) j["topics"].push_back(t->take_interval(span));
+        j["statistics_bytes"] = statistics_bytes();
+        on_interval(j);
+        interval_start = now;
+        next_interval += interval_ns * (1 + (now - next_interval) / interval_ns);
+      }
     }
     const double elapsed = static_cast<double>(monotonic_ns() - start) * 1e-9;
     nlohmann::json j;
@@ -263,16 +335,30 @@ class MonitorComponent {
     j["secured"] = participant_.secured();
     j["security"] = participant_.security();
     j["duration_s"] = elapsed;
-    j["topics"] = nlohmann::json::array(
-        {glove_stats_.report(elapsed), wrist_stats_.report(elapsed),
-         hand_cmd_stats_.report(elapsed), arm_cmd_stats_.report(elapsed),
-         hand_state_stats_.report(elapsed), arm_state_stats_.report(elapsed)});
+    j["topics"] = nlohmann::json::array();
+    for (const TopicStats* t : topics()) j["topics"].push_back(t->report(elapsed));
     j["recognition"] = recognition_.report();
     j["arm"] = arm_tracking_.report();
+    // Bounded: the percentiles are estimates, the counts exact (teleop/core/histogram.hpp).
+    j["latency_estimate"] = "fixed-bin histogram, percentiles within " +
+                            std::to_string(static_cast<int>(kLatencyMs.relative_error * 100)) +
+                            " % (count, min, max, mean exact)";
+    j["statistics_bytes"] = statistics_bytes();
     return j;
   }
 
  private:
+  std::array<TopicStats*, 6> topics() {
+    return {&glove_stats_,   &wrist_stats_,      &hand_cmd_stats_,
+            &arm_cmd_stats_, &hand_state_stats_, &arm_state_stats_};
+  }
+  /// The bytes the per-topic statistics hold (the same after an hour as after a minute).
+  std::size_t statistics_bytes() {
+    std::size_t n = 0;
+    for (const TopicStats* t : topics()) n += t->memory_bytes();
+    return n;
+  }
+
   std::string qos_source_;
   int domain_;
   TopicStats glove_stats_{dds::kGlove.name}, wrist_stats_{dds::kWrist.name},
@@ -312,6 +398,7 @@ void print_summary(const nlohmann::json& r) {
     }
     std::printf("\n");
   }
+  std::printf("latency percentiles: %s\n", r["latency_estimate"].get<std::string>().c_str());
   for (const auto& t : r["topics"]) {
     if (!t.contains("status")) continue;
     std::printf("%s status:", t["topic"].get<std::string>().c_str());
@@ -409,6 +496,13 @@ int main(int argc, char** argv) {
   cli.add_option("--duration", duration, "stop after S seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--report", report_path, "write the report as JSON to this file");
+  double interval = 0.0;
+  std::string interval_path;
+  cli.add_option("--interval", interval, "with --interval-report: every S seconds (> 0)")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--interval-report", interval_path,
+                 "append one JSON line per interval to this file: each topic's samples, lost "
+                 "and latency in that interval (deploy/soak.sh reads it)");
   cli.add_flag("--require-flow", require_flow,
                "exit 3 unless every topic delivered samples and both states carried latency");
   return app::run(cli, argc, argv, "monitor", common, [&]() -> int {
@@ -417,7 +511,14 @@ int main(int argc, char** argv) {
     nlohmann::json report;
     {
       MonitorComponent monitor({common.domain, common.qos, app::instance_name(common, "monitor")});
-      report = monitor.run(duration);
+      std::ofstream lines;
+      if (!interval_path.empty()) {
+        if (interval <= 0) throw ConfigError("--interval-report", "--interval", "none", "S > 0");
+        lines.open(interval_path, std::ios::app);
+        if (!lines) throw ConfigError(interval_path, "cannot open it for appending");
+      }
+      report = monitor.run(duration, interval_path.empty() ? 0.0 : interval,
+                           [&](const nlohmann::json& j) { lines << j.dump() << std::endl; });
     }
     print_summary(report);
     if (!report_path.empty()) {

@@ -69,14 +69,15 @@ DelayPolicy parse_delay_policy(const eprosima::fastrtps::rtps::PropertyPolicy& p
 }
 
 std::string describe(const DelayStats& s) {
-  char buf[200];
+  char buf[260];
   std::snprintf(buf, sizeof buf,
                 "released %llu, dropped %llu, overflow %llu; delay error mean %.3f ms, p99 %.3f "
-                "ms, max %.3f ms (%s)",
+                "ms, max %.3f ms (p99 from a fixed-bin histogram, within %g %%; %s)",
                 static_cast<unsigned long long>(s.released),
                 static_cast<unsigned long long>(s.dropped),
                 static_cast<unsigned long long>(s.overflow), s.error_mean_ms, s.error_p99_ms,
-                s.error_max_ms, s.realtime ? "SCHED_FIFO release thread" : "SCHED_OTHER release thread");
+                s.error_max_ms, 100.0 * s.error_relative_bound,
+                s.realtime ? "SCHED_FIFO release thread" : "SCHED_OTHER release thread");
   return buf;
 }
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <thread>
 
-#include "teleop/core/stats.hpp"
+#include "teleop/core/histogram.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/delay.hpp"
 
@@ -28,12 +28,15 @@ struct SampleMeta {
 };
 
 /// Counts of a delay line and the error of the delay it added (release time minus due time).
+/// The errors go into a fixed-bin histogram (bounded memory over any run): count, mean and
+/// max are exact, p99 within error_relative_bound of the true nearest-rank p99.
 struct DelayStats {
   std::uint64_t released = 0;
   std::uint64_t dropped = 0;   // by drop_ratio
   std::uint64_t overflow = 0;  // more than kMaxInFlight in flight: dropped, counted
   bool realtime = false;       // the release thread runs at SCHED_FIFO priority
   double error_mean_ms = 0, error_p99_ms = 0, error_max_ms = 0;
+  double error_relative_bound = 0;  // of error_p99_ms (0.01: 1 %); below 1 us absolute
 };
 
 /// One line: "released N, dropped D, overflow O; delay error mean/p99/max X/Y/Z ms".
@@ -83,6 +86,7 @@ class DelayLine {
     s.error_mean_ms = errors_ms_.mean();
     s.error_p99_ms = errors_ms_.percentile(99);
     s.error_max_ms = errors_ms_.max();
+    s.error_relative_bound = errors_ms_.relative_error();
     return s;
   }
 
@@ -120,18 +124,15 @@ class DelayLine {
       deliver_(item.sample, item.meta);
       lock.lock();
       ++released_;
-      if (errors_ms_.count() < kMaxErrorSamples) {
-        errors_ms_.add(static_cast<double>(released_at - item.due_ns) * 1e-6);
-      }
+      errors_ms_.add(static_cast<double>(released_at - item.due_ns) * 1e-6);
     }
   }
 
-  static constexpr std::size_t kMaxErrorSamples = 1'000'000;
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   DelaySchedule schedule_;        // under mutex_
   std::deque<Item> queue_;        // under mutex_
-  Series errors_ms_;              // under mutex_
+  Histogram errors_ms_{{.lowest = 1e-3, .highest = 1e6, .relative_error = 0.01}};  // mutex_
   std::uint64_t released_ = 0;    // under mutex_
   std::uint64_t overflow_ = 0;    // under mutex_
   bool stop_ = false;             // under mutex_
