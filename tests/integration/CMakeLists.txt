@@ -39,3 +39,5 @@ target_compile_definitions(integration_security PRIVATE
 integration_test(integration_learned learned_test.cpp 900 teleop::dds teleop::config teleop::gesture
                  teleop::synthetic)
 integration_test(integration_arm arm_test.cpp 120 teleop::dds teleop::config)
+integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::dds nlohmann_json::nlohmann_json)
+integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)

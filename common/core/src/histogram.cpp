@@ -42,9 +42,9 @@ std::size_t Histogram::bin_of(double v) const {
   const std::size_t zero = per_sign_ + 1;
   if (mag < options_.lowest) return zero;
   if (mag >= options_.highest) return v < 0 ? 0 : 2 * per_sign_ + 2;
-  auto m = static_cast<std::size_t>(
-      std::clamp(std::floor(std::log(mag / options_.lowest) / log_gamma_), 0.0,
-                 static_cast<double>(per_sign_ - 1)));
+  auto m =
+      static_cast<std::size_t>(std::clamp(std::floor(std::log(mag / options_.lowest) / log_gamma_),
+                                          0.0, static_cast<double>(per_sign_ - 1)));
   // log() may round across a bin edge: settle on the bin whose [a, a * gamma) holds mag.
   while (m > 0 && mag < options_.lowest * std::exp(static_cast<double>(m) * log_gamma_)) --m;
   while (m + 1 < per_sign_ &&
@@ -150,11 +150,11 @@ std::size_t Histogram::memory_bytes() const {
 
 std::string Histogram::Summary::to_json() const {
   return "{\"count\": " + std::to_string(count) + ", \"min\": " + number(min) +
-         ", \"max\": " + number(max) + ", \"mean\": " + number(mean) + ", \"p50\": " +
-         number(p50) + ", \"p90\": " + number(p90) + ", \"p99\": " + number(p99) +
-         ", \"p999\": " + number(p999) + ", \"overflow\": " + std::to_string(overflow) +
-         ", \"rejected\": " + std::to_string(rejected) + ", \"relative_error\": " +
-         number(relative_error) + ", \"lowest\": " + number(lowest) +
+         ", \"max\": " + number(max) + ", \"mean\": " + number(mean) + ", \"p50\": " + number(p50) +
+         ", \"p90\": " + number(p90) + ", \"p99\": " + number(p99) + ", \"p999\": " + number(p999) +
+         ", \"overflow\": " + std::to_string(overflow) +
+         ", \"rejected\": " + std::to_string(rejected) +
+         ", \"relative_error\": " + number(relative_error) + ", \"lowest\": " + number(lowest) +
          ", \"estimate\": \"fixed-bin histogram\"}";
 }
 

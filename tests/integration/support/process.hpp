@@ -51,6 +51,7 @@ class Process {
   std::string stderr_text() const;
   std::string stdout_text() const;
   const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
 
  private:
   std::string name_;

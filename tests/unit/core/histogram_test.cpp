@@ -44,9 +44,10 @@ void check_against_sorted(const std::vector<double>& values, const Histogram::Op
   ASSERT_EQ(h.count(), values.size());
   EXPECT_EQ(h.min(), *std::min_element(values.begin(), values.end()));
   EXPECT_EQ(h.max(), *std::max_element(values.begin(), values.end()));
-  EXPECT_NEAR(h.mean(),
-              std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size()),
-              1e-9 * (1 + std::abs(h.mean())));
+  EXPECT_NEAR(
+      h.mean(),
+      std::accumulate(values.begin(), values.end(), 0.0) / static_cast<double>(values.size()),
+      1e-9 * (1 + std::abs(h.mean())));
   for (double q : {0.0, 0.1, 1.0, 10.0, 25.0, 50.0, 75.0, 90.0, 99.0, 99.9, 99.99, 100.0}) {
     expect_within_bound(h.percentile(q), exact(values, q), o, "q=" + std::to_string(q));
   }

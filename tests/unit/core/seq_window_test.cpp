@@ -60,7 +60,8 @@ TEST(SeqWindow, MatchesAnExactSetOnSeededShuffledRepeatedStreams) {
 
 TEST(SeqWindow, CountsANewStreamAfterItsPublisherRestarts) {
   SeqWindow w;
-  for (std::uint64_t s = 0; s < 100; ++s) EXPECT_TRUE(w.first_seen(s, 1000 + static_cast<std::int64_t>(s)));
+  for (std::uint64_t s = 0; s < 100; ++s)
+    EXPECT_TRUE(w.first_seen(s, 1000 + static_cast<std::int64_t>(s)));
   // The mapper restarts: its numbers start again at 0, from newer operator samples.
   EXPECT_TRUE(w.first_seen(0, 5000));
   EXPECT_FALSE(w.first_seen(0, 5000));
