@@ -1,4 +1,4 @@
-// Paper 1's fuzzy grasp recognition (Section IV-B) as ../shared/spec/mapping.md reads it.
+// Paper 1's fuzzy grasp recognition (Section IV-B) as docs/mapping.md reads it.
 // Expected values are computed by hand from Eq. 4, Eq. 7, Fig. 14 and the pinned GT rule.
 
 #include "teleop/mapping/fuzzy.hpp"

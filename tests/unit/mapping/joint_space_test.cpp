@@ -1,5 +1,5 @@
-// Paper 1's joint-space mapping (Algorithms 1-4) as ../shared/spec/mapping.md reads it.
-// Expected values are computed by hand from the spec, not from the code under test.
+// Paper 1's joint-space mapping (Algorithms 1-4) as docs/mapping.md reads it.
+// Expected values are computed by hand from the formulas in docs/mapping.md, not from the code under test.
 
 #include "teleop/mapping/joint_space.hpp"
 

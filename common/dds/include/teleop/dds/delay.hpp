@@ -1,6 +1,6 @@
 #pragma once
 // Delay and fault injection in the reader path, set by QoS profile properties
-// (../shared/spec/interfaces.md, docs/qos.md):
+// (docs/interfaces.md, docs/qos.md):
 //
 //   <data_reader profile_name="teleop/hand/command">
 //     <propertiesPolicy><properties>

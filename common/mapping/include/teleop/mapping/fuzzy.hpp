@@ -1,5 +1,5 @@
 #pragma once
-// Paper 1's fuzzy grasp recognition (Section IV-B), as ../shared/spec/mapping.md reads it.
+// Paper 1's fuzzy grasp recognition (Section IV-B), as docs/mapping.md reads it.
 // Every table (Table I's weights, Eq. 7's edges as Fig. 20 pins them, Fig. 14's rules, τ) is
 // data in FuzzyConfig; the in-class defaults are the paper's values. Pure functions.
 
@@ -116,7 +116,7 @@ struct FuzzyConfig {
       {{0.7, 0.3, 0.0}, {0.3, 0.6, 1.0}, {0.25, 0.75, 0.3}, {0.15, 0.6, 1.0}}};
   /// The gain g of Eq. 4's exponential term (the paper's 20), dimensionless.
   double proximal_gain = 20.0;
-  /// Fig. 20 as the spec pins it, per FuzzyVariable.
+  /// Fig. 20 as docs/mapping.md reads it, per FuzzyVariable.
   std::array<VariableSets, kFuzzyVariableCount> sets = default_sets();
   /// Fig. 14's twelve rules.
   std::vector<FuzzyRule> rules = default_rules();

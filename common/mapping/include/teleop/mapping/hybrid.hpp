@@ -1,5 +1,5 @@
 #pragma once
-// Paper 1's hybrid mapping (Section V) and the options the spec names for its future work.
+// Paper 1's hybrid mapping (Section V) and the options this project adds for its future work (docs/mapping.md).
 // HybridMapping is stateful but pure: no DDS, no clock, no I/O; time enters as each sample's
 // stamp. teleop-mapper and teleop-map run the same object, so a test of one is a test of both.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Paper 1's pose mapping (Section IV-C, Algorithm 5), as ../shared/spec/mapping.md reads it:
+// Paper 1's pose mapping (Section IV-C, Algorithm 5), as docs/mapping.md reads it:
 // per grasp type an open and a closed SAH pose, and pose = open + k (closed - open) with k the
 // mean normalised proximal flexion of the grasp's participating fingers. Pure functions.
 
@@ -12,7 +12,7 @@
 namespace teleop::mapping {
 
 /// The two limit poses of one grasp type, in rad, indexed by SahJoint. k = 0 is `open` (the
-/// paper's L_max), k = 1 is `closed` (the paper's L_min); see the spec for why.
+/// paper's L_max), k = 1 is `closed` (the paper's L_min); docs/mapping.md says why.
 struct GraspPose {
   SahJoints open{};
   SahJoints closed{};
@@ -28,7 +28,7 @@ struct PoseConfig {
   bool operator==(const PoseConfig&) const = default;
 };
 
-/// The fingers besides the thumb that take part in a grasp (spec): TIe, TIf {I}; TIMe, TIMf,
+/// The fingers besides the thumb that take part in a grasp (docs/mapping.md): TIe, TIf {I}; TIMe, TIMf,
 /// tripod {I, M}; TIMRe, TIMRf, sphere, disk {I, M, R}; kNone: none.
 struct ParticipatingFingers {
   bool index = false;
