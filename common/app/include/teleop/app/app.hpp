@@ -30,10 +30,22 @@ void add_common_options(CLI::App& cli, CommonOptions& options);
 /// "<component>@<hostname>" unless --name was given.
 std::string instance_name(const CommonOptions& options, const std::string& component);
 
-/// Runs `body` after parsing `cli`: installs the SIGINT/SIGTERM handlers, configures logging
-/// with `component` as the tag, and maps exceptions to exit codes: teleop::ConfigError and
-/// command-line errors to kExitConfigError, everything else to kExitFailure, each reported
-/// as one line on stderr.
+/// Makes every floating-point option of `cli` (and of its subcommands) refuse NaN and the
+/// infinities (also "1e999", which reads as one), with "--OPT: got VALUE, expected a finite
+/// number in [LO - HI]". run() calls it before parsing, so every executable's options get it.
+void refuse_non_finite(CLI::App& cli);
+
+/// Runs `body` after parsing `cli` (every floating-point option refusing non-finite values):
+/// installs the SIGINT/SIGTERM handlers, configures logging with `component` as the tag, and maps
+/// exceptions to exit codes: teleop::ConfigError and command-line errors to kExitConfigError,
+/// everything else to kExitFailure, each reported as one line on stderr. A signal that arrives
+/// before `body` first polls the shutdown flag (teleop/core/shutdown.hpp) ends the process at once
+/// with `exit_code_if_stopped_early`: kExitOk for the components (stopped on request; nothing was
+/// commanded yet), kExitFailure for the offline tools (their output was not written).
+int run(CLI::App& cli, int argc, char** argv, const std::string& component,
+        const CommonOptions& options, int exit_code_if_stopped_early,
+        const std::function<int()>& body);
+/// run() with exit_code_if_stopped_early = kExitOk.
 int run(CLI::App& cli, int argc, char** argv, const std::string& component,
         const CommonOptions& options, const std::function<int()>& body);
 
