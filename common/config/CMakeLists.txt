@@ -3,7 +3,8 @@ add_library(teleop_config STATIC
   src/bus_config.cpp
   src/config_node.cpp
   src/learned_config.cpp
-  src/mapping_config.cpp)
+  src/mapping_config.cpp
+  src/yaml.cpp)
 add_library(teleop::config ALIAS teleop_config)
 target_include_directories(teleop_config PUBLIC include)
 target_link_libraries(teleop_config PUBLIC teleop::core teleop::kinematics teleop::mapping teleop::gesture teleop::can yaml-cpp

@@ -1,5 +1,8 @@
 #include "teleop/config/config_node.hpp"
 
+#include "teleop/config/yaml.hpp"
+#include "teleop/core/format.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -7,14 +10,6 @@
 #include <sstream>
 
 namespace teleop::config {
-
-namespace {
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-}  // namespace
 
 Check<double> positive() {
   return [](const double& v) { return v > 0.0 ? std::string{} : "a number > 0"; };
@@ -26,7 +21,7 @@ Check<double> in_range(double lo, double hi) {
   return [lo, hi](const double& v) {
     return (v >= lo && v <= hi)
                ? std::string{}
-               : "a number in [" + format_number(lo) + ", " + format_number(hi) + "]";
+               : "a number in [" + format_double(lo) + ", " + format_double(hi) + "]";
   };
 }
 Check<int> int_in_range(int lo, int hi) {
@@ -93,7 +88,9 @@ void check_keys(const YAML::Node& node, const std::string& file, const std::stri
 ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
+    root = parse_plain_yaml(text, file);
+  } catch (const PlainYamlError& e) {
+    throw ConfigError(file, "line " + std::to_string(e.line()) + ": " + e.reason());
   } catch (const YAML::Exception& e) {
     throw ConfigError(file, "line " + std::to_string(e.mark.line + 1) + ": invalid YAML: " +
                                 e.msg);
@@ -107,17 +104,7 @@ ConfigNode ConfigNode::parse(const std::string& text, const std::string& file) {
 }
 
 ConfigNode ConfigNode::load_file(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw ConfigError(path, std::filesystem::exists(path, ec) ? "cannot open the file: not a file"
-                                                              : "cannot open the file");
-  }
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw ConfigError(path, "cannot read the file");
-  return parse(buffer.str(), path);
+  return parse(read_yaml_text(path), path);
 }
 
 std::string ConfigNode::path_of(const std::string& key) const {

@@ -4,6 +4,7 @@
 #include <fstream>
 #include <set>
 
+#include "teleop/config/yaml.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
 #include "count.hpp"
@@ -189,11 +190,15 @@ std::vector<RecordedWrist> read_wrist(const std::string& path) {
 
 SessionReport inspect(const std::string& dir) {
   const std::string manifest_path = dir + "/manifest.yaml";
+  std::string manifest_text;
+  try {
+    manifest_text = config::read_yaml_text(manifest_path);
+  } catch (const ConfigError& e) {
+    throw Error(std::string(e.what()) + " (is " + dir + " a session folder?)");
+  }
   YAML::Node manifest;
   try {
-    manifest = YAML::LoadFile(manifest_path);
-  } catch (const YAML::BadFile&) {
-    throw Error(manifest_path + ": cannot open (is " + dir + " a session folder?)");
+    manifest = config::parse_plain_yaml(manifest_text, manifest_path);
   } catch (const YAML::Exception& e) {
     throw InputError(manifest_path, static_cast<std::size_t>(e.mark.line + 1), e.msg);
   }
