@@ -1,5 +1,7 @@
 add_library(teleop_core STATIC
   src/error.cpp
+  src/file.cpp
+  src/format.cpp
   src/log.cpp
   src/shutdown.cpp
   src/stats.cpp

@@ -177,7 +177,7 @@ int main(int argc, char** argv) {
                  "a channel spanning fewer raw counts barely moved and is not calibrated")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  return app::run(cli, argc, argv, "calibrate", common, [&]() -> int {
+  return app::run(cli, argc, argv, "calibrate", common, app::kExitFailure, [&]() -> int {
     // The ranges a channel keeps when it barely moved: the mapping config's (--config).
     const config::MappingConfig base = config::load_mapping_config(common.config);
     const std::vector<mapping::Range>& previous = base.joint_space.channel_ranges;

@@ -20,6 +20,7 @@
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/mapping_config.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/gesture/direct.hpp"
 #include "teleop/gesture/gesture.hpp"
@@ -38,17 +39,7 @@ struct Options {
   bool plot = true;
 };
 
-/// Writes `text` to `path` through a temporary file and a rename.
-void write_file(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write");
-    out << text;
-    if (!out) throw Error(path + ": writing failed");
-  }
-  std::filesystem::rename(tmp, path);
-}
+void write_file(const std::string& path, const std::string& text) { write_file_atomic(path, text); }
 
 std::string fmt(const char* f, double v) {
   char b[64];
@@ -213,7 +204,7 @@ void plot(const Options& o) {
     std::remove((png + ".tmp").c_str());
     throw Error("gnuplot failed on " + script + " (is gnuplot-nox installed? deploy/setup.sh)");
   }
-  std::filesystem::rename(png + ".tmp", png);
+  replace_file_atomic(png + ".tmp", png);
 }
 
 }  // namespace
@@ -238,7 +229,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(10, 100000));
   cli.add_flag("!--no-plot", o.plot, "skip the PNG plot");
-  return app::run(cli, argc, argv, "eval", common, [&] {
+  return app::run(cli, argc, argv, "eval", common, app::kExitFailure, [&] {
     const config::MappingConfig config = config::load_mapping_config(common.config);
     const auto& l = config.learned;
     const gesture::GestureMapping gm(gesture::load_gesture_model(l.gesture_model), l.waypoints);

@@ -21,6 +21,8 @@
 #include "teleop/app/app.hpp"
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
+#include "teleop/core/format.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/gesture/direct.hpp"
 #include "teleop/gesture/gesture.hpp"
@@ -56,10 +58,9 @@ struct Counts {
 };
 
 /// Appends `,v` in the shortest form that reads back as the same double.
-void put_number(std::ofstream& out, double v) {
-  char buffer[32];
-  const auto res = std::to_chars(buffer, buffer + sizeof buffer, v);
-  out << ',' << std::string_view(buffer, static_cast<std::size_t>(res.ptr - buffer));
+void put_number(std::string& out, double v) {
+  out += ',';
+  append_double(out, v);
 }
 
 /// Paper 2's mappings, when --mapping is gesture or direct (models loaded before the run).
@@ -161,54 +162,43 @@ Counts run_mapping(const config::MappingConfig& config, mapping::MappingKind kin
     return next_recorded < recorded.size() ? &recorded[next_recorded++] : nullptr;
   };
 
-  const std::string tmp_path = out_path + ".tmp";
-  std::ofstream out(tmp_path, std::ios::trunc);
-  if (!out) throw Error(out_path + ": cannot write the output file");
-  out << "stamp_ns,mode,gt";
-  for (int i = 0; i < 9; ++i) out << ",alpha" << i;
-  out << ",progress";
-  for (std::size_t j = 0; j < joints; ++j) out << ",j" << j;
-  out << "\n";
+  // Written whole at the end (write_file_atomic): an error on any line leaves no output.
+  std::string out = "stamp_ns,mode,gt";
+  for (int i = 0; i < 9; ++i) out += ",alpha" + std::to_string(i);
+  out += ",progress";
+  for (std::size_t j = 0; j < joints; ++j) out += ",j" + std::to_string(j);
+  out += '\n';
 
   // The same object teleop-mapper runs; time is each sample's stamp_ns.
   mapping::HybridMapping mapper(kind, config.joint_space, config.fuzzy, config.poses,
                                 config.hybrid);
   Counts counts;
-  try {
-    while (const InputSample* in = next()) {
-      if (learned.active()) {
-        const auto lr =
-            learned.gesture ? learned.gesture->map(in->values) : learned.direct->map(in->values);
-        if (!lr) throw InputError(source, in->line, "a glove angle is not finite");
-        out << in->stamp_ns << ',' << (learned.gesture ? "gesture" : "direct") << ','
-            << lr->gesture;
-        for (int a = 0; a < 9; ++a) put_number(out, 0.0);
-        put_number(out, lr->progress);
-        for (double j : lr->motors) put_number(out, j);
-        out << '\n';
-        ++counts.samples;
-        continue;
-      }
-      const auto r = mapper.step(in->values, in->stamp_ns);
-      if (!r) throw InputError(source, in->line, "a channel the mapping reads is not finite");
-      out << in->stamp_ns << ',' << mapping::output_mode_name(r->mode) << ','
-          << mapping::gt_of(r->gt);
-      for (double a : r->alpha) put_number(out, a);
-      put_number(out, r->progress);
-      for (double j : r->joints) put_number(out, j);
-      out << '\n';
-      if (r->mode == mapping::OutputMode::kPose) ++counts.pose_samples;
+  while (const InputSample* in = next()) {
+    if (learned.active()) {
+      const auto lr =
+          learned.gesture ? learned.gesture->map(in->values) : learned.direct->map(in->values);
+      if (!lr) throw InputError(source, in->line, "a glove angle is not finite");
+      out += std::to_string(in->stamp_ns) + ',' + (learned.gesture ? "gesture" : "direct") + ',' +
+             std::to_string(lr->gesture);
+      for (int a = 0; a < 9; ++a) put_number(out, 0.0);
+      put_number(out, lr->progress);
+      for (double j : lr->motors) put_number(out, j);
+      out += '\n';
       ++counts.samples;
+      continue;
     }
-    out.close();
-    if (!out) throw Error(out_path + ": writing the output failed");
-    if (std::rename(tmp_path.c_str(), out_path.c_str()) != 0) {
-      throw Error(out_path + ": cannot rename the finished output into place");
-    }
-  } catch (...) {
-    std::remove(tmp_path.c_str());
-    throw;
+    const auto r = mapper.step(in->values, in->stamp_ns);
+    if (!r) throw InputError(source, in->line, "a channel the mapping reads is not finite");
+    out += std::to_string(in->stamp_ns) + ',' + std::string(mapping::output_mode_name(r->mode)) +
+           ',' + std::to_string(mapping::gt_of(r->gt));
+    for (double a : r->alpha) put_number(out, a);
+    put_number(out, r->progress);
+    for (double j : r->joints) put_number(out, j);
+    out += '\n';
+    if (r->mode == mapping::OutputMode::kPose) ++counts.pose_samples;
+    ++counts.samples;
   }
+  write_file_atomic(out_path, out);
   return counts;
 }
 
@@ -238,7 +228,7 @@ int main(int argc, char** argv) {
                  "input CSV: stamp_ns,v0,...,vN-1, or a recorded session's glove.csv (or its "
                  "folder)")->required();
   cli.add_option("--out", out_path, "output CSV of commands")->required();
-  return app::run(cli, argc, argv, "map", common, [&]() -> int {
+  return app::run(cli, argc, argv, "map", common, app::kExitFailure, [&]() -> int {
     config::MappingConfig config = config::load_mapping_config(common.config);
     log::info("calibration: ",
               config::apply_calibration_option(calibration, common.config, config));

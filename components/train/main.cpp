@@ -13,6 +13,8 @@
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/mapping_config.hpp"
+#include "teleop/core/file.hpp"
+#include "teleop/core/format.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/gesture/training.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
@@ -45,23 +47,16 @@ Eigen::MatrixXd matrix(const auto& rows) {
 
 void write_csv(const std::string& path, const std::string& header, const auto& x,
                const auto& extra) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write");
-    out << header << "\n";
-    char buffer[40];
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      std::string line;
-      for (std::size_t j = 0; j < x[i].size(); ++j) {
-        std::snprintf(buffer, sizeof buffer, "%s%.17g", j ? "," : "", x[i][j]);
-        line += buffer;
-      }
-      out << line << extra(i) << "\n";
+  std::string text = header + "\n";
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    for (std::size_t j = 0; j < x[i].size(); ++j) {
+      if (j) text += ',';
+      append_double(text, x[i][j], 17);
     }
-    if (!out) throw Error(path + ": writing failed");
+    text += extra(i);
+    text += '\n';
   }
-  std::filesystem::rename(tmp, path);
+  write_file_atomic(path, text);
 }
 
 std::string columns(const char* prefix, std::size_t n) {
@@ -140,10 +135,9 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
       write_csv(o.dataset_dir + "/direct.csv", columns("a", 20) + "," + columns("m", 12), dd.x,
                 [&](std::size_t i) {
                   std::string s;
-                  char b[40];
                   for (const double v : dd.y[i]) {
-                    std::snprintf(b, sizeof b, ",%.17g", v);
-                    s += b;
+                    s += ',';
+                    append_double(s, v, 17);
                   }
                   return s;
                 });
@@ -187,7 +181,7 @@ int main(int argc, char** argv) {
   cli.add_option("--max-epochs", o.mlp.max_epochs, "MLP training stops here at the latest")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
-  return app::run(cli, argc, argv, "train", common, [&] {
+  return app::run(cli, argc, argv, "train", common, app::kExitFailure, [&] {
     const config::MappingConfig config = config::load_mapping_config(common.config);
     return train::run(o, config.learned);
   });

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 
 namespace teleop::calibration {
 namespace {
@@ -131,20 +132,7 @@ void write_file(const std::string& path, const Result& result, const Options& op
   const std::filesystem::path p(path);
   std::error_code ec;
   if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path(), ec);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error(path + ": cannot write the calibration file");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot rename the calibration file into place");
-  }
+  write_file_atomic(path, text);
 }
 
 }  // namespace teleop::calibration

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <vector>
 
+#include "teleop/core/format.hpp"
 #include "teleop/kinematics/models.hpp"
 
 namespace teleop::config {
@@ -10,12 +11,6 @@ namespace {
 
 /// The IDL's ArmState carries at most 16 joints.
 constexpr std::size_t kMaxJoints = 16;
-
-std::string format_number(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
 
 Eigen::VectorXd to_vector(const std::vector<double>& v) {
   return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
@@ -86,8 +81,8 @@ void read_arm(ConfigNode arm, ArmServerConfig& out) {
   for (std::size_t i = 0; i < n; ++i) {
     if (!(q_min[i] < q_max[i])) {
       limits.fail(
-          "q_min_rad[" + std::to_string(i) + "]", "'" + format_number(q_min[i]) + "'",
-          "less than q_max_rad[" + std::to_string(i) + "] (" + format_number(q_max[i]) + ")");
+          "q_min_rad[" + std::to_string(i) + "]", "'" + format_double(q_min[i]) + "'",
+          "less than q_max_rad[" + std::to_string(i) + "] (" + format_double(q_max[i]) + ")");
     }
   }
   limits.finish();
@@ -116,9 +111,9 @@ void read_arm(ConfigNode arm, ArmServerConfig& out) {
     for (std::size_t i = 0; i < n; ++i) {
       if (values[i] < q_min[i] || values[i] > q_max[i]) {
         arm.fail(std::string(key) + "[" + std::to_string(i) + "]",
-                 "'" + format_number(values[i]) + "'",
-                 "within the joint's limits [" + format_number(q_min[i]) + ", " +
-                     format_number(q_max[i]) + "]");
+                 "'" + format_double(values[i]) + "'",
+                 "within the joint's limits [" + format_double(q_min[i]) + ", " +
+                     format_double(q_max[i]) + "]");
       }
     }
   };

@@ -6,20 +6,13 @@
 #include <filesystem>
 #include <sstream>
 
+#include "teleop/core/format.hpp"
+
 namespace teleop::config {
 namespace {
 
 /// A number as the messages print it (shortest form that reads back the same).
-std::string number(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  for (int precision = 1; precision <= 17; ++precision) {
-    char shorter[32];
-    std::snprintf(shorter, sizeof shorter, "%.*g", precision, v);
-    if (std::stod(shorter) == v) return shorter;
-  }
-  return buffer;
-}
+std::string number(double v) { return format_double(v); }
 
 std::string grasp_names() {
   std::string list;

@@ -6,6 +6,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "teleop/core/file.hpp"
+#include "teleop/core/format.hpp"
+
 namespace teleop::learning {
 namespace {
 
@@ -48,10 +51,9 @@ ModelWriter::ModelWriter(std::string_view kind) {
 
 void ModelWriter::record(std::string_view key, std::span<const double> values) {
   text_ += key;
-  char buffer[40];
   for (const double v : values) {
-    std::snprintf(buffer, sizeof buffer, " %.17g", v);
-    text_ += buffer;
+    text_ += ' ';
+    append_double(text_, v, 17);
   }
   text_ += '\n';
 }
@@ -182,21 +184,7 @@ std::string read_model_text(const std::string& path) {
 }
 
 void write_model_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error(path + ": cannot write the model file");
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw Error(path + ": writing the model file failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw Error(path + ": cannot rename the finished model file into place");
-  }
+  write_file_atomic(path, text);
 }
 
 }  // namespace teleop::learning

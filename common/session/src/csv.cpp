@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/format.hpp"
 
 namespace teleop::session {
 namespace {
@@ -38,7 +39,7 @@ void append_text(std::string& line, std::string_view field) {
   if (quote) line.push_back('"');
 }
 
-void append_number(std::string& line, double v) { append_chars(line, v); }
+void append_number(std::string& line, double v) { append_double(line, v); }
 void append_number(std::string& line, std::int64_t v) { append_chars(line, v); }
 void append_number(std::string& line, std::uint64_t v) { append_chars(line, v); }
 

@@ -12,6 +12,7 @@
 #include <limits>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/time.hpp"
 #include "count.hpp"
@@ -312,16 +313,8 @@ void SessionWriter::write_manifest(bool complete, std::int64_t end_ns) {
   }
   y << YAML::EndSeq << YAML::EndMap;
   const std::string path = dir_ + "/manifest.yaml";
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << "# teleop-dds session (docs/session.md)\n" << y.c_str() << "\n";
-    out.close();
-    if (!out) throw Error(tmp + ": cannot write the manifest");
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    throw Error(path + ": cannot rename the manifest into place");
-  }
+  write_file_atomic(path,
+                    "# teleop-dds session (docs/session.md)\n" + std::string(y.c_str()) + "\n");
 }
 
 }  // namespace teleop::session

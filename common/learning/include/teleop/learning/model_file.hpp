@@ -6,7 +6,8 @@
 //   KEY VALUE VALUE ...              records, in the order the KIND defines
 //   end fnv1a64 HHHHHHHHHHHHHHHH      FNV-1a 64-bit hash of every byte before this line
 //
-// Numbers are written with %.17g, so they read back as the same double and a model written
+// Numbers are written with 17 significant digits as %.17g writes them (teleop::format_double
+// (v, 17)), so they read back as the same double and a model written
 // twice from the same training is the same bytes. A reader checks the magic, the version, the
 // kind and the hash before it parses any record, so a truncated or corrupted file is refused
 // with a message naming the file; every record is then checked for its key and its count.
@@ -75,7 +76,7 @@ class ModelReader {
 
 /// Reads a whole file. @throws ModelError when it cannot be read.
 std::string read_model_text(const std::string& path);
-/// Writes `text` to `path` through a temporary file and a rename: never half-written.
+/// Writes `text` to `path` with teleop::write_file_atomic(): never half-written.
 /// @throws Error when it cannot.
 void write_model_text(const std::string& path, const std::string& text);
 
