@@ -16,7 +16,20 @@ std::vector<IdRange> accepted_ids(BusEnd end) {
           {kHostHeartbeatId, kHostHeartbeatId}};
 }
 
+std::string missing_device_problem(const BusConfig& config) {
+  if (config.interface != "auto" || config.device == kDefaultDevice ||
+      socketcan_available(config.device)) {
+    return {};
+  }
+  return "SocketCAN interface '" + config.device + "' does not exist (only the default " +
+         std::string(kDefaultDevice) +
+         " falls back to simulated CAN over UDP; interface: udp selects that bus)";
+}
+
 std::unique_ptr<Bus> open_bus(const BusConfig& config, BusEnd end, int dds_domain) {
+  if (const std::string problem = missing_device_problem(config); !problem.empty()) {
+    throw ResourceError("can.device: " + problem);
+  }
   const bool socketcan = config.interface == "socketcan" ||
                          (config.interface == "auto" && socketcan_available(config.device));
   if (socketcan) return std::make_unique<SocketCanBus>(config.device, accepted_ids(end));

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "teleop/can/socketcan_bus.hpp"
 #include "teleop/can/udp_loopback_bus.hpp"
 #include "teleop/core/error.hpp"
 
@@ -48,12 +49,27 @@ TEST(OpenBus, SocketCanOnAMissingInterfaceNamesIt) {
   }
 }
 
-TEST(OpenBus, AutoFallsBackToUdpWhenTheDeviceIsMissing) {
+TEST(OpenBus, AutoFallsBackToUdpWhenTheDefaultDeviceIsMissing) {
   BusConfig c;
-  c.device = "teleopnone0";
+  if (socketcan_available(c.device)) GTEST_SKIP() << c.device << " exists on this machine";
   c.host_port = 49990;
   const auto bus = open_bus(c, BusEnd::kHost, 0);
   EXPECT_NE(bus->describe().find("simulated CAN over UDP"), std::string::npos) << bus->describe();
+}
+
+TEST(OpenBus, AutoRefusesANamedDeviceThatIsMissing) {
+  BusConfig c;
+  c.device = "teleopnone0";
+  c.host_port = 49990;
+  try {
+    (void)open_bus(c, BusEnd::kHost, 0);
+    FAIL() << "fell back to the UDP bus for a device that was named";
+  } catch (const ResourceError& e) {
+    EXPECT_NE(std::string(e.what()).find("can.device: SocketCAN interface 'teleopnone0' does not "
+                                         "exist"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(OpenBus, ConnectsTheHostEndToTheHandEndOnAdjacentPorts) {

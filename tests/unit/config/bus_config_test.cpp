@@ -45,6 +45,22 @@ TEST(ReadBusConfig, ReadsASocketCanDevice) {
   EXPECT_EQ(c.device, "can0");
 }
 
+TEST(ReadBusConfig, RefusesANamedDeviceThatDoesNotExistInsteadOfFallingBack) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {device: teleopnone0}\n", c),
+            "hand.yaml: can.device: got 'teleopnone0', which does not exist, expected an "
+            "existing SocketCAN interface (only the default vcan0 falls back to simulated CAN "
+            "over UDP; interface: udp selects it)");
+  // The UDP bus chosen outright needs no device.
+  EXPECT_EQ(read("can: {interface: udp, device: teleopnone0}\n", c), "");
+}
+
+TEST(ReadBusConfig, LetsTheDefaultDeviceFallBackToUdp) {
+  can::BusConfig c;
+  EXPECT_EQ(read("can: {interface: auto, device: vcan0}\n", c), "");
+  EXPECT_EQ(c.device, "vcan0");
+}
+
 TEST(ReadBusConfig, RejectsAnUnknownInterface) {
   can::BusConfig c;
   EXPECT_EQ(read("can: {interface: serial}\n", c),

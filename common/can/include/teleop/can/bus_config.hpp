@@ -4,17 +4,24 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "teleop/can/frame.hpp"
 
 namespace teleop::can {
+
+/// The default SocketCAN device: a virtual bus. Only this device, when it does not exist,
+/// lets `auto` fall back to the UDP bus; a device named otherwise (can0: a real hand) must
+/// exist.
+inline constexpr std::string_view kDefaultDevice = "vcan0";
 
 /// The two ends of the hand bus.
 enum class BusEnd { kHost, kHand };
 
 struct BusConfig {
   /// socketcan: Linux SocketCAN on `device`; udp: CAN SIMULATED over UDP on 127.0.0.1 (for
-  /// kernels without AF_CAN); auto: socketcan when `device` exists, else udp.
+  /// kernels without AF_CAN); auto: socketcan when `device` exists, else udp if `device` is
+  /// kDefaultDevice, else an error.
   std::string interface = "auto";
   /// SocketCAN interface. The default is a virtual bus, so that nothing drives a real hand
   /// on can0 unless the configuration names it.
@@ -27,7 +34,12 @@ struct BusConfig {
 /// The ids each end receives (the other end's frames); see docs/can-protocol.md.
 std::vector<IdRange> accepted_ids(BusEnd end);
 
-/// Opens the bus end `end` as configured. @throws ResourceError.
+/// Empty when `config` can be opened as far as its device goes; else what is wrong: `auto`
+/// with a device other than kDefaultDevice that does not exist.
+std::string missing_device_problem(const BusConfig& config);
+
+/// Opens the bus end `end` as configured. @throws ResourceError (also for what
+/// missing_device_problem() reports).
 std::unique_ptr<Bus> open_bus(const BusConfig& config, BusEnd end, int dds_domain);
 
 }  // namespace teleop::can

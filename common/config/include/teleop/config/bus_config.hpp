@@ -7,6 +7,8 @@
 namespace teleop::config {
 
 /// can: { interface: auto|socketcan|udp, device: vcan0, host_port: 0 }
+/// @throws ConfigError also for `auto` with a device other than the default vcan0 that does
+/// not exist (can::missing_device_problem()).
 void read_bus_config(ConfigNode can_section, can::BusConfig& out);
 
 }  // namespace teleop::config
