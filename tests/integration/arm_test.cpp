@@ -303,15 +303,18 @@ TEST_F(ArmFailSafe, RefusesNonFiniteAndOutOfWorkspaceTargetsAndHolds) {
 }
 
 TEST(ArmLinkGuard, AMapperThatLeavesStopsTheArmAndTheNextValidCommandResumesIt) {
-  // No deadline in this profile and a timeout far longer than the test: only the DDS view of
-  // the command writer (its match, here; its liveliness) can make the arm stale when the
-  // mapper goes.
+  // Deadlines of an hour in this profile (a QoS file must set one, docs/qos.md) and a timeout
+  // far longer than the test: only the DDS view of the command writer (its match, here; its
+  // liveliness) can make the arm stale when the mapper goes.
   const std::string qos = temp_path("no_deadline.xml");
   {
     std::ifstream in(source_dir() + "/config/qos/default.xml");
     std::ofstream out(qos);
     for (std::string line; std::getline(in, line);) {
-      if (line.find("<deadline>") == std::string::npos) out << line << "\n";
+      out << (line.find("<deadline>") == std::string::npos
+                  ? line
+                  : "        <deadline><period><sec>3600</sec></period></deadline>")
+          << "\n";
     }
   }
   const std::string arm_yaml = temp_path("arm.yaml");

@@ -25,11 +25,17 @@ std::string profile_with(const std::string& properties) {
   std::ofstream(path) << R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <participant profile_name="teleop_participant"><rtps><name>delay-test</name></rtps></participant>
     <data_writer profile_name="teleop/hand/command">
-      <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability>
+        <deadline><period><sec>10</sec></period></deadline></qos>
     </data_writer>
+    <data_reader profile_name="teleop/arm/command">
+      <qos><deadline><period><sec>10</sec></period></deadline></qos>
+    </data_reader>
     <data_reader profile_name="teleop/hand/command">
-      <qos><reliability><kind>RELIABLE</kind></reliability></qos>
+      <qos><reliability><kind>RELIABLE</kind></reliability>
+        <deadline><period><sec>10</sec></period></deadline></qos>
       <propertiesPolicy><properties>)" + properties + R"(</properties></propertiesPolicy>
     </data_reader>
   </profiles>

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <mutex>
 #include <set>
 #include <string_view>
@@ -18,6 +19,29 @@ extern const char* const kDefaultQosXml;
 namespace {
 constexpr const char* kParticipantProfile = "teleop_participant";
 using eprosima::fastrtps::types::ReturnCode_t;
+
+/// What a QoS file must define (docs/qos.md), so that the servers never run on Fast DDS's
+/// built-in defaults, which have no deadline.
+constexpr const char* kExpectedProfiles =
+    "expected a teleop QoS file: the participant profile teleop_participant, and data_reader "
+    "profiles (named like the topic, or is_default_profile) giving teleop/hand/command and "
+    "teleop/arm/command a deadline; see config/qos/default.xml";
+
+/// The missing parts, "; "-separated; empty when the file has what kExpectedProfiles says.
+std::string missing_profiles(bool has_participant_profile,
+                             const std::function<fdds::DataReaderQos(const std::string&)>& reader) {
+  std::string missing;
+  const auto add = [&](const std::string& what) {
+    missing += (missing.empty() ? "" : "; ") + what;
+  };
+  if (!has_participant_profile) add("no participant profile teleop_participant");
+  for (const char* topic : {kHandCommand.name, kArmCommand.name}) {
+    if (reader(topic).deadline().period == eprosima::fastrtps::c_TimeInfinite) {
+      add(std::string("no deadline on the data_reader QoS of ") + topic);
+    }
+  }
+  return missing;
+}
 }  // namespace
 
 Participant::Participant(const ParticipantOptions& options) {
@@ -59,7 +83,8 @@ Participant::Participant(const ParticipantOptions& options) {
   }
 
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
-  factory->get_participant_qos_from_profile(kParticipantProfile, qos);  // keeps qos if absent
+  const bool has_participant_profile = factory->get_participant_qos_from_profile(
+                                           kParticipantProfile, qos) == ReturnCode_t::RETCODE_OK;
   if (!options.name.empty()) qos.name(options.name);
   security_ = inspect_security(qos, qos_source_ + ": participant profile " + kParticipantProfile);
   log::info("security: ", security_.description);
@@ -82,6 +107,12 @@ Participant::Participant(const ParticipantOptions& options) {
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     destroy();
     throw ResourceError("cannot create the DDS publisher or subscriber");
+  }
+  if (const std::string missing = missing_profiles(
+          has_participant_profile, [this](const std::string& t) { return reader_qos(t); });
+      !missing.empty()) {
+    destroy();
+    throw ConfigError(qos_source_, missing + " (" + kExpectedProfiles + ")");
   }
 }
 
