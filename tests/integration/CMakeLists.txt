@@ -18,6 +18,7 @@ endfunction()
 
 integration_test(integration_pipeline pipeline_test.cpp 60 teleop::dds)
 integration_test(integration_lifecycle lifecycle_test.cpp 30)
+integration_test(integration_refusal refusal_test.cpp 300)
 integration_test(integration_map map_test.cpp 30 teleop::mapping)
 integration_test(integration_demo demo_test.cpp 90 nlohmann_json::nlohmann_json)
 integration_test(integration_delay delay_test.cpp 60 teleop::dds)

@@ -6,9 +6,16 @@ teleop_test(unit_core_log SOURCES core/log_test.cpp LIBS teleop::core)
 teleop_test(unit_core_shutdown SOURCES core/shutdown_test.cpp LIBS teleop::core)
 teleop_test(unit_core_stats SOURCES core/stats_test.cpp LIBS teleop::core)
 teleop_test(unit_core_time SOURCES core/time_test.cpp LIBS teleop::core)
+teleop_test(unit_core_file SOURCES core/file_test.cpp LIBS teleop::core)
+teleop_test(unit_core_format SOURCES core/format_test.cpp LIBS teleop::core)
+teleop_test(unit_core_shutdown_early SOURCES core/shutdown_early_test.cpp LIBS teleop::core)
+
+# app
+teleop_test(unit_app_app SOURCES app/app_test.cpp LIBS teleop::app)
 
 # config
 teleop_test(unit_config_config_node SOURCES config/config_node_test.cpp LIBS teleop::config)
+teleop_test(unit_config_yaml SOURCES config/yaml_test.cpp LIBS teleop::config)
 teleop_test(unit_config_mapping_config SOURCES config/mapping_config_test.cpp
             LIBS teleop::config teleop::mapping)
 target_compile_definitions(unit_config_mapping_config PRIVATE
