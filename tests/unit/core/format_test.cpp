@@ -51,7 +51,13 @@ TEST(FormatDouble, RoundTripsRandomBitPatterns) {
     if (!std::isfinite(v)) continue;
     const std::string s = format_double(v);
     ASSERT_EQ(std::strtod(s.c_str(), nullptr), v) << s;
-    // Shortest: as many significant digits as the fewest with which %g reads back.
+    // Shortest: as many significant digits as the fewest with which %g reads back, unless
+    // written as a whole integer, which std::to_chars chooses when that text is shorter
+    // ("-218470626061754144", not "-2.1847062606175414e+17").
+    if (s.find_first_of(".e") == std::string::npos) {
+      EXPECT_LE(s.size(), format_double(v, 17).size()) << s;
+      continue;
+    }
     int fewest = 1;
     char buffer[64];
     for (; fewest < 17; ++fewest) {
