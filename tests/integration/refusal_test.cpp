@@ -64,7 +64,8 @@ void expect_refused(const std::string& executable, const std::vector<std::string
   const auto lines = lines_of(p.stderr_text());
   ASSERT_EQ(lines.size(), 1u) << p.stderr_text();
   for (const auto& needle : needles) {
-    EXPECT_NE(lines[0].find(needle), std::string::npos) << "'" << needle << "' not in: " << lines[0];
+    EXPECT_NE(lines[0].find(needle), std::string::npos)
+        << "'" << needle << "' not in: " << lines[0];
   }
 }
 
@@ -94,15 +95,15 @@ TEST_P(EveryFloatOption, RefusesNanAndTheInfinitiesNamingTheOptionAndTheValue) {
 }
 
 const Executable kExecutables[] = {
-    {"teleop-glove", true},        {"teleop-tracker", true},    {"teleop-mapper", false},
-    {"teleop-hand-server", false}, {"teleop-hand-sim", true},   {"teleop-arm-server", false},
-    {"teleop-map", false},         {"teleop-monitor", true},    {"teleop-record", true},
-    {"teleop-calibrate", true},    {"teleop-train", false},     {"teleop-eval", false},
+    {"teleop-glove", true},        {"teleop-tracker", true},  {"teleop-mapper", false},
+    {"teleop-hand-server", false}, {"teleop-hand-sim", true}, {"teleop-arm-server", false},
+    {"teleop-map", false},         {"teleop-monitor", true},  {"teleop-record", true},
+    {"teleop-calibrate", true},    {"teleop-train", false},   {"teleop-eval", false},
 };
 
 INSTANTIATE_TEST_SUITE_P(Executables, EveryFloatOption, ::testing::ValuesIn(kExecutables),
-                         [](const auto& info) {
-                           std::string n = info.param.name;
+                         [](const auto& param_info) {
+                           std::string n = param_info.param.name;
                            std::replace(n.begin(), n.end(), '-', '_');
                            return n;
                          });
@@ -146,11 +147,11 @@ TEST(QosFile, WithoutTheProjectsProfilesIsRefusedNamingThem) {
       if (line.find("error") != std::string::npos) errors.push_back(line);
     }
     ASSERT_EQ(errors.size(), 1u) << p.stderr_text();
-    for (const std::string needle :
-         {path, "no participant profile teleop_participant",
-          "no deadline on the data_reader QoS of teleop/hand/command", "teleop/arm/command"}) {
-      EXPECT_NE(errors[0].find(needle), std::string::npos) << "'" << needle << "' not in "
-                                                           << errors[0];
+    for (const std::string& needle : std::vector<std::string>{
+             path, "no participant profile teleop_participant",
+             "no deadline on the data_reader QoS of teleop/hand/command", "teleop/arm/command"}) {
+      EXPECT_NE(errors[0].find(needle), std::string::npos)
+          << "'" << needle << "' not in " << errors[0];
     }
   }
 }
@@ -167,8 +168,8 @@ TEST(CanDevice, NamedAndAbsentIsRefusedInsteadOfTheUdpFallback) {
 
 TEST(SlowStart, SigtermDuringTrainingEndsTheProcessAtOnceWritingNothing) {
   const std::string out = temp_path("models");
-  Process p("teleop-train", {"--out-dir", out});
-  std::this_thread::sleep_for(1500ms);  // generating data and training: seconds to minutes
+  Process p("teleop-train", {"--out-dir", out, "--models", "direct"});  // minutes of training
+  std::this_thread::sleep_for(1500ms);
   ASSERT_TRUE(p.running()) << "teleop-train finished too soon for this test: " << p.stderr_text();
   const auto code = p.stop(2s, SIGTERM);  // generous: the handler exits at once
   ASSERT_TRUE(code.has_value()) << "teleop-train did not answer SIGTERM within 2 s";

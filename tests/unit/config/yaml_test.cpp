@@ -63,7 +63,8 @@ TEST(PlainYamlText, RefusesAnAnchorWhereverItIs) {
             "m.yaml: line 2: a YAML anchor (&l): anchors and aliases are not accepted, write the "
             "values out");
   // An alias without its anchor is broken YAML, reported with its line as before.
-  const std::string broken = error_of([] { (void)ConfigNode::parse("a: 1\nb: *none\n", "b.yaml"); });
+  const std::string broken =
+      error_of([] { (void)ConfigNode::parse("a: 1\nb: *none\n", "b.yaml"); });
   EXPECT_EQ(broken.rfind("b.yaml: line 2: invalid YAML", 0), 0u) << broken;
 }
 

@@ -112,9 +112,7 @@ TEST_F(WriteFileAtomic, KeepsTheOldFileAndLeavesNoTemporaryFileWhenAWriteFails) 
 
 TEST_F(WriteFileAtomic, ReplaceFileAtomicPutsAFinishedFileIntoPlace) {
   const std::string p = path("plot.png");
-  {
-    std::ofstream(p + ".tmp") << "png bytes";
-  }
+  { std::ofstream(p + ".tmp") << "png bytes"; }
   replace_file_atomic(p + ".tmp", p);
   EXPECT_EQ(read(p), "png bytes");
   EXPECT_FALSE(fs::exists(p + ".tmp"));

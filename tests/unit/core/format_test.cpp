@@ -80,11 +80,10 @@ TEST(FormatDouble, WithSignificantDigitsIsPrintfsPercentGByteForByte) {
       ASSERT_EQ(format_double(v, digits), expected) << digits << " digits";
     }
   }
-  for (const double v : {0.0, -0.0, 1.0, 1e21, 1e-7, 123456789012345678.0,
-                         std::numeric_limits<double>::infinity(),
-                         std::numeric_limits<double>::quiet_NaN(),
-                         std::numeric_limits<double>::denorm_min(),
-                         std::numeric_limits<double>::max()}) {
+  for (const double v :
+       {0.0, -0.0, 1.0, 1e21, 1e-7, 123456789012345678.0, std::numeric_limits<double>::infinity(),
+        std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::denorm_min(),
+        std::numeric_limits<double>::max()}) {
     std::snprintf(expected, sizeof expected, "%.17g", v);
     EXPECT_EQ(format_double(v, 17), expected);
   }
