@@ -28,6 +28,7 @@ find_library(LIBSVM_LIBRARY svm REQUIRED)  # libsvm-dev: paper 2 SVM training an
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
 include(cmake/TeleopOptions.cmake)
+include(cmake/TeleopAnalysis.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(common)
@@ -36,4 +37,7 @@ add_subdirectory(components)
 if(TELEOP_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TELEOP_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,32 @@
+# Builds for dynamic analysis, each in a build tree of its own (deploy/fuzz.sh, deploy/tsan.sh).
+#
+# TELEOP_FUZZ: libFuzzer targets of the parsers (tests/fuzz/), with AddressSanitizer and
+# UndefinedBehaviorSanitizer; clang++-14 only (libFuzzer is part of clang's runtime).
+# TELEOP_TSAN: ThreadSanitizer on everything built here (Fast DDS itself is Debian's,
+# uninstrumented: tests/tsan.supp says which of its frames are suppressed, and why).
+option(TELEOP_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang++-14)" OFF)
+option(TELEOP_TSAN "Build with ThreadSanitizer" OFF)
+
+if(TELEOP_FUZZ AND TELEOP_TSAN)
+  message(FATAL_ERROR "TELEOP_FUZZ and TELEOP_TSAN need separate build trees")
+endif()
+if((TELEOP_FUZZ OR TELEOP_TSAN) AND TELEOP_SANITIZE)
+  message(FATAL_ERROR "TELEOP_SANITIZE (ASan) cannot be combined with TELEOP_FUZZ or TELEOP_TSAN")
+endif()
+
+if(TELEOP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR CMAKE_CXX_COMPILER_VERSION VERSION_LESS 14)
+    message(FATAL_ERROR "TELEOP_FUZZ needs clang++-14 (-DCMAKE_CXX_COMPILER=clang++-14), "
+                        "got ${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+  endif()
+  # Libraries get the coverage instrumentation without libFuzzer's main(); the fuzz targets
+  # link -fsanitize=fuzzer (tests/fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(TELEOP_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()

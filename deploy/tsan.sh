@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# ThreadSanitizer pass over the tests that run threads: the delay line and the DDS listeners
+# (unit_dds_delay), the session writer (unit_session_session), the logger, the shutdown flag,
+# the UDP CAN bus, and the servers' integration tests (pipeline, hand faults, arm, delay),
+# whose child processes (every component) are instrumented too.
+#   deploy/tsan.sh [--build-only] [ctest args...]
+# Builds build-tsan/ (-fsanitize=thread, g++), only these tests and the executables they start,
+# and runs them with halt_on_error=1 and tests/tsan.supp. Every process writes its reports to
+# build-tsan/tsan/report.<pid>; the script fails (exit 1) when a test fails or any report was
+# written, and prints the reports.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+
+build_only=0
+if [ "${1:-}" = "--build-only" ]; then build_only=1; shift; fi
+
+"$TELEOP_ROOT/deploy/setup.sh"
+build="$TELEOP_ROOT/build-tsan"
+unit_tests=(unit_dds_delay unit_session_session unit_core_log unit_core_shutdown
+            unit_can_udp_loopback_bus)
+integration_tests=(integration_pipeline integration_hand_faults integration_arm integration_delay)
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
+
+start=$(date +%s)
+if [ ! -f "$build/build.ninja" ]; then
+  # -O1 -g: TSan's usual build (at -O0 the integration tests' 1 kHz loops fall far behind).
+  cmake -S "$TELEOP_ROOT" -B "$build" -G Ninja -DTELEOP_TSAN=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" "${launcher[@]}"
+fi
+echo "=== build: $build (ThreadSanitizer; ${unit_tests[*]} ${integration_tests[*]}) ==="
+# The integration tests depend on every component they may start (tests/integration).
+cmake --build "$build" --target "${unit_tests[@]}" "${integration_tests[@]}"
+echo "tsan.sh: build took $(( $(date +%s) - start )) s"
+[ "$build_only" = 1 ] && exit 0
+
+reports="$build/tsan"
+rm -rf "$reports"
+mkdir -p "$reports"
+# halt_on_error=1: the first race ends the process (its exit code then fails the test).
+# second_deadlock_stack=1: both stacks of a lock-order inversion. tests/tsan.supp: frames inside
+# Fast DDS / foonathan / libstdc++ internals only, each with its reason.
+export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:history_size=4:suppressions=$TELEOP_ROOT/tests/tsan.supp:log_path=$reports/report"
+all_tests=("${unit_tests[@]}" "${integration_tests[@]}")
+pattern="^($(IFS='|'; echo "${all_tests[*]}"))\\."
+run_start=$(date +%s)
+status=0
+(cd "$build" && ctest --output-on-failure -j "$(nproc)" -R "$pattern" "$@") || status=$?
+echo "tsan.sh: tests took $(( $(date +%s) - run_start )) s"
+
+shopt -s nullglob
+found=("$reports"/report.*)
+if [ ${#found[@]} -gt 0 ]; then
+  echo "tsan.sh: FAILED: ${#found[@]} process(es) reported (ThreadSanitizer):" >&2
+  for f in "${found[@]}"; do echo "--- $f" >&2; cat "$f" >&2; done
+  exit 1
+fi
+if [ "$status" -ne 0 ]; then
+  echo "tsan.sh: FAILED: a test failed without a ThreadSanitizer report (see above)" >&2
+  exit 1
+fi
+echo "tsan.sh: no data race, no lock-order inversion reported"

@@ -1,0 +1,11 @@
+# teleop-tracker configuration (--config). Values shown are the built-in defaults.
+source: synthetic        # synthetic: a scripted wrist circling, dead-man held 4 s / released 1 s; replay: replay_file
+replay_file: ""          # replay: CSV stamp_ns,x,y,z,qw,qx,qy,qz,deadman (docs/arm.md), or a recorded
+                         # session's folder or wrist.csv (docs/session.md), at its recorded spacing
+replay_speed: 1.0        # replay: 2 plays twice as fast
+rate_hz: 100.0           # Hz
+duration_s: 0.0          # s; 0: until SIGINT/SIGTERM
+synthetic:
+  radius_m: 0.10         # circle radius, m
+  period_s: 8.0          # one circle, s
+  release_every_s: 5.0   # the dead-man switch is released for 1 s in every this many s
