@@ -7,6 +7,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -105,6 +106,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (const auto& entry : raw) {
     if (!entry.second.IsScalar()) continue;
+    // yaml-cpp's emitter rewrites invalid UTF-8 and control bytes (not ours): printable ASCII
+    // scalars only.
+    const std::string& scalar = entry.second.Scalar();
+    if (std::any_of(scalar.begin(), scalar.end(), [](char ch) { return ch < 0x20 || ch > 0x7e; })) {
+      continue;
+    }
     const std::string key = entry.first.Scalar();
     std::string a = "unset", b = "unset";
     root->get<std::string>(key, a);

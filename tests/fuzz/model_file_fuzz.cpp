@@ -7,9 +7,9 @@
 //
 // Invariants: only ModelError leaves a reader, naming the file; an accepted model written out
 // again reads back to the same text; an SVM classifies a finite sample into one of its labels;
-// the gesture and direct mappings built from an accepted model give, for finite glove angles,
-// a gesture in 1..3 and progress and motor commands in [0, 1] (a model that could command NaN
-// must be refused when it is read).
+// the gesture and direct mappings built from an accepted model either refuse a sample of
+// finite glove angles or give a gesture in 1..3 and progress and motor commands in [0, 1]
+// (never NaN).
 
 #include <cmath>
 #include <cstdio>
@@ -83,9 +83,8 @@ void read_all(const std::string& text, std::string_view bytes) {
     const tg::GestureMapping mapping(std::move(m), tg::default_adapt_waypoints());
     for (const auto& in : {x, std::vector<double>(tg::kGloveAngles, 0.0),
                            std::vector<double>(tg::kGloveAngles, 1e6)}) {
-      const auto r = mapping.map(in);
-      FUZZ_CHECK(r.has_value());
-      check_learned(*r, true);
+      // nullopt (refused) is allowed for any model; what is returned must be in range.
+      if (const auto r = mapping.map(in)) check_learned(*r, true);
     }
   });
   expect_model_errors_only([&] {
@@ -97,9 +96,7 @@ void read_all(const std::string& text, std::string_view bytes) {
     const auto x = angles_from(bytes, tg::kGloveAngles);
     for (const auto& in : {x, std::vector<double>(tg::kGloveAngles, 0.0),
                            std::vector<double>(tg::kGloveAngles, 1e6)}) {
-      const auto r = mapping.map(in);
-      FUZZ_CHECK(r.has_value());
-      check_learned(*r, false);
+      if (const auto r = mapping.map(in)) check_learned(*r, false);
     }
   });
   expect_model_errors_only([&] {

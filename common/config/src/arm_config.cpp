@@ -10,6 +10,9 @@ namespace {
 
 /// The IDL's ArmState carries at most 16 joints.
 constexpr std::size_t kMaxJoints = 16;
+/// Bound of every DH length and flange offset, in m: beyond any arm, and small enough that
+/// forward kinematics stays finite (lengths near 1e308 overflow to inf and NaN poses).
+constexpr double kMaxLengthM = 10.0;
 
 std::string format_number(double v) {
   std::ostringstream out;
@@ -34,9 +37,10 @@ std::vector<double> limit_column(const kinematics::ArmModel& m,
   return out;
 }
 
-void read_vec3(ConfigNode& node, const char* key, Eigen::Vector3d& v) {
+void read_vec3(ConfigNode& node, const char* key, Eigen::Vector3d& v,
+               const Check<double>& check = {}) {
   std::array<double, 3> a{v.x(), v.y(), v.z()};
-  node.get_array<double, 3>(key, a);
+  node.get_array<double, 3>(key, a, check);
   v = Eigen::Vector3d(a[0], a[1], a[2]);
 }
 
@@ -53,7 +57,7 @@ void read_arm(ConfigNode arm, ArmServerConfig& out) {
 
   ConfigNode dh = arm.child("dh");
   std::vector<double> a = column(m, &kinematics::DhJoint::a);
-  dh.get_list<double>("a_m", a, std::nullopt);
+  dh.get_list<double>("a_m", a, std::nullopt, in_range(-kMaxLengthM, kMaxLengthM));
   if (a.empty() || a.size() > kMaxJoints) {
     dh.fail("a_m", "a list of " + std::to_string(a.size()),
             "a list of 1 to " + std::to_string(kMaxJoints) + " joints");
@@ -71,7 +75,8 @@ void read_arm(ConfigNode arm, ArmServerConfig& out) {
     return v;
   };
   const std::vector<double> alpha = list(dh, "alpha_rad", column(m, &kinematics::DhJoint::alpha));
-  const std::vector<double> d = list(dh, "d_m", column(m, &kinematics::DhJoint::d));
+  const std::vector<double> d =
+      list(dh, "d_m", column(m, &kinematics::DhJoint::d), in_range(-kMaxLengthM, kMaxLengthM));
   const std::vector<double> offset =
       list(dh, "theta_offset_rad", column(m, &kinematics::DhJoint::theta_offset));
   dh.finish();
@@ -102,7 +107,7 @@ void read_arm(ConfigNode arm, ArmServerConfig& out) {
   Eigen::Vector3d flange_xyz = m.flange.translation();
   Eigen::Vector3d flange_rpy = m.flange.linear().eulerAngles(2, 1, 0).reverse();
   if (m.flange.linear().isIdentity()) flange_rpy.setZero();
-  read_vec3(arm, "flange_xyz_m", flange_xyz);
+  read_vec3(arm, "flange_xyz_m", flange_xyz, in_range(-kMaxLengthM, kMaxLengthM));
   read_vec3(arm, "flange_rpy_rad", flange_rpy);
   m.flange = Eigen::Translation3d(flange_xyz) *
              Eigen::AngleAxisd(flange_rpy.z(), Eigen::Vector3d::UnitZ()) *

@@ -139,6 +139,9 @@ std::optional<LearnedResult> DirectMapping::map(std::span<const double> angles) 
     model_.nets[i].predict(std::span<const double>(in, g.inputs.size()),
                            std::span<double>(out, g.outputs.size()));
     for (std::size_t k = 0; k < g.outputs.size(); ++k) {
+      // Finite angles far outside the training range (or a model with huge weights) can
+      // overflow to inf - inf: never command NaN, refuse the sample (std::clamp keeps NaN).
+      if (!std::isfinite(out[k])) return std::nullopt;
       r.motors[g.outputs[k]] = std::clamp(out[k], 0.0, 1.0);
     }
   }

@@ -99,6 +99,8 @@ std::optional<LearnedResult> GestureMapping::map(std::span<const double> angles)
   LearnedResult r;
   const Gesture g = classify(angles);
   r.gesture = static_cast<int>(g);
+  // As in DirectMapping::map: a regression that overflows is refused, never played back.
+  if (!std::isfinite(model_.progress[index_of(g)].predict(angles))) return std::nullopt;
   r.progress = progress(g, angles);
   r.motors = playback(waypoints_, g, r.progress);
   return r;

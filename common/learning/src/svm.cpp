@@ -151,10 +151,14 @@ SvmModel SvmModel::read(ModelReader& r) {
     m.nsv_.push_back(static_cast<int>(v));
   }
   m.rho_ = r.numbers("svm_rho", k * (k - 1) / 2);
+  // Read the vectors before sizing anything by svm_dims: a short file that claims 1e6
+  // vectors of 1024 features must be refused, not first allocate 8 GB.
+  std::vector<std::vector<double>> rows;
+  for (std::size_t s = 0; s < l; ++s) rows.push_back(r.numbers("sv", k - 1 + d));
   m.sv_.resize(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(l));
   m.coef_.resize(static_cast<Eigen::Index>(k - 1), static_cast<Eigen::Index>(l));
   for (std::size_t s = 0; s < l; ++s) {
-    const auto row = r.numbers("sv", k - 1 + d);
+    const std::vector<double>& row = rows[s];
     for (std::size_t c = 0; c + 1 < k; ++c)
       m.coef_(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = row[c];
     for (std::size_t f = 0; f < d; ++f)

@@ -1,11 +1,22 @@
 #include "teleop/mapping/hybrid.hpp"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace teleop::mapping {
 namespace {
 
 constexpr double kSPerNs = 1e-9;
+
+/// Seconds from `from_ns` to `to_ns`, 0 when `to_ns` is not later. The difference is taken in
+/// unsigned arithmetic: stamps come from input files and the network, and the difference of two
+/// arbitrary int64 stamps can overflow int64.
+double elapsed_s(std::int64_t from_ns, std::int64_t to_ns) {
+  if (to_ns <= from_ns) return 0.0;
+  return static_cast<double>(static_cast<std::uint64_t>(to_ns) -
+                             static_cast<std::uint64_t>(from_ns)) *
+         kSPerNs;
+}
 
 }  // namespace
 
@@ -136,8 +147,7 @@ void HybridMapping::shape_output(MappingResult& r, std::int64_t stamp_ns) {
       blend_from_ = last_output_;
     }
     if (blending_) {
-      const double s = std::max(0.0, static_cast<double>(stamp_ns - blend_start_ns_) * kSPerNs) /
-                       hybrid_.blend_s;
+      const double s = elapsed_s(blend_start_ns_, stamp_ns) / hybrid_.blend_s;
       if (s >= 1.0) {
         blending_ = false;
       } else {
@@ -147,8 +157,7 @@ void HybridMapping::shape_output(MappingResult& r, std::int64_t stamp_ns) {
       }
     }
     if (hybrid_.max_joint_speed_rad_s > 0.0) {
-      const double dt_s =
-          static_cast<double>(std::max<std::int64_t>(0, stamp_ns - last_stamp_ns_)) * kSPerNs;
+      const double dt_s = elapsed_s(last_stamp_ns_, stamp_ns);
       const double max_step = hybrid_.max_joint_speed_rad_s * dt_s;
       for (std::size_t j = 0; j < kSahJointCount; ++j) {
         out[j] = std::clamp(out[j], last_output_[j] - max_step, last_output_[j] + max_step);

@@ -96,6 +96,17 @@ TEST_F(ArmConfigTest, RejectsAnotherJointCountWithoutEveryList) {
             "arm.dh.alpha_rad: got nothing, expected a list of 2 values (the arm has 2 joints)");
 }
 
+// Lengths near 1e308 gave inf and NaN flange poses from an accepted config (found by
+// tests/fuzz/arm_config_fuzz).
+TEST_F(ArmConfigTest, RejectsLengthsBeyondTenMetres) {
+  EXPECT_EQ(message_for("arm: {dh: {a_m: [1.7e308, 1.7e308, 0, 0.0825, -0.0825, 0, 0.088]}}\n"),
+            "arm.dh.a_m[0]: got '1.7e308', expected a number in [-10, 10]");
+  EXPECT_EQ(message_for("arm: {dh: {d_m: [0.333, 0, 0.316, 0, 11, 0, 0]}}\n"),
+            "arm.dh.d_m[4]: got '11', expected a number in [-10, 10]");
+  EXPECT_EQ(message_for("arm: {flange_xyz_m: [0, 0, -20]}\n"),
+            "arm.flange_xyz_m[2]: got '-20', expected a number in [-10, 10]");
+}
+
 TEST_F(ArmConfigTest, RejectsAListOfTheWrongLength) {
   EXPECT_EQ(message_for("arm: {limits: {qd_max_rad_s: [1, 2, 3]}}\n"),
             "arm.limits.qd_max_rad_s: got a list of 3, expected a list of 7 elements");

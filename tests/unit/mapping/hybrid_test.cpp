@@ -281,6 +281,30 @@ TEST(HybridRateLimit, BoundsEveryJointStepByMaxSpeedTimesDt) {
   EXPECT_NEAR(next->joints[kIndexProximal] - first->joints[kIndexProximal], 0.02, 1e-12);
 }
 
+// Stamps come from files and the network: the rate limit and the blend take the time between
+// any two int64 stamps without overflowing (found by tests/fuzz/map_glove_csv_fuzz).
+TEST(HybridRateLimit, TreatsTheWholeInt64StampRangeAsElapsedTime) {
+  HybridConfig h;
+  h.max_joint_speed_rad_s = 2.0;
+  HybridMapping m = make(MappingKind::kHybrid, h);
+  const auto first = m.step(raw_of(free_posture(0.0)), std::numeric_limits<std::int64_t>::min());
+  const auto next = m.step(raw_of(free_posture(1.0)), std::numeric_limits<std::int64_t>::max());
+  const auto unlimited = make(MappingKind::kHybrid).step(raw_of(free_posture(1.0)), 0);
+  EXPECT_NE(first->joints, unlimited->joints);
+  EXPECT_EQ(next->joints, unlimited->joints);  // 584 years passed: the limit does not bind
+}
+
+TEST(HybridBlend, TreatsTheWholeInt64StampRangeAsElapsedTime) {
+  HybridConfig h;
+  h.blend_s = 0.1;
+  HybridMapping m = make(MappingKind::kHybrid, h);
+  (void)m.step(raw_of(free_posture()), 0);
+  (void)m.step(raw_of(tie_posture(0.3)), std::numeric_limits<std::int64_t>::min());  // blend starts
+  const auto done = m.step(raw_of(tie_posture(0.3)), std::numeric_limits<std::int64_t>::max());
+  const SahJoints target = pose_mapping(GraspType::kTIe, 0.3, PoseConfig{});
+  for (std::size_t j = 0; j < kSahJointCount; ++j) EXPECT_NEAR(done->joints[j], target[j], kEps);
+}
+
 struct Scenario {
   const char* name;
   MappingKind kind;

@@ -41,7 +41,8 @@ class DirectMapping {
   /// @throws learning::ModelError when the model's groups differ from `groups` (the config).
   DirectMapping(DirectModel model, const std::vector<FingerGroup>& groups,
                 const std::string& file = "direct model");
-  /// nullopt when `angles` has not 20 values or one is not finite. Motors saturate to [0, 1].
+  /// nullopt when `angles` has not 20 values or one is not finite, or a network's output is
+  /// not finite for them. Motors saturate to [0, 1].
   [[nodiscard]] std::optional<LearnedResult> map(std::span<const double> angles) const;
 
  private:

@@ -61,7 +61,8 @@ struct LearnedResult {
 class GestureMapping {
  public:
   GestureMapping(GestureModel model, const Waypoints& waypoints);
-  /// nullopt when `angles` has not 20 values or one is not finite.
+  /// nullopt when `angles` has not 20 values or one is not finite, or the progress regression
+  /// is not finite for them.
   [[nodiscard]] std::optional<LearnedResult> map(std::span<const double> angles) const;
   Gesture classify(std::span<const double> angles) const;
   double progress(Gesture g, std::span<const double> angles) const;
