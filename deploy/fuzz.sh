@@ -36,10 +36,10 @@ launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 start=$(date +%s)
 if [ ! -f "$build/build.ninja" ]; then
-  # -O1 -g: the usual sanitizer build. No tests, no components: only the fuzz targets' libraries.
+  # -O1 -g1 (line tables): the usual sanitizer build. No tests, no components: only the fuzz targets' libraries.
   cmake -S "$TELEOP_ROOT" -B "$build" -G Ninja -DTELEOP_FUZZ=ON -DTELEOP_BUILD_TESTS=OFF \
     -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" "${launcher[@]}"
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" "${launcher[@]}"
 fi
 echo "=== build: $build (target fuzz) ==="
 cmake --build "$build" --target fuzz

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test: once in a normal build with
 # warnings as errors, then again with AddressSanitizer and UndefinedBehaviorSanitizer.
+# Then the libFuzzer targets for a bounded time each (deploy/fuzz.sh) and ThreadSanitizer
+# over the threaded unit tests (deploy/tsan.sh --unit-only; deploy/tsan.sh alone also runs the
+# servers' integration tests under TSan, a build as long as the whole project's).
 #   deploy/test.sh [--no-sanitize] [ctest args...]
+#     --no-sanitize   the normal build and its tests only
 # Prints how long each phase took, and the total, at the end.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
@@ -27,6 +31,9 @@ trap print_phases EXIT
 
 "$TELEOP_ROOT/deploy/setup.sh"
 jobs=$(nproc)
+# A compiler cache, when one is installed, kept inside the build folder (so a second run of
+# this script rebuilds in seconds, and nothing outside the clone changes what a run costs).
+export CCACHE_DIR="${CCACHE_DIR:-$TELEOP_ROOT/build/.ccache}"
 phase_done setup
 
 echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
@@ -59,4 +66,10 @@ if [ "$sanitize" = 1 ]; then
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j "$jobs" "$@")
   phase_done "tests (sanitizers)"
+  echo "=== fuzzing: deploy/fuzz.sh --seconds 10 ==="
+  "$TELEOP_ROOT/deploy/fuzz.sh" --seconds 10
+  phase_done "fuzzing"
+  echo "=== ThreadSanitizer: deploy/tsan.sh --unit-only ==="
+  "$TELEOP_ROOT/deploy/tsan.sh" --unit-only
+  phase_done "ThreadSanitizer (unit)"
 fi

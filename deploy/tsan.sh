@@ -3,7 +3,9 @@
 # (unit_dds_delay), the session writer (unit_session_session), the logger, the shutdown flag,
 # the UDP CAN bus, and the servers' integration tests (pipeline, hand faults, arm, delay),
 # whose child processes (every component) are instrumented too.
-#   deploy/tsan.sh [--build-only] [ctest args...]
+#   deploy/tsan.sh [--build-only] [--unit-only] [ctest args...]
+#     --unit-only   only the unit tests (deploy/test.sh's quick pass; the integration tests
+#                   pull in every component, a build as long as the whole project's)
 # Builds build-tsan/ (-fsanitize=thread, g++), only these tests and the executables they start,
 # and runs them with halt_on_error=1 and tests/tsan.supp. Every process writes its reports to
 # build-tsan/tsan/report.<pid>; the script fails (exit 1) when a test fails or any report was
@@ -12,21 +14,30 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 build_only=0
-if [ "${1:-}" = "--build-only" ]; then build_only=1; shift; fi
+unit_only=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --build-only) build_only=1; shift ;;
+    --unit-only) unit_only=1; shift ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) break ;;
+  esac
+done
 
 "$TELEOP_ROOT/deploy/setup.sh"
 build="$TELEOP_ROOT/build-tsan"
 unit_tests=(unit_dds_delay unit_session_session unit_core_log unit_core_shutdown
             unit_can_udp_loopback_bus)
 integration_tests=(integration_pipeline integration_hand_faults integration_arm integration_delay)
+[ "$unit_only" = 0 ] || integration_tests=()
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 
 start=$(date +%s)
 if [ ! -f "$build/build.ninja" ]; then
-  # -O1 -g: TSan's usual build (at -O0 the integration tests' 1 kHz loops fall far behind).
+  # -O1 -g1: TSan's usual build (line tables name file and line) (at -O0 the integration tests' 1 kHz loops fall far behind).
   cmake -S "$TELEOP_ROOT" -B "$build" -G Ninja -DTELEOP_TSAN=ON \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" "${launcher[@]}"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" "${launcher[@]}"
 fi
 echo "=== build: $build (ThreadSanitizer; ${unit_tests[*]} ${integration_tests[*]}) ==="
 # The integration tests depend on every component they may start (tests/integration).
