@@ -1,6 +1,7 @@
-# Libraries of the project; dependencies point one way: core <- config, dds, mapping, kinematics, can, synthetic.
+# Libraries of the project; dependencies point one way: core <- csv, config, dds, mapping, kinematics, can, synthetic <- pipeline.
 # Nothing here includes components/.
 add_subdirectory(core)
+add_subdirectory(csv)
 add_subdirectory(config)
 add_subdirectory(kinematics)
 add_subdirectory(mapping)
@@ -11,4 +12,5 @@ add_subdirectory(can)
 add_subdirectory(synthetic)
 add_subdirectory(dds)
 add_subdirectory(session)
+add_subdirectory(pipeline)
 add_subdirectory(app)

@@ -10,7 +10,7 @@ teleop_component(teleop-glove SOURCES glove/main.cpp
 teleop_component(teleop-tracker SOURCES tracker/main.cpp
   LIBS teleop::dds teleop::config teleop::synthetic teleop::session)
 teleop_component(teleop-mapper SOURCES mapper/main.cpp
-  LIBS teleop::dds teleop::config teleop::mapping)
+  LIBS teleop::dds teleop::config teleop::mapping teleop::pipeline)
 teleop_component(teleop-hand-server SOURCES hand_server/main.cpp
   LIBS teleop::dds teleop::config teleop::can teleop::mapping)
 teleop_component(teleop-hand-sim SOURCES hand_sim/main.cpp
@@ -18,7 +18,7 @@ teleop_component(teleop-hand-sim SOURCES hand_sim/main.cpp
 teleop_component(teleop-arm-server SOURCES arm_server/main.cpp
   LIBS teleop::dds teleop::config teleop::kinematics)
 teleop_component(teleop-map SOURCES map/main.cpp
-  LIBS teleop::config teleop::mapping teleop::session teleop::gesture)
+  LIBS teleop::config teleop::pipeline teleop::session teleop::csv)
 teleop_component(teleop-monitor SOURCES monitor/main.cpp
   LIBS teleop::dds teleop::config teleop::session nlohmann_json::nlohmann_json)
 teleop_component(teleop-record SOURCES record/main.cpp

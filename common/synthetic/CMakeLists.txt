@@ -8,4 +8,4 @@ add_library(teleop_synthetic STATIC
   src/wrist_replay.cpp)
 add_library(teleop::synthetic ALIAS teleop_synthetic)
 target_include_directories(teleop_synthetic PUBLIC include)
-target_link_libraries(teleop_synthetic PUBLIC Eigen3::Eigen teleop::core teleop::mapping PRIVATE teleop::calibration teleop::warnings)
+target_link_libraries(teleop_synthetic PUBLIC Eigen3::Eigen teleop::core teleop::mapping PRIVATE teleop::calibration teleop::csv teleop::warnings)

@@ -159,15 +159,16 @@ class GloveComponent {
     }
   }
 
-  /// Each recorded sample is due at its recorded stamp's offset from the first one, divided
-  /// by the speed; a long pause in the recording is waited out interruptibly.
+  /// Each recorded sample is due at its replay time (its stamp's offset from its source's
+  /// first stamp, session.hpp) divided by the speed; a long pause in the recording is waited
+  /// out interruptibly. The reader checked every stamp against the manifest's span and
+  /// replay times never go back, so no wait is longer than the session.
   void run_replay() {
     const std::int64_t start = monotonic_ns();
-    const std::int64_t first = replay_.front().header.stamp_ns;
     const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
     for (session::RecordedGlove& g : replay_) {
-      const auto offset = static_cast<std::int64_t>(
-          static_cast<double>(g.header.stamp_ns - first) / config_.replay_speed);
+      const auto offset = static_cast<std::int64_t>(static_cast<double>(g.header.replay_ns) /
+                                                    config_.replay_speed);
       if (end > 0 && offset >= end) break;
       const std::int64_t due = start + std::max<std::int64_t>(offset, 0);
       const std::int64_t wait = due - monotonic_ns();

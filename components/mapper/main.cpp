@@ -1,6 +1,7 @@
 // teleop-mapper: glove samples -> hand commands, wrist poses -> arm commands.
-// The mapping itself is teleop::mapping (pure code, shared with teleop-map); this component
-// only moves samples between DDS and those functions.
+// The hand mapping is teleop::pipeline's HandPipeline (pure code, the same object teleop-map
+// runs) and the wrist mapping teleop::mapping's; this component only moves samples between
+// DDS and them.
 
 #include <atomic>
 #include <mutex>
@@ -13,49 +14,20 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
-#include "teleop/gesture/direct.hpp"
-#include "teleop/gesture/gesture.hpp"
-#include "teleop/mapping/hybrid.hpp"
+#include "teleop/pipeline/hand_pipeline.hpp"
 #include "teleop/mapping/relative_wrist.hpp"
 #include "teleop/mapping/wrist.hpp"
 
 namespace teleop::mapper {
 namespace {
 
-/// Paper 2's mappings (--mapping gesture|direct), models loaded before the component starts;
-/// when one is set, glove samples go to it instead of paper 1's mapping.
-struct LearnedMappings {
-  std::optional<gesture::GestureMapping> gesture;
-  std::optional<gesture::DirectMapping> direct;
-  bool active() const { return gesture || direct; }
-};
-
-/// Loads the models `name` (gesture or direct) needs. A missing, corrupt or mismatched model
-/// file is bad configuration (exit 2).
-LearnedMappings load_learned(const std::string& name, const config::MappingConfig& config,
-                             const std::string& config_file) {
-  LearnedMappings m;
-  const auto& l = config.learned;
-  try {
-    if (name == "gesture") {
-      m.gesture.emplace(gesture::load_gesture_model(l.gesture_model), l.waypoints);
-    } else if (name == "direct") {
-      m.direct.emplace(gesture::load_direct_model(l.direct_model), l.groups, l.direct_model);
-    }
-  } catch (const learning::ModelError& e) {
-    throw ConfigError(config_file.empty() ? "(built-in defaults)" : config_file, e.what());
-  }
-  return m;
-}
-
 class MapperComponent {
  public:
-  MapperComponent(const config::MappingConfig& config, mapping::MappingKind kind,
-                  LearnedMappings learned, const dds::ParticipantOptions& options)
+  /// @throws teleop::ConfigError (a bad mapping or model file, HandPipeline).
+  MapperComponent(const config::MappingConfig& config, const std::string& mapping,
+                  const std::string& config_file, const dds::ParticipantOptions& options)
       : config_(config),
-        kind_(kind),
-        learned_(std::move(learned)),
-        hand_mapping_(kind, config.joint_space, config.fuzzy, config.poses, config.hybrid),
+        hand_(mapping, config, config_file),
         name_(options.name),
         wrist_mapping_(config.wrist),
         participant_(options),
@@ -71,7 +43,7 @@ class MapperComponent {
   MapperComponent& operator=(const MapperComponent&) = delete;
 
   void run() {
-    log::info("mapping ", dds::kGlove.name, " -> ", dds::kHandCommand.name, " (", mapping_name(),
+    log::info("mapping ", dds::kGlove.name, " -> ", dds::kHandCommand.name, " (", hand_.mapping(),
               " mapping) and ", dds::kWrist.name, " -> ", dds::kArmCommand.name,
               " (QoS: ", participant_.qos_source(), ")");
     while (!wait_for_shutdown(kNsPerS)) {
@@ -85,46 +57,36 @@ class MapperComponent {
   }
 
  private:
-  std::string mapping_name() const {
-    if (learned_.gesture) return "gesture";
-    if (learned_.direct) return "direct";
-    return std::string(mapping::mapping_kind_name(kind_));
-  }
-
-  /// Paper 2: 20 glove joint angles -> gesture, progress and 12 ADAPT motor commands.
-  void on_learned_glove(const GloveSample& in) {
-    if (in.model() != GLOVE_JOINT_ANGLES20) return reject_glove(in, "not 20 glove joint angles");
-    const auto r =
-        learned_.gesture ? learned_.gesture->map(in.values()) : learned_.direct->map(in.values());
-    if (!r) return reject_glove(in, "wrong angle count or non-finite value");
-    HandCommand out;
-    fill_header(out.header(), hand_seq_, in.header().origin_stamp_ns());
-    out.mode(learned_.gesture ? MODE_GESTURE : MODE_DIRECT);
-    out.grasp_type(r->gesture);
-    out.progress(r->progress);
-    out.joints(std::vector<double>(r->motors.begin(), r->motors.end()));
-    if (!hand_writer_.write(out)) log::warn("hand command write failed");
-  }
-
+  /// One glove sample through the pipeline teleop-map runs, timed by the glove's stamp; its
+  /// state is guarded in case the reader ever calls back from more than one thread.
   void on_glove(const GloveSample& in) {
-    if (learned_.active()) return on_learned_glove(in);
-    if (in.model() != GLOVE_CYBERGLOVE_RAW22) return reject_glove(in, "not a raw CyberGlove");
-    std::optional<mapping::MappingResult> r;
-    {
-      // The same HybridMapping teleop-map runs, timed by the glove's stamp; its state is
-      // guarded in case the reader ever calls back from more than one thread.
-      const std::lock_guard<std::mutex> lock(hand_mutex_);
-      r = hand_mapping_.step(in.values(), in.header().stamp_ns());
-    }
-    if (!r) return reject_glove(in, "wrong channel count or non-finite value");
+    const auto glove = in.model() == GLOVE_JOINT_ANGLES20 ? pipeline::GloveKind::kJointAngles20
+                                                          : pipeline::GloveKind::kCyberGloveRaw22;
     HandCommand out;
+    {
+      const std::lock_guard<std::mutex> lock(hand_mutex_);
+      switch (hand_.step(glove, in.values(), in.header().stamp_ns(), hand_out_)) {
+        case pipeline::StepStatus::kOk: break;
+        case pipeline::StepStatus::kWrongGlove:
+          return reject_glove(in, hand_.glove() == pipeline::GloveKind::kJointAngles20
+                                      ? "not 20 glove joint angles"
+                                      : "not a raw CyberGlove");
+        case pipeline::StepStatus::kBadValues:
+          return reject_glove(in, "wrong value count or non-finite value");
+      }
+      switch (hand_out_.mode) {
+        case pipeline::CommandMode::kJoint: out.mode(MODE_JOINT); break;
+        case pipeline::CommandMode::kPose: out.mode(MODE_POSE); break;
+        case pipeline::CommandMode::kGesture: out.mode(MODE_GESTURE); break;
+        case pipeline::CommandMode::kDirect: out.mode(MODE_DIRECT); break;
+      }
+      out.grasp_type(hand_out_.grasp_type);
+      out.progress(hand_out_.progress);
+      out.alpha(hand_out_.alpha);
+      out.joints(hand_out_.joints);
+    }
     fill_header(out.header(), hand_seq_, in.header().origin_stamp_ns());
-    out.mode(r->mode == mapping::OutputMode::kPose ? MODE_POSE : MODE_JOINT);
-    out.grasp_type(mapping::gt_of(r->gt));
-    out.progress(r->progress);
-    out.alpha(r->alpha);
-    out.joints(std::vector<double>(r->joints.begin(), r->joints.end()));
-    if (r->mode == mapping::OutputMode::kPose) ++pose_samples_;
+    if (out.mode() == MODE_POSE) ++pose_samples_;
     if (!hand_writer_.write(out)) log::warn("hand command write failed");
   }
 
@@ -195,10 +157,9 @@ class MapperComponent {
   }
 
   config::MappingConfig config_;
-  mapping::MappingKind kind_;
-  LearnedMappings learned_;  // const after construction: no lock needed
-  std::mutex hand_mutex_;
-  mapping::HybridMapping hand_mapping_;
+  std::mutex hand_mutex_;           // guards the two below
+  pipeline::HandPipeline hand_;
+  pipeline::HandOutput hand_out_;
   std::string name_;
   std::atomic<std::uint64_t> hand_seq_{0};
   std::atomic<std::uint64_t> arm_seq_{0};
@@ -246,9 +207,7 @@ int main(int argc, char** argv) {
     config::MappingConfig config = config::load_mapping_config(common.config);
     log::info("calibration: ",
               config::apply_calibration_option(calibration, common.config, config));
-    const auto kind =
-        mapping::mapping_kind_from_name(mapping).value_or(mapping::MappingKind::kHybrid);
-    MapperComponent mapper(config, kind, load_learned(mapping, config, common.config),
+    MapperComponent mapper(config, mapping, common.config,
                            {common.domain, common.qos, app::instance_name(common, "mapper")});
     mapper.run();
     return app::kExitOk;

@@ -85,6 +85,18 @@ void print_summary(const std::vector<session::TopicSummary>& topics, const std::
       std::printf("  %-22s %llu samples not written: their width differed from the first\n",
                   "", static_cast<unsigned long long>(t.width_mismatch));
     }
+    if (t.sources > 1) {
+      std::printf("  %-22s %llu sources in one file\n", "",
+                  static_cast<unsigned long long>(t.sources));
+    }
+    if (t.restarts > 0) {
+      std::printf("  %-22s %llu seq restarts (a restarted publisher), not counted as lost\n", "",
+                  static_cast<unsigned long long>(t.restarts));
+    }
+    if (t.duplicates > 0) {
+      std::printf("  %-22s %llu repeated seq numbers, not counted as lost\n", "",
+                  static_cast<unsigned long long>(t.duplicates));
+    }
   }
   std::fflush(stdout);
 }

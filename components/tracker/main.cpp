@@ -49,13 +49,19 @@ TrackerConfig load_config(const std::string& path) {
   return c;
 }
 
-/// A recorded session (its folder or wrist.csv) or the plain wrist CSV.
+/// A recorded session (its folder or wrist.csv) or the plain wrist CSV; a file cut mid-line
+/// is read up to its last whole line, and the cut is logged with its line.
 /// @throws teleop::Error / InputError naming the file and line.
 std::vector<synthetic::ReplaySample> load_replay(const std::string& path) {
-  if (!session::is_session(path)) return synthetic::load_wrist_csv(path);
+  if (!session::is_session(path)) {
+    synthetic::WristCsv csv = synthetic::load_wrist_csv(path);
+    if (!csv.cut.empty()) log::warn(csv.cut);
+    return std::move(csv.samples);
+  }
   std::vector<synthetic::ReplaySample> out;
   for (const session::RecordedWrist& w : session::read_wrist(path)) {
-    out.push_back({w.header.stamp_ns, Eigen::Vector3d(w.position[0], w.position[1], w.position[2]),
+    out.push_back({w.header.stamp_ns, w.header.replay_ns,
+                   Eigen::Vector3d(w.position[0], w.position[1], w.position[2]),
                    Eigen::Quaterniond(w.orientation[0], w.orientation[1], w.orientation[2],
                                       w.orientation[3]),
                    w.deadman});
@@ -83,7 +89,7 @@ class TrackerComponent {
     } else {
       log::info("publishing ", dds::kWrist.name, " from ", config_.replay_file, ": ",
                 replay_.size(), " samples over ",
-                static_cast<double>(replay_.back().stamp_ns - replay_.front().stamp_ns) * 1e-9,
+                static_cast<double>(replay_.back().offset_ns) * 1e-9,
                 " s (QoS: ", participant_.qos_source(), ")");
     }
     if (config_.wait_readers > 0) {
@@ -105,15 +111,16 @@ class TrackerComponent {
 
  private:
   /// Publishes the file's samples with their recorded spacing (stamped now, as a live
-  /// tracker would), then returns; --duration cuts it short.
+  /// tracker would), then returns; --duration cuts it short. Each is due at its offset_ns
+  /// (checked by the reader: never back, within the session's span or at most kMaxGapNs
+  /// after the previous line of a plain CSV), so every wait is bounded.
   void run_replay() {
     const std::int64_t start = monotonic_ns();
     const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
     for (const synthetic::ReplaySample& r : replay_) {
       const std::int64_t due =
-          start + static_cast<std::int64_t>(
-                      static_cast<double>(r.stamp_ns - replay_.front().stamp_ns) /
-                      config_.replay_speed);
+          start + static_cast<std::int64_t>(static_cast<double>(r.offset_ns) /
+                                            config_.replay_speed);
       if (end > 0 && due - start >= end) break;
       const std::int64_t wait = due - monotonic_ns();
       if (wait > 0 && wait_for_shutdown(wait)) break;

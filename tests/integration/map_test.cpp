@@ -108,7 +108,8 @@ TEST(TeleopMap, NonNumericValueIsNamedWithItsColumn) {
   const std::string out = temp_path("never.csv");
   Process p("teleop-map", {"--in", in, "--out", out});
   ASSERT_EQ(p.wait(10s), 1);
-  EXPECT_NE(p.stderr_text().find(":2: v9 is not a number: 'x9'"), std::string::npos)
+  EXPECT_NE(p.stderr_text().find(in + ":2: column 'v9': got 'x9', expected a number"),
+            std::string::npos)
       << p.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(out));
 }
@@ -121,6 +122,57 @@ TEST(TeleopMap, WrongHeaderIsRefused) {
   ASSERT_EQ(p.wait(10s), 1);
   EXPECT_NE(p.stderr_text().find(in + ":1:"), std::string::npos) << p.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(TeleopMap, ReadsACsvWithAByteOrderMarkAsTheSameCsvWithout) {
+  const auto samples = random_samples(20);
+  const std::string plain = write_csv("plain.csv", samples);
+  const std::string bom = temp_path("bom.csv");
+  std::ofstream(bom, std::ios::binary) << "\xEF\xBB\xBF" << read_all(plain);
+  const std::string out_plain = temp_path("plain-out.csv");
+  const std::string out_bom = temp_path("bom-out.csv");
+  Process a("teleop-map", {"--in", plain, "--out", out_plain});
+  Process b("teleop-map", {"--in", bom, "--out", out_bom});
+  ASSERT_EQ(a.wait(10s), 0) << a.stderr_text();
+  ASSERT_EQ(b.wait(10s), 0) << b.stderr_text();
+  EXPECT_EQ(read_all(out_bom), read_all(out_plain));
+}
+
+TEST(TeleopMap, AWrongHeaderMessageNamesTheActualDifference) {
+  // 23 columns, the first misnamed: the message names the column, not the count.
+  std::string header = "stamp";
+  for (int c = 0; c < 22; ++c) header += ",v" + std::to_string(c);
+  const std::string in = temp_path("misnamed.csv");
+  std::ofstream(in) << header << "\n";
+  Process p("teleop-map", {"--in", in, "--out", temp_path("never.csv")});
+  ASSERT_EQ(p.wait(10s), 1);
+  EXPECT_NE(p.stderr_text().find(in + ":1: column 1 should be 'stamp_ns', got 'stamp'"),
+            std::string::npos)
+      << p.stderr_text();
+}
+
+TEST(TeleopMap, ReadsAPlainCsvCutMidLineUpToItsLastWholeLineAndReportsTheCut) {
+  const auto samples = random_samples(10);
+  const std::string whole = write_csv("whole.csv", samples);
+  const std::string text = read_all(whole);
+  const std::string cut = temp_path("cut.csv");
+  std::ofstream(cut, std::ios::binary) << text.substr(0, text.size() - 30);  // inside line 11
+  const std::string out = temp_path("cut-out.csv");
+  Process p("teleop-map", {"--mapping", "joint", "--in", cut, "--out", out});
+  ASSERT_EQ(p.wait(10s), 0) << p.stderr_text();
+  EXPECT_NE(p.stderr_text().find(cut + ":11: the file ends inside this line"), std::string::npos)
+      << p.stderr_text();
+  std::ifstream file(out);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(file, line);) ++lines;
+  EXPECT_EQ(lines, 1u + 9u);  // the header and the nine whole sample lines
 }
 
 // --- --mapping fuzzy and hybrid: teleop-map runs the library's HybridMapping ------------------

@@ -1,10 +1,14 @@
 // teleop-mapper (live, over DDS) and teleop-map (offline, over a CSV) give the same commands
-// for the same glove samples: the same mapping code, timed by the samples' stamps.
+// for the same glove samples. Both run the one teleop::pipeline::HandPipeline (its unit test
+// checks it against the mapping libraries); this test checks the two executables end to
+// end: the glove's model and stamp reach the pipeline, the command's mode, grasp type, α,
+// progress and joints reach the topic and the CSV, for every mapping.
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <map>
+#include <set>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -12,6 +16,7 @@
 #include "support/process.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/synthetic/synthetic_gesture.hpp"
 #include "teleop/synthetic/synthetic_glove.hpp"
 
 namespace teleop::testing {
@@ -38,7 +43,10 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
   dds::Reader<HandCommandPubSubType> reader(
       participant, dds::kHandCommand, [&](const HandCommand& c, const dds::SampleMeta&) {
         Command out;
-        out.mode = c.mode() == MODE_POSE ? "pose" : c.mode() == MODE_JOINT ? "joint" : "other";
+        out.mode = c.mode() == MODE_POSE      ? "pose"
+                   : c.mode() == MODE_JOINT   ? "joint"
+                   : c.mode() == MODE_GESTURE ? "gesture"
+                                              : "direct";
         out.gt = c.grasp_type();
         out.alpha = c.alpha();
         out.progress = c.progress();
@@ -51,27 +59,43 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
   ASSERT_TRUE(eventually([&] { return reader.matched() >= 1 && writer.matched() >= 1; }, 10s));
   std::this_thread::sleep_for(300ms);
 
-  // The synthetic operator's whole script (free motion and the nine grasps), 100 Hz stamps.
+  // Paper 1: the synthetic operator's whole script (free motion and the nine grasps); paper 2:
+  // the gesture operator's three gestures in turn; 100 Hz stamps.
+  const bool paper2 = mapping == "gesture" || mapping == "direct";
+  const int channels = paper2 ? 20 : 22;
+  const std::size_t joints = paper2 ? 12 : 13;
   synthetic::SyntheticGloveConfig cfg;
   cfg.free_motion_s = 1.0;
   cfg.grasp_s = 1.0;
   synthetic::SyntheticGlove glove(cfg);
+  synthetic::GestureScriptConfig gcfg;
+  gcfg.close_s = 1.0;
+  gcfg.hold_s = 0.5;
+  gcfg.open_s = 1.0;
+  gcfg.rest_s = 0.3;
+  synthetic::GestureScript gesture(gcfg);
   const std::string csv = temp_path("glove.csv");
   std::ofstream in(csv);
   in.precision(17);
   in << "stamp_ns";
-  for (int c = 0; c < 22; ++c) in << ",v" << c;
+  for (int c = 0; c < channels; ++c) in << ",v" << c;
   in << "\n";
   const std::int64_t t0 = realtime_ns();
   constexpr int kSamples = 1000;
   for (int i = 0; i < kSamples; ++i) {
     const std::int64_t stamp = t0 + i * 10 * kNsPerMs;
-    const std::vector<double> raw = glove.sample(i * 0.01);
+    std::vector<double> raw;
+    if (paper2) {
+      const auto g = gesture.sample(i * 0.01);
+      raw.assign(g.angles.begin(), g.angles.end());
+    } else {
+      raw = glove.sample(i * 0.01);
+    }
     GloveSample s;
     s.header().seq(static_cast<std::uint64_t>(i));
     s.header().stamp_ns(stamp);
     s.header().origin_stamp_ns(stamp);
-    s.model(GLOVE_CYBERGLOVE_RAW22);
+    s.model(paper2 ? GLOVE_JOINT_ANGLES20 : GLOVE_CYBERGLOVE_RAW22);
     s.values(raw);
     s.performed(-1);
     ASSERT_TRUE(writer.write(s));
@@ -94,11 +118,12 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
   std::string line;
   std::getline(file, line);  // header
   int rows = 0, pose_rows = 0;
+  std::set<int> gestures;
   while (std::getline(file, line)) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    ASSERT_EQ(f.size(), 26u);
+    ASSERT_EQ(f.size(), 13u + joints);
     const std::int64_t stamp = std::stoll(f[0]);
     const std::lock_guard lock(mutex);
     ASSERT_TRUE(live.count(stamp)) << "no live command for " << stamp;
@@ -107,18 +132,25 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
     EXPECT_EQ(std::stoi(f[2]), c.gt) << "row " << rows;
     for (int a = 0; a < 9; ++a) EXPECT_EQ(std::stod(f[3 + a]), c.alpha[a]) << "row " << rows;
     EXPECT_EQ(std::stod(f[12]), c.progress) << "row " << rows;
-    ASSERT_EQ(c.joints.size(), 13u);
-    for (int j = 0; j < 13; ++j) EXPECT_EQ(std::stod(f[13 + j]), c.joints[j]) << "row " << rows;
+    ASSERT_EQ(c.joints.size(), joints);
+    for (std::size_t j = 0; j < joints; ++j) {
+      EXPECT_EQ(std::stod(f[13 + j]), c.joints[j]) << "row " << rows;
+    }
+    gestures.insert(c.gt);
     pose_rows += f[1] == "pose" ? 1 : 0;
     ++rows;
   }
   EXPECT_EQ(rows, kSamples);
-  if (mapping != "joint") {
+  if (mapping == "fuzzy" || mapping == "hybrid") {
     EXPECT_GT(pose_rows, 100) << "the script's grasps never reached pose mode";
+  }
+  if (mapping == "gesture") {
+    EXPECT_EQ(gestures, (std::set<int>{1, 2, 3})) << "not every gesture was recognised";
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Mappings, MapperAndMap, ::testing::Values("joint", "fuzzy", "hybrid"));
+INSTANTIATE_TEST_SUITE_P(Mappings, MapperAndMap,
+                         ::testing::Values("joint", "fuzzy", "hybrid", "gesture", "direct"));
 
 }  // namespace
 }  // namespace teleop::testing

@@ -144,6 +144,52 @@ TEST(Session, AReplayOfACorruptedFileFailsNamingFileAndLine) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+/// Replaces the stamp_ns (third field) of line `line` of `path`.
+void set_stamp(const std::string& path, int line, const std::string& stamp) {
+  std::ifstream in(path);
+  std::stringstream all;
+  all << in.rdbuf();
+  std::string text = all.str();
+  std::size_t pos = 0;
+  for (int l = 1; l < line; ++l) pos = text.find('\n', pos) + 1;
+  const std::size_t a = text.find(',', text.find(',', pos) + 1) + 1;
+  text.replace(a, text.find(',', a) - a, stamp);
+  std::ofstream(path, std::ios::trunc) << text;
+}
+
+TEST(Session, AStampOutsideTheSessionsSpanIsRefusedByReplayInspectAndMap) {
+  TestDomain domain;
+  const std::string dir =
+      record_while(domain, "session", {"--duration", "1", "--rate", "50"}, "glove");
+  const std::string path = dir + "/glove.csv";
+  set_stamp(path, 6, "9223372036854775807");
+  const std::string where = path + ":6: column 'stamp_ns': got '9223372036854775807'";
+  // The replay refuses it before publishing anything (it used to wait for ~230 years).
+  Process replay(bin("teleop-glove"), {"--domain", domain.str(), "--source", "replay", dir});
+  EXPECT_EQ(replay.wait(20s), 1);
+  EXPECT_NE(replay.stderr_text().find(where), std::string::npos) << replay.stderr_text();
+  Process inspect(bin("teleop-record"), {"--inspect", dir});
+  EXPECT_EQ(inspect.wait(20s), 1);
+  EXPECT_NE(inspect.stderr_text().find(where), std::string::npos) << inspect.stderr_text();
+  const std::string out = temp_path("commands.csv");
+  Process map(bin("teleop-map"), {"--in", dir, "--out", out});
+  EXPECT_EQ(map.wait(20s), 1);
+  EXPECT_NE(map.stderr_text().find(where), std::string::npos) << map.stderr_text();
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Session, TheTrackerRefusesAWristCsvWhoseStampWouldStallTheReplay) {
+  TestDomain domain;
+  const std::string csv = temp_path("wrist.csv");
+  std::ofstream(csv) << "stamp_ns,x,y,z,qw,qx,qy,qz,deadman\n"
+                        "1000,0.3,0,1,1,0,0,0,1\n"
+                        "9223372036854775807,0.3,0,1,1,0,0,0,1\n";
+  Process tracker(bin("teleop-tracker"), {"--domain", domain.str(), "--replay", csv});
+  EXPECT_EQ(tracker.wait(20s), 1);
+  EXPECT_NE(tracker.stderr_text().find(csv + ":3: column 'stamp_ns'"), std::string::npos)
+      << tracker.stderr_text();
+}
+
 TEST(Session, TeleopMapMapsARecordedSessionsGloveFile) {
   TestDomain domain;
   const std::string dir =

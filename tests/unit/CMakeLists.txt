@@ -41,9 +41,15 @@ teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_security SOURCES dds/security_test.cpp LIBS teleop::dds)
 
+# csv
+teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
+
 # session
-teleop_test(unit_session_csv SOURCES session/csv_test.cpp LIBS teleop::session)
 teleop_test(unit_session_session SOURCES session/session_test.cpp LIBS teleop::session)
+
+# pipeline
+teleop_test(unit_pipeline_hand_pipeline SOURCES pipeline/hand_pipeline_test.cpp
+            LIBS teleop::pipeline teleop::synthetic)
 
 # calibration
 teleop_test(unit_calibration_calibration SOURCES calibration/calibration_test.cpp

@@ -1,34 +1,21 @@
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
+#include "check.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
-#include "count.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::session {
 namespace {
 
+namespace fs = std::filesystem;
+
 constexpr std::array<const char*, 5> kHeaderColumns{"recv_ns", "seq", "stamp_ns",
                                                     "origin_stamp_ns", "source"};
-
-void expect_columns(const CsvTable& t, const std::vector<std::string>& expected) {
-  if (t.columns.size() < expected.size()) {
-    throw InputError(t.path, 1,
-                     "expected at least " + std::to_string(expected.size()) + " columns (" +
-                         expected.front() + ",...," + expected.back() + "), got " +
-                         std::to_string(t.columns.size()));
-  }
-  for (std::size_t i = 0; i < expected.size(); ++i) {
-    if (t.columns[i] != expected[i]) {
-      throw InputError(t.path, 1, "column " + std::to_string(i + 1) + " should be '" +
-                                      expected[i] + "', got '" + t.columns[i] + "'");
-    }
-  }
-}
 
 std::vector<std::string> with_header(std::initializer_list<const char*> rest) {
   std::vector<std::string> c(kHeaderColumns.begin(), kHeaderColumns.end());
@@ -36,41 +23,62 @@ std::vector<std::string> with_header(std::initializer_list<const char*> rest) {
   return c;
 }
 
-/// Reads row `r` of `t`, naming file, line and column on a bad field.
-class RowReader {
- public:
-  RowReader(const CsvTable& t, std::size_t r) : t_(t), r_(r) {}
-  template <typename T>
-  T number(std::size_t col) const {
-    T v{};
-    if (!parse_field(t_.rows[r_][col], v)) bad(col, "a number");
-    return v;
-  }
-  const std::string& text(std::size_t col) const { return t_.rows[r_][col]; }
-  [[noreturn]] void bad(std::size_t col, const std::string& expected) const {
-    throw InputError(t_.path, t_.lines[r_],
-                     "column '" + t_.columns[col] + "': got '" + t_.rows[r_][col] +
-                         "', expected " + expected);
-  }
-  RecordedHeader header() const {
-    return {number<std::int64_t>(0), number<std::uint64_t>(1), number<std::int64_t>(2),
-            number<std::int64_t>(3), text(4), t_.lines[r_]};
-  }
+RecordedHeader header_of(const csv::Row& row) {
+  return {row.number<std::int64_t>(0), row.number<std::uint64_t>(1),
+          row.number<std::int64_t>(2), row.number<std::int64_t>(3), row.text(4), row.line(), 0};
+}
 
- private:
-  const CsvTable& t_;
-  std::size_t r_;
-};
+// ---- The manifest ----
 
-CsvTable read_topic_table(const std::string& path) {
-  CsvTable t = read_csv(path);
-  if (t.truncated_line != 0) {
-    log::warn(path, ":", t.truncated_line,
-              ": the file ends inside this line (an interrupted recording or copy); read up to "
-              "line ",
-              t.truncated_line - 1);
-  }
-  return t;
+std::size_t line_of(const YAML::Node& n) {
+  return n.Mark().is_null() ? 1 : static_cast<std::size_t>(n.Mark().line + 1);
+}
+
+[[noreturn]] void bad_key(const std::string& path, const YAML::Node& n, const std::string& key,
+                          const std::string& expected) {
+  const std::string value = n.IsScalar() ? "'" + n.Scalar() + "'" : "a non-scalar value";
+  throw InputError(path, line_of(n), key + ": got " + value + ", expected " + expected);
+}
+
+YAML::Node required(const std::string& path, const YAML::Node& root, const std::string& key,
+                    const std::string& expected) {
+  const YAML::Node n = root[key];
+  if (!n) throw InputError(path, 1, key + ": missing, expected " + expected);
+  return n;
+}
+
+/// The manifest next to `path` (a session folder or one of its files), if there is one.
+std::optional<Manifest> manifest_for(const std::string& path) {
+  std::error_code ec;
+  std::string dir = fs::is_directory(path, ec) ? path : fs::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  if (!fs::exists(dir + "/manifest.yaml", ec)) return std::nullopt;
+  return read_manifest(dir);
+}
+
+// ---- Topic files ----
+
+template <typename Sample>
+Recording<Sample> finish(csv::Reader& in, std::vector<Sample> samples,
+                         const std::optional<Manifest>& manifest) {
+  Recording<Sample> rec;
+  rec.path = in.path();
+  rec.samples = std::move(samples);
+  rec.summary.id = TopicId::kGlove;
+  detail::Anomalies anomalies(in.path());
+  std::vector<RecordedHeader*> headers;
+  headers.reserve(rec.samples.size());
+  for (Sample& s : rec.samples) headers.push_back(&s.header);
+  detail::check_timeline(in.path(), manifest, headers, rec.summary, anomalies);
+  rec.warnings = anomalies.finish();
+  if (in.cut_line() != 0) rec.warnings.push_back(in.cut_message());
+  return rec;
+}
+
+template <typename Sample>
+std::vector<Sample> logged(Recording<Sample> rec) {
+  for (const std::string& w : rec.warnings) log::warn(w);
+  return std::move(rec.samples);
 }
 
 }  // namespace
@@ -122,89 +130,132 @@ const char* arm_status_name(ArmStatus s) {
 
 bool is_session(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return true;
-  std::ifstream in(path);
-  std::string line;
-  return std::getline(in, line) && line.rfind("recv_ns,", 0) == 0;
+  if (fs::is_directory(path, ec)) return true;
+  try {
+    const csv::Reader in(path);  // the one reader: a byte order mark is skipped
+    return !in.columns().empty() && in.columns().front() == "recv_ns";
+  } catch (const Error&) {
+    return false;  // the caller's own reader names what is wrong with it
+  }
 }
 
 std::string topic_path(const std::string& path, TopicId id) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) return path + "/" + info(id).file;
+  if (fs::is_directory(path, ec)) return path + "/" + info(id).file;
   return path;
 }
 
-std::vector<RecordedGlove> read_glove(const std::string& path) {
-  const CsvTable t = read_topic_table(topic_path(path, TopicId::kGlove));
-  expect_columns(t, with_header({"model", "performed"}));
-  const std::size_t first_value = kHeaderColumns.size() + 2;
-  for (std::size_t c = first_value; c < t.columns.size(); ++c) {
-    if (t.columns[c] != "v" + std::to_string(c - first_value)) {
-      throw InputError(t.path, 1, "column " + std::to_string(c + 1) + " should be 'v" +
-                                      std::to_string(c - first_value) + "', got '" +
-                                      t.columns[c] + "'");
-    }
+Manifest read_manifest(const std::string& dir) {
+  Manifest m;
+  m.path = dir + "/manifest.yaml";
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(m.path);
+  } catch (const YAML::BadFile&) {
+    throw Error(m.path + ": cannot open (is " + dir + " a session folder?)");
+  } catch (const YAML::Exception& e) {
+    throw InputError(m.path, static_cast<std::size_t>(e.mark.line + 1), e.msg);
   }
+  if (!root.IsMap()) {
+    throw InputError(m.path, 1, "expected a map of keys (format, version, status, ...)");
+  }
+  const YAML::Node format = required(m.path, root, "format", "teleop-session");
+  if (!format.IsScalar() || format.Scalar() != "teleop-session") {
+    bad_key(m.path, format, "format", "teleop-session");
+  }
+  const std::string version_text =
+      std::to_string(kFormatVersion) + " (the version of the format this teleop-dds reads)";
+  const YAML::Node version = required(m.path, root, "version", version_text);
+  int v = 0;
+  if (!version.IsScalar() || !csv::parse_field(version.Scalar(), v) || v != kFormatVersion) {
+    bad_key(m.path, version, "version", version_text);
+  }
+  const YAML::Node status = required(m.path, root, "status", "recording or complete");
+  if (!status.IsScalar() || (status.Scalar() != "recording" && status.Scalar() != "complete")) {
+    bad_key(m.path, status, "status", "recording or complete");
+  }
+  m.status = status.Scalar();
+  const YAML::Node start = required(m.path, root, "start_ns", "an integer (ns)");
+  if (!start.IsScalar() || !csv::parse_field(start.Scalar(), m.start_ns)) {
+    bad_key(m.path, start, "start_ns", "an integer (ns)");
+  }
+  if (m.status == "complete") {
+    const std::string expected = "a duration in s, at least 0";
+    const YAML::Node duration = required(m.path, root, "duration_s", expected);
+    double d = 0.0;
+    if (!duration.IsScalar() || !csv::parse_field(duration.Scalar(), d) || !std::isfinite(d) ||
+        d < 0.0 || d > 1e9) {
+      bad_key(m.path, duration, "duration_s", expected);
+    }
+    m.end_ns = m.start_ns + static_cast<std::int64_t>(std::llround(d * 1e9));
+  }
+  return m;
+}
+
+Recording<RecordedGlove> load_glove(const std::string& path) {
+  const std::optional<Manifest> manifest = manifest_for(path);
+  csv::Reader in(topic_path(path, TopicId::kGlove));
+  in.expect_columns(with_header({"model", "performed"}), false);
+  const std::size_t first_value = kHeaderColumns.size() + 2;
+  in.expect_numbered(first_value, "v");
   std::vector<RecordedGlove> out;
-  out.reserve(t.rows.size());
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const RowReader row(t, r);
+  while (const csv::Row* row = in.next()) {
     RecordedGlove g;
-    g.header = row.header();
-    const std::string& model = row.text(5);
+    g.header = header_of(*row);
+    const std::string& model = row->text(5);
     if (model == "cyberglove_raw22") {
       g.model = GLOVE_CYBERGLOVE_RAW22;
     } else if (model == "joint_angles20") {
       g.model = GLOVE_JOINT_ANGLES20;
     } else {
-      row.bad(5, "cyberglove_raw22 or joint_angles20");
+      row->bad(5, "cyberglove_raw22 or joint_angles20");
     }
-    g.performed = row.number<int>(6);
-    for (std::size_t c = first_value; c < t.columns.size(); ++c) {
-      g.values.push_back(row.number<double>(c));
+    if (!out.empty() && g.model != out.front().model) {
+      row->bad(5, std::string(glove_model_name(out.front().model)) + " as on line " +
+                      std::to_string(out.front().header.line) +
+                      " (one glove file holds one glove model)");
+    }
+    g.performed = row->number<int>(6);
+    g.values.reserve(row->size() - first_value);
+    for (std::size_t c = first_value; c < row->size(); ++c) {
+      g.values.push_back(row->number<double>(c));
     }
     out.push_back(std::move(g));
   }
-  return out;
+  Recording<RecordedGlove> rec = finish(in, std::move(out), manifest);
+  rec.summary.id = TopicId::kGlove;
+  return rec;
 }
 
-std::vector<RecordedWrist> read_wrist(const std::string& path) {
-  const CsvTable t = read_topic_table(topic_path(path, TopicId::kWrist));
-  expect_columns(t, with_header({"px", "py", "pz", "qw", "qx", "qy", "qz", "deadman"}));
+Recording<RecordedWrist> load_wrist(const std::string& path) {
+  const std::optional<Manifest> manifest = manifest_for(path);
+  csv::Reader in(topic_path(path, TopicId::kWrist));
+  in.expect_columns(with_header({"px", "py", "pz", "qw", "qx", "qy", "qz", "deadman"}), true);
   std::vector<RecordedWrist> out;
-  out.reserve(t.rows.size());
-  for (std::size_t r = 0; r < t.rows.size(); ++r) {
-    const RowReader row(t, r);
+  while (const csv::Row* row = in.next()) {
     RecordedWrist w;
-    w.header = row.header();
-    for (std::size_t i = 0; i < 3; ++i) w.position[i] = row.number<double>(5 + i);
-    for (std::size_t i = 0; i < 4; ++i) w.orientation[i] = row.number<double>(8 + i);
-    const int deadman = row.number<int>(12);
-    if (deadman != 0 && deadman != 1) row.bad(12, "0 or 1");
+    w.header = header_of(*row);
+    for (std::size_t i = 0; i < 3; ++i) w.position[i] = row->number<double>(5 + i);
+    for (std::size_t i = 0; i < 4; ++i) w.orientation[i] = row->number<double>(8 + i);
+    const int deadman = row->number<int>(12);
+    if (deadman != 0 && deadman != 1) row->bad(12, "0 or 1");
     w.deadman = deadman == 1;
     out.push_back(w);
   }
-  return out;
+  Recording<RecordedWrist> rec = finish(in, std::move(out), manifest);
+  rec.summary.id = TopicId::kWrist;
+  return rec;
 }
 
+std::vector<RecordedGlove> read_glove(const std::string& path) { return logged(load_glove(path)); }
+std::vector<RecordedWrist> read_wrist(const std::string& path) { return logged(load_wrist(path)); }
+
 SessionReport inspect(const std::string& dir) {
-  const std::string manifest_path = dir + "/manifest.yaml";
-  YAML::Node manifest;
-  try {
-    manifest = YAML::LoadFile(manifest_path);
-  } catch (const YAML::BadFile&) {
-    throw Error(manifest_path + ": cannot open (is " + dir + " a session folder?)");
-  } catch (const YAML::Exception& e) {
-    throw InputError(manifest_path, static_cast<std::size_t>(e.mark.line + 1), e.msg);
-  }
-  if (!manifest.IsMap() || !manifest["format"] ||
-      manifest["format"].as<std::string>("") != "teleop-session") {
-    throw Error(manifest_path + ": format: expected teleop-session");
-  }
+  const Manifest manifest = read_manifest(dir);
   SessionReport report;
-  report.status = manifest["status"] ? manifest["status"].as<std::string>("?") : "?";
+  report.status = manifest.status;
   if (report.status != "complete") {
-    report.warnings.push_back(manifest_path + ": status " + report.status +
+    report.warnings.push_back(manifest.path + ": status " + report.status +
                               ": the recorder did not finish (killed?); files hold every row up "
                               "to its last flush");
   }
@@ -212,30 +263,42 @@ SessionReport inspect(const std::string& dir) {
   for (const TopicInfo& t : kTopics) {
     const std::string path = dir + "/" + t.file;
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) continue;
-    TopicSummary sum;
-    sum.id = t.id;
-    if (std::filesystem::file_size(path, ec) == 0) {
+    if (!fs::exists(path, ec)) continue;
+    if (fs::file_size(path, ec) == 0) {
       report.warnings.push_back(path + ": empty (no sample before the recorder stopped)");
+      TopicSummary sum;
+      sum.id = t.id;
       report.topics.push_back(sum);
       continue;
     }
-    const CsvTable table = read_csv(path);
-    expect_columns(table, with_header({}));
-    if (table.truncated_line != 0) {
-      report.warnings.push_back(path + ":" + std::to_string(table.truncated_line) +
-                                ": the file ends inside this line");
+    const auto add = [&](auto rec) {
+      rec.summary.id = t.id;
+      report.topics.push_back(rec.summary);
+      report.warnings.insert(report.warnings.end(), rec.warnings.begin(), rec.warnings.end());
+    };
+    // Glove and wrist files through their readers (every check a replay makes); the other
+    // topics: the header and every number.
+    if (t.id == TopicId::kGlove) {
+      add(load_glove(path));
+      continue;
     }
-    detail::RowCounter counter;
-    for (std::size_t r = 0; r < table.rows.size(); ++r) {
-      const RowReader row(table, r);
-      const RecordedHeader h = row.header();
-      for (std::size_t c = kHeaderColumns.size(); c < table.columns.size(); ++c) {
-        if (text_columns.count(table.columns[c]) == 0) (void)row.number<double>(c);
+    if (t.id == TopicId::kWrist) {
+      add(load_wrist(path));
+      continue;
+    }
+    csv::Reader in(path);
+    in.expect_columns(with_header({}), false);
+    struct Row {
+      RecordedHeader header;
+    };
+    std::vector<Row> rows;
+    while (const csv::Row* row = in.next()) {
+      rows.push_back({header_of(*row)});
+      for (std::size_t c = kHeaderColumns.size(); c < row->size(); ++c) {
+        if (text_columns.count(in.columns()[c]) == 0) (void)row->number<double>(c);
       }
-      counter.count(sum, h.source, h.seq, h.recv_ns);
     }
-    report.topics.push_back(sum);
+    add(finish(in, std::move(rows), manifest));
   }
   return report;
 }

@@ -14,11 +14,14 @@
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/time.hpp"
-#include "count.hpp"
+#include "check.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::session {
 namespace {
+
+using csv::append_number;
+using csv::append_text;
 
 constexpr std::size_t kUnset = std::numeric_limits<std::size_t>::max();
 
@@ -140,7 +143,7 @@ struct SessionWriter::TopicFile {
   bool closed = false;
   std::size_t width = kUnset;
   TopicSummary summary;
-  detail::RowCounter counter;
+  detail::SeqCounter counter;
 
   ~TopicFile() {
     if (fd >= 0) ::close(fd);
@@ -225,7 +228,7 @@ void SessionWriter::add_row(TopicId id, const Sample& s, std::int64_t recv_ns) {
   append_header(f->pending, s.header(), recv_ns);
   append_body(f->pending, s);
   f->pending += '\n';
-  f->counter.count(f->summary, s.header().source().to_string(), s.header().seq(), recv_ns);
+  (void)f->counter.count(f->summary, s.header().source().to_string(), s.header().seq(), recv_ns);
 }
 
 void SessionWriter::add(const GloveSample& s, std::int64_t t) { add_row(TopicId::kGlove, s, t); }

@@ -1,98 +1,71 @@
 #include "teleop/synthetic/wrist_replay.hpp"
 
-#include <charconv>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
-#include <string_view>
+#include <cstdio>
 
 #include "teleop/core/error.hpp"
+#include "teleop/csv/csv.hpp"
 
 namespace teleop::synthetic {
 namespace {
 
-constexpr std::string_view kHeader = "stamp_ns,x,y,z,qw,qx,qy,qz,deadman";
-constexpr std::size_t kFields = 9;
-
-Error at(const std::string& file, std::size_t line, const std::string& what) {
-  return Error(file + ":" + std::to_string(line) + ": " + what);
-}
-
-template <typename T>
-bool parse(std::string_view field, T& out) {
-  const char* end = field.data() + field.size();
-  const auto [ptr, ec] = std::from_chars(field.data(), end, out);
-  return ec == std::errc{} && ptr == end;
+WristCsv parse(csv::Reader& in) {
+  in.expect_columns({"stamp_ns", "x", "y", "z", "qw", "qx", "qy", "qz", "deadman"}, true);
+  WristCsv out;
+  std::size_t last_line = 1;
+  while (const csv::Row* row = in.next()) {
+    ReplaySample s;
+    s.stamp_ns = row->number<std::int64_t>(0);
+    double v[7];
+    for (std::size_t i = 0; i < 7; ++i) v[i] = row->finite(i + 1);
+    s.position = Eigen::Vector3d(v[0], v[1], v[2]);
+    s.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
+    if (std::abs(s.orientation.norm() - 1.0) > 1e-3) {
+      char norm[32];
+      std::snprintf(norm, sizeof norm, "%.6f", s.orientation.norm());
+      row->fail("the quaternion (qw,qx,qy,qz) is not unit: norm " + std::string(norm) +
+                ", expected 1 within 0.001");
+    }
+    s.orientation.normalize();
+    if (row->text(8) != "0" && row->text(8) != "1") row->bad(8, "0 or 1");
+    s.deadman = row->text(8) == "1";
+    if (!out.samples.empty()) {
+      const ReplaySample& prev = out.samples.back();
+      if (s.stamp_ns <= prev.stamp_ns) {
+        row->bad(0, "a stamp after line " + std::to_string(last_line) + "'s " +
+                        std::to_string(prev.stamp_ns) + " (stamps strictly increase)");
+      }
+      // Unsigned: no overflow, however far apart two corrupt stamps are.
+      const auto gap = static_cast<std::uint64_t>(s.stamp_ns) - static_cast<std::uint64_t>(prev.stamp_ns);
+      if (gap > static_cast<std::uint64_t>(kMaxGapNs)) {
+        row->bad(0, "a stamp at most 60 s after line " + std::to_string(last_line) + "'s " +
+                        std::to_string(prev.stamp_ns) + " (a longer pause is a corrupt stamp)");
+      }
+      s.offset_ns = prev.offset_ns + static_cast<std::int64_t>(gap);
+    }
+    last_line = row->line();
+    out.samples.push_back(s);
+  }
+  out.cut = in.cut_message();
+  if (out.samples.empty()) {
+    throw InputError(in.path(), in.cut_line() != 0 ? in.cut_line() : 1,
+                     in.cut_line() != 0 ? "no whole sample line after the header (the file ends "
+                                          "inside this line)"
+                                        : "no samples after the header");
+  }
+  return out;
 }
 
 }  // namespace
 
-std::vector<ReplaySample> parse_wrist_csv(std::istream& in, const std::string& file) {
-  std::string line;
-  std::size_t line_no = 1;
-  if (!std::getline(in, line)) throw at(file, 1, "empty file, expected the header line");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  if (line != kHeader) {
-    throw at(file, 1, "expected the header '" + std::string(kHeader) + "', got '" + line + "'");
-  }
-  std::vector<ReplaySample> out;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    std::vector<std::string_view> f;
-    std::string_view rest(line);
-    for (std::size_t comma; (comma = rest.find(',')) != std::string_view::npos;) {
-      f.push_back(rest.substr(0, comma));
-      rest.remove_prefix(comma + 1);
-    }
-    f.push_back(rest);
-    if (f.size() != kFields) {
-      throw at(file, line_no,
-               "expected " + std::to_string(kFields) + " fields, got " + std::to_string(f.size()));
-    }
-    ReplaySample s;
-    if (!parse(f[0], s.stamp_ns)) {
-      throw at(file, line_no, "stamp_ns is not an integer: '" + std::string(f[0]) + "'");
-    }
-    double v[7];
-    static const char* kNames[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
-    for (std::size_t i = 0; i < 7; ++i) {
-      if (!parse(f[i + 1], v[i]) || !std::isfinite(v[i])) {
-        throw at(
-            file, line_no,
-            std::string(kNames[i]) + " is not a finite number: '" + std::string(f[i + 1]) + "'");
-      }
-    }
-    s.position = Eigen::Vector3d(v[0], v[1], v[2]);
-    s.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
-    if (std::abs(s.orientation.norm() - 1.0) > 1e-3) {
-      throw at(file, line_no,
-               "the quaternion is not unit (norm " + std::to_string(s.orientation.norm()) + ")");
-    }
-    s.orientation.normalize();
-    if (f[8] == "0" || f[8] == "1") {
-      s.deadman = f[8] == "1";
-    } else {
-      throw at(file, line_no, "deadman is not 0 or 1: '" + std::string(f[8]) + "'");
-    }
-    if (!out.empty() && s.stamp_ns <= out.back().stamp_ns) {
-      throw at(file, line_no,
-               "stamp_ns " + std::to_string(s.stamp_ns) + " is not after the previous line's " +
-                   std::to_string(out.back().stamp_ns));
-    }
-    out.push_back(s);
-  }
-  if (out.empty()) throw at(file, line_no, "no samples after the header");
-  return out;
+WristCsv parse_wrist_csv(std::istream& in, const std::string& file) {
+  csv::Reader reader(in, file);
+  return parse(reader);
 }
 
-std::vector<ReplaySample> load_wrist_csv(const std::string& path) {
-  if (std::filesystem::is_directory(path))
-    throw Error(path + ": is a directory, expected a CSV file");
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open the wrist replay file");
-  return parse_wrist_csv(in, path);
+WristCsv load_wrist_csv(const std::string& path) {
+  csv::Reader reader(path);
+  return parse(reader);
 }
 
 }  // namespace teleop::synthetic

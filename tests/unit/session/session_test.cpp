@@ -8,11 +8,13 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/time.hpp"
 
 namespace teleop::session {
 namespace {
@@ -58,11 +60,15 @@ TEST(SessionWriter, GloveAndWristRowsReadBackExactlyInOrder) {
   std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
   std::vector<GloveSample> gloves;
   std::vector<WristPose> wrists;
+  std::int64_t t0 = 0;
   {
     SessionWriter w(dir, info_for({TopicId::kGlove, TopicId::kWrist}));
+    t0 = realtime_ns();  // receive times within the session's span
     for (std::uint64_t i = 0; i < 200; ++i) {
       gloves.push_back(glove(i, rng, "glove@lab,\"2\""));
-      w.add(gloves.back(), 5'000 + static_cast<std::int64_t>(i));
+      // Stamped 0.1 ms apart: the 200 samples fit the session's short span.
+      gloves.back().header().stamp_ns(1'000'000'000LL + static_cast<std::int64_t>(i) * 100'000LL);
+      w.add(gloves.back(), t0 + static_cast<std::int64_t>(i));
       WristPose p;
       p.header().seq(i);
       p.header().source("tracker");
@@ -71,7 +77,7 @@ TEST(SessionWriter, GloveAndWristRowsReadBackExactlyInOrder) {
       p.pose().orientation().z(std::sqrt(0.5));
       p.deadman(i % 3 == 0);
       wrists.push_back(p);
-      w.add(p, 6'000);
+      w.add(p, t0);
       if (i % 50 == 0) w.flush();
     }
     const auto summary = w.finish();
@@ -82,7 +88,7 @@ TEST(SessionWriter, GloveAndWristRowsReadBackExactlyInOrder) {
   const auto g = read_glove(dir);
   ASSERT_EQ(g.size(), gloves.size());
   for (std::size_t i = 0; i < g.size(); ++i) {
-    EXPECT_EQ(g[i].header.recv_ns, 5'000 + static_cast<std::int64_t>(i));
+    EXPECT_EQ(g[i].header.recv_ns, t0 + static_cast<std::int64_t>(i));
     EXPECT_EQ(g[i].header.seq, gloves[i].header().seq());
     EXPECT_EQ(g[i].header.stamp_ns, gloves[i].header().stamp_ns());
     EXPECT_EQ(g[i].header.origin_stamp_ns, gloves[i].header().origin_stamp_ns());
@@ -107,11 +113,11 @@ TEST(SessionWriter, CountsSeqGapsPerSourceAndSamplesOfAnotherWidth) {
   const std::string dir = fresh_dir("gaps");
   std::mt19937_64 rng(1);
   SessionWriter w(dir, info_for({TopicId::kGlove}));
-  for (std::uint64_t seq : {0, 1, 2, 5, 6, 10}) w.add(glove(seq, rng, "a"), 1);
-  for (std::uint64_t seq : {7, 8, 9}) w.add(glove(seq, rng, "b"), 1);  // another source
+  for (std::uint64_t seq : {0, 1, 2, 5, 6, 10}) w.add(glove(seq, rng, "a"), realtime_ns());
+  for (std::uint64_t seq : {7, 8, 9}) w.add(glove(seq, rng, "b"), realtime_ns());  // another source
   GloveSample narrow = glove(11, rng, "a");
   narrow.values(std::vector<double>(20, 1.0));
-  w.add(narrow, 1);
+  w.add(narrow, realtime_ns());
   const auto s = w.finish();
   EXPECT_EQ(s[0].samples, 9u);
   EXPECT_EQ(s[0].gaps, 2u);  // 2 -> 5, 6 -> 10
@@ -144,9 +150,9 @@ TEST(SessionWriter, AnUnfinishedSessionIsReadableUpToItsLastFlush) {
   std::mt19937_64 rng(3);
   {
     SessionWriter w(dir, info_for({TopicId::kGlove}));
-    for (std::uint64_t i = 0; i < 30; ++i) w.add(glove(i, rng, "g"), 1);
+    for (std::uint64_t i = 0; i < 30; ++i) w.add(glove(i, rng, "g"), realtime_ns());
     w.flush();
-    for (std::uint64_t i = 30; i < 40; ++i) w.add(glove(i, rng, "g"), 1);  // not flushed
+    for (std::uint64_t i = 30; i < 40; ++i) w.add(glove(i, rng, "g"), realtime_ns());  // not flushed
     // What a SIGKILL leaves: the files as they are now, the manifest still "recording".
     fs::copy(dir, copy);
   }
@@ -163,7 +169,7 @@ TEST(SessionReader, NamesFileLineAndColumnOfACorruptRow) {
   std::mt19937_64 rng(4);
   {
     SessionWriter w(dir, info_for({TopicId::kGlove}));
-    for (std::uint64_t i = 0; i < 10; ++i) w.add(glove(i, rng, "g"), 1);
+    for (std::uint64_t i = 0; i < 10; ++i) w.add(glove(i, rng, "g"), realtime_ns());
   }
   const std::string path = dir + "/glove.csv";
   std::string text = read_text(path);
@@ -189,7 +195,7 @@ TEST(SessionReader, ReadsATruncatedFileUpToItsLastWholeLine) {
   std::mt19937_64 rng(5);
   {
     SessionWriter w(dir, info_for({TopicId::kGlove}));
-    for (std::uint64_t i = 0; i < 10; ++i) w.add(glove(i, rng, "g"), 1);
+    for (std::uint64_t i = 0; i < 10; ++i) w.add(glove(i, rng, "g"), realtime_ns());
   }
   const std::string path = dir + "/glove.csv";
   fs::resize_file(path, fs::file_size(path) - 40);
@@ -197,7 +203,9 @@ TEST(SessionReader, ReadsATruncatedFileUpToItsLastWholeLine) {
   const auto report = inspect(dir);
   EXPECT_EQ(report.topics[0].samples, 9u);
   ASSERT_EQ(report.warnings.size(), 1u);
-  EXPECT_EQ(report.warnings[0], path + ":11: the file ends inside this line");
+  EXPECT_EQ(report.warnings[0], path +
+                                    ":11: the file ends inside this line (an interrupted "
+                                    "recording or copy); read up to line 10");
 }
 
 TEST(SessionReader, RejectsAFileWhoseHeaderIsNotAGloveFile) {
@@ -209,7 +217,7 @@ TEST(SessionReader, RejectsAFileWhoseHeaderIsNotAGloveFile) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u);
-    EXPECT_NE(std::string(e.what()).find("expected at least 7 columns"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("expected at least 7 columns (recv_ns,...,performed), got 2"), std::string::npos)
         << e.what();
   }
 }
@@ -218,6 +226,187 @@ TEST(SessionReader, InspectNeedsAManifest) {
   const std::string dir = fresh_dir("nomanifest");
   fs::create_directories(dir);
   EXPECT_THROW((void)inspect(dir), Error);
+}
+
+// ---- What a reader checks (docs/session.md) ----
+
+/// A complete session of `n` glove samples from source "g" (seq 0.., stamped and received
+/// 10 ms apart), then `edit` applied to the lines of glove.csv.
+std::string edited_session(const std::string& name, int n,
+                           const std::function<void(std::vector<std::string>&)>& edit) {
+  const std::string dir = fresh_dir(name);
+  std::mt19937_64 rng(7);
+  {
+    SessionWriter w(dir, info_for({TopicId::kGlove}));
+    const std::int64_t t0 = realtime_ns();
+    for (int i = 0; i < n; ++i) {
+      const GloveSample s = glove(static_cast<std::uint64_t>(i), rng, "g");
+      w.add(s, t0 + i * 10'000'000LL);
+    }
+  }
+  std::vector<std::string> lines;
+  std::istringstream in(read_text(dir + "/glove.csv"));
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  edit(lines);
+  std::ofstream out(dir + "/glove.csv", std::ios::trunc);
+  for (const std::string& l : lines) out << l << "\n";
+  return dir;
+}
+
+/// Replaces field `col` of line `line` (from 1) with `value`.
+void set_field(std::vector<std::string>& lines, std::size_t line, std::size_t col,
+               const std::string& value) {
+  std::string& l = lines[line - 1];
+  std::size_t start = 0;
+  for (std::size_t c = 0; c < col; ++c) start = l.find(',', start) + 1;
+  const std::size_t end = l.find(',', start);
+  l.replace(start, end - start, value);
+}
+
+std::string get_field(const std::vector<std::string>& lines, std::size_t line, std::size_t col) {
+  const std::string& l = lines[line - 1];
+  std::size_t start = 0;
+  for (std::size_t c = 0; c < col; ++c) start = l.find(',', start) + 1;
+  return l.substr(start, l.find(',', start) - start);
+}
+
+template <typename F>
+std::string input_error(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+bool has_warning(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const auto& w : warnings) {
+    if (w.find(text) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(SessionReader, RefusesAStampOutsideTheSessionsSpanNamingFileAndLine) {
+  const std::string dir = edited_session("farstamp", 20, [](auto& lines) {
+    set_field(lines, 6, 2, "9223372036854775807");  // stamp_ns of line 6
+  });
+  const std::string error = input_error([&] { (void)load_glove(dir); });
+  EXPECT_NE(error.find(dir + "/glove.csv:6: column 'stamp_ns': got '9223372036854775807'"),
+            std::string::npos)
+      << error;
+  EXPECT_NE(error.find("expected a stamp within the span of " + dir + "/manifest.yaml"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(input_error([&] { (void)inspect(dir); }), error);
+  // The same file alone, without its manifest: its own receive times are the span.
+  const std::string alone = fresh_dir("farstamp_alone");
+  fs::create_directories(alone);
+  fs::copy(dir + "/glove.csv", alone + "/glove.csv");
+  EXPECT_NE(input_error([&] { (void)load_glove(alone + "/glove.csv"); })
+                .find("glove.csv:6: column 'stamp_ns'"),
+            std::string::npos);
+}
+
+TEST(SessionReader, RefusesAReceiveTimeOutsideTheManifestsSpan) {
+  const std::string dir = edited_session("farrecv", 10, [](auto& lines) {
+    set_field(lines, 4, 0, "5");
+  });
+  EXPECT_NE(input_error([&] { (void)load_glove(dir); })
+                .find("glove.csv:4: column 'recv_ns': got '5', expected a receive time within"),
+            std::string::npos);
+}
+
+TEST(SessionReader, ReplayTimesFollowTheStampsNeverGoBackAndStayWithinTheSpan) {
+  const std::string dir = edited_session("backwards", 20, [](auto& lines) {
+    // Line 8's stamp goes back 15 ms from line 7's (an NTP step on the publisher).
+    const std::int64_t s = std::stoll(get_field(lines, 7, 2));
+    set_field(lines, 8, 2, std::to_string(s - 15'000'000));
+  });
+  const auto rec = load_glove(dir);
+  ASSERT_EQ(rec.samples.size(), 20u);
+  EXPECT_TRUE(has_warning(rec.warnings, dir + "/glove.csv:8: stamp_ns goes back by 15.000 ms "
+                                              "from line 7"))
+      << ::testing::PrintToString(rec.warnings);
+  for (std::size_t i = 1; i < rec.samples.size(); ++i) {
+    EXPECT_GE(rec.samples[i].header.replay_ns, rec.samples[i - 1].header.replay_ns);
+  }
+  // Line 8 (row 6) is published right after line 7 (row 5).
+  EXPECT_EQ(rec.samples[6].header.replay_ns, rec.samples[5].header.replay_ns);
+  EXPECT_EQ(rec.samples[9].header.replay_ns - rec.samples[0].header.replay_ns, 90'000'000);
+}
+
+TEST(SessionReader, ARepeatedSeqIsADuplicateNotALoss) {
+  const std::string dir = edited_session("duplicate", 10, [](auto& lines) {
+    lines.insert(lines.begin() + 4, lines[3]);  // line 5 repeats line 4
+  });
+  const auto rec = load_glove(dir);
+  EXPECT_EQ(rec.summary.duplicates, 1u);
+  EXPECT_EQ(rec.summary.lost, 0u);
+  EXPECT_EQ(rec.summary.gaps, 0u);
+  EXPECT_TRUE(has_warning(rec.warnings, "glove.csv:5: seq 2 of source 'g' repeats"));
+}
+
+TEST(SessionReader, ASeqGoingBackIsARestartedPublisherNotALoss) {
+  const std::string dir = edited_session("restart", 10, [](auto& lines) {
+    for (std::size_t l = 7; l <= 11; ++l) set_field(lines, l, 1, std::to_string(l - 7));
+  });
+  const auto rec = load_glove(dir);
+  EXPECT_EQ(rec.summary.restarts, 1u);
+  EXPECT_EQ(rec.summary.lost, 0u);
+  EXPECT_TRUE(has_warning(rec.warnings, "glove.csv:7: seq of source 'g' goes back from 4 to 0"));
+  const auto report = inspect(dir);
+  EXPECT_EQ(report.topics[0].restarts, 1u);
+}
+
+TEST(SessionReader, SeveralSourcesAreEachTimedFromTheirOwnFirstSample) {
+  const std::string dir = edited_session("sources", 10, [](auto& lines) {
+    // Lines 7..11 from another host whose clock is an hour ahead.
+    for (std::size_t l = 7; l <= 11; ++l) {
+      set_field(lines, l, 4, "glove@other");
+      set_field(lines, l, 2, std::to_string(std::stoll(get_field(lines, l, 2)) + 3'600 * kNsPerS));
+    }
+  });
+  const auto rec = load_glove(dir);
+  EXPECT_EQ(rec.summary.sources, 2u);
+  EXPECT_TRUE(has_warning(rec.warnings, "glove.csv:7: a second source 'glove@other'"));
+  EXPECT_EQ(rec.samples[6].header.replay_ns, rec.samples[5].header.replay_ns + 10'000'000);
+}
+
+TEST(SessionReader, RefusesAGloveModelThatChangesWithinTheFile) {
+  const std::string dir = edited_session("model", 10, [](auto& lines) {
+    set_field(lines, 6, 5, "joint_angles20");
+  });
+  EXPECT_EQ(input_error([&] { (void)load_glove(dir); }),
+            dir + "/glove.csv:6: column 'model': got 'joint_angles20', expected "
+                  "cyberglove_raw22 as on line 2 (one glove file holds one glove model)");
+}
+
+TEST(SessionReader, RefusesAManifestOfAnotherVersionOrFormat) {
+  const std::string dir = edited_session("version", 5, [](auto&) {});
+  std::string manifest = read_text(dir + "/manifest.yaml");
+  const std::string good = manifest;
+  manifest.replace(manifest.find("version: 1"), 10, "version: 2");
+  std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << manifest;
+  const std::string error = input_error([&] { (void)inspect(dir); });
+  EXPECT_NE(error.find(dir + "/manifest.yaml:3: version: got '2', expected 1"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(input_error([&] { (void)load_glove(dir); }), error);  // every reader
+  std::string other = good;
+  other.replace(other.find("teleop-session"), 14, "other-thing");
+  std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << other;
+  EXPECT_NE(input_error([&] { (void)inspect(dir); })
+                .find("format: got 'other-thing', expected teleop-session"),
+            std::string::npos);
+}
+
+TEST(SessionReader, ReadsAGloveFileWithAByteOrderMark) {
+  const std::string dir = edited_session("bom", 5, [](auto& lines) {
+    lines[0] = "\xEF\xBB\xBF" + lines[0];
+  });
+  EXPECT_TRUE(is_session(dir + "/glove.csv"));
+  EXPECT_EQ(load_glove(dir).samples.size(), 5u);
 }
 
 TEST(Topics, AreFoundByTopicNameAndShortName) {

@@ -29,7 +29,7 @@
 
 #include <teleop/idl/teleopPubSubTypes.h>
 
-#include "teleop/session/csv.hpp"
+#include "teleop/csv/csv.hpp"
 
 namespace teleop::session {
 
@@ -70,6 +70,9 @@ struct TopicSummary {
   std::uint64_t lost = 0;             // missing header seq numbers, per source
   std::uint64_t gaps = 0;             // places where seq jumped
   std::uint64_t width_mismatch = 0;   // samples not written: sequence width differs
+  std::uint64_t duplicates = 0;       // rows repeating their source's previous seq
+  std::uint64_t restarts = 0;         // places where a source's seq went back (a restart)
+  std::uint64_t sources = 0;          // distinct header sources
   std::int64_t first_recv_ns = 0;
   std::int64_t last_recv_ns = 0;
   double rate_hz() const;
@@ -117,6 +120,26 @@ class SessionWriter {
 };
 
 // ---- Reading ----
+//
+// Every reader checks what it reads (docs/session.md, "What a reader checks"): malformed
+// content, a manifest of another format or version, a receive time or a stamp outside the
+// session's span and a glove model that changes within a file are errors (InputError
+// "FILE:LINE: what"); stamps going back, repeated or restarted seq numbers and several
+// sources in one file are anomalies, reported with file and line, and the file is read.
+
+/// What a session's manifest.yaml says about its span, as checked by read_manifest.
+struct Manifest {
+  std::string path;            // the manifest file
+  std::string status;          // "complete", or "recording" when the recorder never finished
+  std::int64_t start_ns = 0;   // when the recorder started, CLOCK_REALTIME ns
+  std::optional<std::int64_t> end_ns;  // start_ns + duration_s, when complete
+};
+/// The version of the format this project writes and reads.
+inline constexpr int kFormatVersion = 1;
+/// Reads and checks DIR/manifest.yaml (format teleop-session, version 1, status, start_ns,
+/// duration_s when complete). @throws teleop::Error when there is none; teleop::InputError
+/// "DIR/manifest.yaml:LINE: KEY: got VALUE, expected ..." on a bad one.
+Manifest read_manifest(const std::string& dir);
 
 /// A header as recorded, with the receive time.
 struct RecordedHeader {
@@ -126,6 +149,10 @@ struct RecordedHeader {
   std::int64_t origin_stamp_ns = 0;
   std::string source;
   std::size_t line = 0;  // the row's line in its file, from 1
+  /// When a replay publishes this sample, ns after the file's first sample: the sample's
+  /// stamp offset from its source's first stamp, placed where that source's first sample was
+  /// received; never earlier than the previous row's, never after the session's end.
+  std::int64_t replay_ns = 0;
 };
 
 struct RecordedGlove {
@@ -149,9 +176,22 @@ bool is_session(const std::string& path);
 /// The file of topic `id` when `path` is a session folder; `path` itself when it is a file.
 std::string topic_path(const std::string& path, TopicId id);
 
-/// Reads a glove file of a session (or the session folder). A file cut off mid-line (an
-/// interrupted copy) is read up to its last whole line and the cut is logged with its line.
-/// @throws teleop::InputError "FILE:LINE: what" on a malformed row or header.
+/// One topic file read and checked: its rows, figures and anomalies.
+template <typename Sample>
+struct Recording {
+  std::string path;  // the topic file
+  std::vector<Sample> samples;
+  TopicSummary summary;
+  /// "FILE:LINE: what" for each anomaly and for a file cut mid-line (read up to the cut).
+  std::vector<std::string> warnings;
+};
+
+/// Reads and checks the glove file of a session (the folder, or its glove.csv; the manifest
+/// next to the file is checked and gives the span when there is one).
+/// @throws teleop::Error / teleop::InputError "FILE:LINE: what" on an error.
+Recording<RecordedGlove> load_glove(const std::string& path);
+Recording<RecordedWrist> load_wrist(const std::string& path);
+/// load_glove(path).samples, with its warnings logged.
 std::vector<RecordedGlove> read_glove(const std::string& path);
 std::vector<RecordedWrist> read_wrist(const std::string& path);
 
@@ -159,10 +199,10 @@ std::vector<RecordedWrist> read_wrist(const std::string& path);
 struct SessionReport {
   std::string status;  // "complete", or "recording" when the recorder never finished
   std::vector<TopicSummary> topics;
-  std::vector<std::string> warnings;  // e.g. a file cut off mid-line, with its line
+  std::vector<std::string> warnings;  // "FILE:LINE: what": anomalies, a file cut mid-line
 };
-/// Checks every file of the session folder `dir` (each row's fields and numbers).
-/// @throws teleop::InputError / teleop::Error naming file and line on a malformed file.
+/// Checks the manifest and every file of the session folder `dir`, as the readers do.
+/// @throws teleop::InputError / teleop::Error naming file and line on an error.
 SessionReport inspect(const std::string& dir);
 
 /// Names as the files write them.

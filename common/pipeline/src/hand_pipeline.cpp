@@ -1,0 +1,74 @@
+#include "teleop/pipeline/hand_pipeline.hpp"
+
+#include "teleop/core/error.hpp"
+#include "teleop/learning/model_file.hpp"
+
+namespace teleop::pipeline {
+
+std::string_view glove_kind_name(GloveKind g) {
+  return g == GloveKind::kJointAngles20 ? "joint_angles20" : "cyberglove_raw22";
+}
+
+std::string_view command_mode_name(CommandMode m) {
+  switch (m) {
+    case CommandMode::kJoint: return "joint";
+    case CommandMode::kPose: return "pose";
+    case CommandMode::kGesture: return "gesture";
+    case CommandMode::kDirect: return "direct";
+  }
+  return "unknown";
+}
+
+HandPipeline::HandPipeline(const std::string& mapping, const config::MappingConfig& config,
+                           const std::string& config_file)
+    : name_(mapping) {
+  const std::string where = config_file.empty() ? "(built-in defaults)" : config_file;
+  const auto& l = config.learned;
+  try {
+    if (mapping == "gesture") {
+      gesture_.emplace(gesture::load_gesture_model(l.gesture_model), l.waypoints);
+    } else if (mapping == "direct") {
+      direct_.emplace(gesture::load_direct_model(l.direct_model), l.groups, l.direct_model);
+    } else if (const auto kind = mapping::mapping_kind_from_name(mapping)) {
+      paper1_.emplace(*kind, config.joint_space, config.fuzzy, config.poses, config.hybrid);
+    } else {
+      throw ConfigError(where, "mapping", mapping, "joint, fuzzy, hybrid, gesture or direct");
+    }
+  } catch (const learning::ModelError& e) {
+    throw ConfigError(where, e.what());
+  }
+  channels_ = paper1_ ? config.joint_space.layout.channel_count : gesture::kGloveAngles;
+}
+
+GloveKind HandPipeline::glove() const {
+  return paper1_ ? GloveKind::kCyberGloveRaw22 : GloveKind::kJointAngles20;
+}
+std::size_t HandPipeline::channels() const { return channels_; }
+std::size_t HandPipeline::joints() const {
+  return paper1_ ? mapping::kSahJointCount : gesture::kMotors;
+}
+
+StepStatus HandPipeline::step(GloveKind glove_kind, std::span<const double> values,
+                              std::int64_t stamp_ns, HandOutput& out) {
+  if (glove_kind != glove()) return StepStatus::kWrongGlove;
+  if (paper1_) {
+    const auto r = paper1_->step(values, stamp_ns);
+    if (!r) return StepStatus::kBadValues;
+    out.mode = r->mode == mapping::OutputMode::kPose ? CommandMode::kPose : CommandMode::kJoint;
+    out.grasp_type = mapping::gt_of(r->gt);
+    out.progress = r->progress;
+    out.alpha = r->alpha;
+    out.joints.assign(r->joints.begin(), r->joints.end());
+    return StepStatus::kOk;
+  }
+  const auto r = gesture_ ? gesture_->map(values) : direct_->map(values);
+  if (!r) return StepStatus::kBadValues;
+  out.mode = gesture_ ? CommandMode::kGesture : CommandMode::kDirect;
+  out.grasp_type = r->gesture;
+  out.progress = r->progress;
+  out.alpha = {};
+  out.joints.assign(r->motors.begin(), r->motors.end());
+  return StepStatus::kOk;
+}
+
+}  // namespace teleop::pipeline

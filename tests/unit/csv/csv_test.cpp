@@ -1,0 +1,212 @@
+// The one CSV reader: fields, numbers with their ranges, a byte order mark, a file cut
+// mid-line, and messages that name file, line and column and never contradict themselves.
+
+#include "teleop/csv/csv.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <sstream>
+
+#include "teleop/core/error.hpp"
+
+namespace teleop::csv {
+namespace {
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+/// All rows of `text` (read as the file "t.csv"), each row's fields.
+std::vector<std::vector<std::string>> rows_of(const std::string& text, std::size_t* cut = nullptr) {
+  std::istringstream in(text);
+  Reader r(in, "t.csv");
+  std::vector<std::vector<std::string>> out;
+  while (const Row* row = r.next()) {
+    std::vector<std::string> f;
+    for (std::size_t i = 0; i < row->size(); ++i) f.push_back(row->text(i));
+    out.push_back(f);
+  }
+  if (cut != nullptr) *cut = r.cut_line();
+  return out;
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    std::istringstream in(text);
+    Reader r(in, "t.csv");
+    while (const Row* row = r.next()) {
+      for (std::size_t i = 0; i < row->size(); ++i) {
+        if (r.columns()[i] == "i") (void)row->number<std::int64_t>(i);
+        if (r.columns()[i] == "u") (void)row->number<std::uint64_t>(i);
+        if (r.columns()[i] == "d") (void)row->number<double>(i);
+        if (r.columns()[i] == "f") (void)row->finite(i);
+      }
+    }
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Csv, QuotesFieldsWithCommasAndQuotesAndSplitsThemBack) {
+  std::string line;
+  append_text(line, "plain");
+  line += ',';
+  append_text(line, "mapper@lab,\"B\"");
+  line += ',';
+  append_text(line, "");
+  EXPECT_EQ(line, "plain,\"mapper@lab,\"\"B\"\"\",");
+  std::string error;
+  const auto fields = split_line(line, error);
+  ASSERT_TRUE(fields) << error;
+  EXPECT_EQ(*fields, (std::vector<std::string>{"plain", "mapper@lab,\"B\"", ""}));
+}
+
+TEST(Csv, TurnsLineBreaksInTextIntoSpacesSoARecordStaysOnOneLine) {
+  std::string line;
+  append_text(line, "a\nb\rc");
+  EXPECT_EQ(line, "a b c");
+}
+
+TEST(Csv, RejectsAnUnterminatedQuoteAndTextAfterAClosingQuote) {
+  std::string error;
+  EXPECT_FALSE(split_line("a,\"bc", error));
+  EXPECT_EQ(error, "unterminated quoted field");
+  EXPECT_FALSE(split_line("\"a\"b,c", error));
+  EXPECT_EQ(error, "text after a closing quote");
+}
+
+TEST(Csv, NumbersReadBackAsTheSameDouble) {
+  int seed{42};
+  std::mt19937_64 rng(static_cast<std::uint64_t>(seed));
+  std::uniform_real_distribution<double> any(-1e6, 1e6);
+  for (int i = 0; i < 10000; ++i) {
+    const double v = any(rng) * std::pow(10.0, static_cast<double>(i % 20) - 10.0);
+    std::string s;
+    append_number(s, v);
+    double back = 0.0;
+    ASSERT_TRUE(parse_field(s, back)) << s;
+    ASSERT_EQ(back, v) << s;
+  }
+  std::string s;
+  append_number(s, std::numeric_limits<std::int64_t>::min());
+  std::int64_t back = 0;
+  ASSERT_TRUE(parse_field(s, back));
+  EXPECT_EQ(back, std::numeric_limits<std::int64_t>::min());
+}
+
+TEST(Csv, ParsesOnlyWholeFieldsAndTellsOutOfRangeApart) {
+  double d = 0.0;
+  EXPECT_EQ(parse_number("", d), ParseStatus::kNotANumber);
+  EXPECT_EQ(parse_number("1.5x", d), ParseStatus::kNotANumber);
+  EXPECT_EQ(parse_number(" 1.5", d), ParseStatus::kNotANumber);
+  EXPECT_EQ(parse_number("1e999", d), ParseStatus::kOutOfRange);
+  std::uint64_t u = 0;
+  EXPECT_EQ(parse_number("-1", u), ParseStatus::kNotANumber);
+  std::int64_t i = 0;
+  EXPECT_EQ(parse_number("9223372036854775807", i), ParseStatus::kOk);
+  EXPECT_EQ(i, std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(parse_number("9223372036854775808", i), ParseStatus::kOutOfRange);
+  EXPECT_EQ(i, std::numeric_limits<std::int64_t>::max());  // untouched on failure
+}
+
+TEST(Reader, ReadsHeaderRowsAndLineNumbersSkippingBlankLines) {
+  std::istringstream in("a,b\r\n1,2\n\n3,4\n");
+  Reader r(in, "t.csv");
+  EXPECT_EQ(r.columns(), (std::vector<std::string>{"a", "b"}));
+  const Row* row = r.next();
+  ASSERT_NE(row, nullptr);
+  EXPECT_EQ(row->line(), 2u);
+  row = r.next();
+  ASSERT_NE(row, nullptr);
+  EXPECT_EQ(row->line(), 4u);
+  EXPECT_EQ(row->text(1), "4");
+  EXPECT_EQ(r.next(), nullptr);
+  EXPECT_EQ(r.cut_line(), 0u);
+  EXPECT_EQ(r.cut_message(), "");
+}
+
+TEST(Reader, SkipsAUtf8ByteOrderMarkBeforeTheHeader) {
+  std::istringstream in("\xEF\xBB\xBFstamp_ns,v0\n1,2\n");
+  Reader r(in, "t.csv");
+  EXPECT_TRUE(r.had_bom());
+  EXPECT_EQ(r.columns(), (std::vector<std::string>{"stamp_ns", "v0"}));
+  EXPECT_NO_THROW(r.expect_columns({"stamp_ns", "v0"}, true));
+  EXPECT_EQ(rows_of("\xEF\xBB\xBF" "a\n1\n").size(), 1u);
+}
+
+TEST(Reader, RefusesAUtf16FileSayingSo) {
+  EXPECT_EQ(error_of("\xFF\xFE" "a\0,\0b\0\n\0"),
+            "t.csv:1: the file is UTF-16 (it starts with a UTF-16 byte order mark); expected "
+            "UTF-8 or ASCII text");
+}
+
+TEST(Reader, ReadsAFileCutMidLineUpToItsLastWholeLineAndNamesTheCut) {
+  std::size_t cut = 0;
+  EXPECT_EQ(rows_of("a,b\n1,2\n3,", &cut).size(), 1u);
+  EXPECT_EQ(cut, 3u);
+  // A cut line that would parse is not read either: its last number may be cut short.
+  EXPECT_EQ(rows_of("a,b\n1,2\n3,45", &cut).size(), 1u);
+  EXPECT_EQ(cut, 3u);
+  const std::string path = write_file("cut.csv", "a,b\n1,2\n3,4");
+  Reader r(path);
+  while (r.next() != nullptr) {
+  }
+  EXPECT_EQ(r.cut_message(),
+            path + ":3: the file ends inside this line (an interrupted recording or copy); read "
+                   "up to line 2");
+}
+
+TEST(Reader, NamesFileLineColumnValueAndExpectation) {
+  EXPECT_EQ(error_of("a,b\n1,2\n3\n"), "t.csv:3: expected 2 fields as the header has, got 1");
+  EXPECT_EQ(error_of("x,i\n1,12a\n"), "t.csv:2: column 'i': got '12a', expected an integer");
+  EXPECT_EQ(error_of("i\n9223372036854775808\n"),
+            "t.csv:2: column 'i': got '9223372036854775808', expected an integer in "
+            "[-9223372036854775808, 9223372036854775807]");
+  EXPECT_EQ(error_of("u\n-1\n"), "t.csv:2: column 'u': got '-1', expected a non-negative integer");
+  EXPECT_EQ(error_of("d\n1e400\n"),
+            "t.csv:2: column 'd': got '1e400', expected a number within the range of a double "
+            "(magnitude below 1.8e308)");
+  EXPECT_EQ(error_of("f\nnan\n"), "t.csv:2: column 'f': got 'nan', expected a finite number");
+  EXPECT_EQ(error_of("d\n" + std::string(100, '7') + "x\n"),
+            "t.csv:2: column 'd': got '7777777777777777777777777777777777777777...' (101 "
+            "characters), expected a number");
+  EXPECT_EQ(error_of(""), "t.csv:1: empty file, expected a header line");
+  EXPECT_EQ(error_of("a,b"), "t.csv:1: the header line is incomplete (the file ends inside it)");
+}
+
+TEST(Reader, HeaderMessagesNameTheActualDifference) {
+  const auto header_error = [](const std::string& text, std::vector<std::string> expected,
+                               bool exact) -> std::string {
+    std::istringstream in(text);
+    Reader r(in, "t.csv");
+    try {
+      r.expect_columns(expected, exact);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(header_error("stamp,v0\n", {"stamp_ns", "v0"}, true),
+            "t.csv:1: column 1 should be 'stamp_ns', got 'stamp'");
+  EXPECT_EQ(header_error("stamp_ns\n", {"stamp_ns", "v0"}, true),
+            "t.csv:1: expected 2 columns (stamp_ns,...,v0), got 1");
+  EXPECT_EQ(header_error("stamp_ns,v0,v1\n", {"stamp_ns", "v0"}, true),
+            "t.csv:1: expected 2 columns (stamp_ns,...,v0), got 3");
+  EXPECT_EQ(header_error("stamp_ns,v0,v1\n", {"stamp_ns", "v0"}, false), "(no error)");
+}
+
+TEST(Reader, ReportsAFileThatCannotBeOpened) {
+  EXPECT_THROW(Reader("/nonexistent/x.csv"), Error);
+  EXPECT_THROW(Reader(::testing::TempDir()), Error);
+}
+
+}  // namespace
+}  // namespace teleop::csv
