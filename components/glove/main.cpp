@@ -167,8 +167,8 @@ class GloveComponent {
     const std::int64_t start = monotonic_ns();
     const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
     for (session::RecordedGlove& g : replay_) {
-      const auto offset = static_cast<std::int64_t>(static_cast<double>(g.header.replay_ns) /
-                                                    config_.replay_speed);
+      const auto offset =
+          static_cast<std::int64_t>(static_cast<double>(g.header.replay_ns) / config_.replay_speed);
       if (end > 0 && offset >= end) break;
       const std::int64_t due = start + std::max<std::int64_t>(offset, 0);
       const std::int64_t wait = due - monotonic_ns();

@@ -55,8 +55,7 @@ struct InputSample {
 /// mapping reads).
 class PlainInput {
  public:
-  PlainInput(const std::string& path, std::size_t channels, pipeline::GloveKind glove)
-      : in_(path) {
+  PlainInput(const std::string& path, std::size_t channels, pipeline::GloveKind glove) : in_(path) {
     std::vector<std::string> header{"stamp_ns"};
     for (std::size_t c = 0; c < channels; ++c) header.push_back("v" + std::to_string(c));
     if (in_.columns().size() != header.size()) {

@@ -14,9 +14,9 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
-#include "teleop/pipeline/hand_pipeline.hpp"
 #include "teleop/mapping/relative_wrist.hpp"
 #include "teleop/mapping/wrist.hpp"
+#include "teleop/pipeline/hand_pipeline.hpp"
 
 namespace teleop::mapper {
 namespace {
@@ -66,7 +66,8 @@ class MapperComponent {
     {
       const std::lock_guard<std::mutex> lock(hand_mutex_);
       switch (hand_.step(glove, in.values(), in.header().stamp_ns(), hand_out_)) {
-        case pipeline::StepStatus::kOk: break;
+        case pipeline::StepStatus::kOk:
+          break;
         case pipeline::StepStatus::kWrongGlove:
           return reject_glove(in, hand_.glove() == pipeline::GloveKind::kJointAngles20
                                       ? "not 20 glove joint angles"
@@ -75,10 +76,18 @@ class MapperComponent {
           return reject_glove(in, "wrong value count or non-finite value");
       }
       switch (hand_out_.mode) {
-        case pipeline::CommandMode::kJoint: out.mode(MODE_JOINT); break;
-        case pipeline::CommandMode::kPose: out.mode(MODE_POSE); break;
-        case pipeline::CommandMode::kGesture: out.mode(MODE_GESTURE); break;
-        case pipeline::CommandMode::kDirect: out.mode(MODE_DIRECT); break;
+        case pipeline::CommandMode::kJoint:
+          out.mode(MODE_JOINT);
+          break;
+        case pipeline::CommandMode::kPose:
+          out.mode(MODE_POSE);
+          break;
+        case pipeline::CommandMode::kGesture:
+          out.mode(MODE_GESTURE);
+          break;
+        case pipeline::CommandMode::kDirect:
+          out.mode(MODE_DIRECT);
+          break;
       }
       out.grasp_type(hand_out_.grasp_type);
       out.progress(hand_out_.progress);
@@ -157,7 +166,7 @@ class MapperComponent {
   }
 
   config::MappingConfig config_;
-  std::mutex hand_mutex_;           // guards the two below
+  std::mutex hand_mutex_;  // guards the two below
   pipeline::HandPipeline hand_;
   pipeline::HandOutput hand_out_;
   std::string name_;

@@ -60,11 +60,11 @@ std::vector<synthetic::ReplaySample> load_replay(const std::string& path) {
   }
   std::vector<synthetic::ReplaySample> out;
   for (const session::RecordedWrist& w : session::read_wrist(path)) {
-    out.push_back({w.header.stamp_ns, w.header.replay_ns,
-                   Eigen::Vector3d(w.position[0], w.position[1], w.position[2]),
-                   Eigen::Quaterniond(w.orientation[0], w.orientation[1], w.orientation[2],
-                                      w.orientation[3]),
-                   w.deadman});
+    out.push_back(
+        {w.header.stamp_ns, w.header.replay_ns,
+         Eigen::Vector3d(w.position[0], w.position[1], w.position[2]),
+         Eigen::Quaterniond(w.orientation[0], w.orientation[1], w.orientation[2], w.orientation[3]),
+         w.deadman});
   }
   if (out.empty()) throw Error(session::topic_path(path, session::TopicId::kWrist) + ": no wrist sample to replay");
   return out;
@@ -118,9 +118,8 @@ class TrackerComponent {
     const std::int64_t start = monotonic_ns();
     const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
     for (const synthetic::ReplaySample& r : replay_) {
-      const std::int64_t due =
-          start + static_cast<std::int64_t>(static_cast<double>(r.offset_ns) /
-                                            config_.replay_speed);
+      const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(r.offset_ns) /
+                                                                 config_.replay_speed);
       if (end > 0 && due - start >= end) break;
       const std::int64_t wait = due - monotonic_ns();
       if (wait > 0 && wait_for_shutdown(wait)) break;

@@ -152,7 +152,8 @@ void Row::bad_number(std::size_t col, ParseStatus s, int) const {
 
 Reader::Reader(const std::string& path) : path_(path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Error(path + ": is a folder, expected a CSV file");
+  if (std::filesystem::is_directory(path, ec))
+    throw Error(path + ": is a folder, expected a CSV file");
   file_.open(path, std::ios::binary);
   if (!file_) throw Error(path + ": cannot open the file");
   in_ = &file_;
@@ -166,7 +167,8 @@ Reader::Reader(std::istream& in, std::string name) : in_(&in), path_(std::move(n
 }
 
 void Reader::read_header() {
-  if (!std::getline(*in_, line_text_)) throw InputError(path_, 1, "empty file, expected a header line");
+  if (!std::getline(*in_, line_text_))
+    throw InputError(path_, 1, "empty file, expected a header line");
   line_no_ = 1;
   const bool cut = in_->eof();
   if (line_text_.rfind(kUtf8Bom, 0) == 0) {
@@ -220,9 +222,8 @@ std::string Reader::cut_message() const {
 }
 
 void Reader::expect_columns(const std::vector<std::string>& expected, bool exact) const {
-  const std::string list = expected.size() == 1
-                               ? expected.front()
-                               : expected.front() + ",...," + expected.back();
+  const std::string list =
+      expected.size() == 1 ? expected.front() : expected.front() + ",...," + expected.back();
   if (columns_.size() < expected.size() || (exact && columns_.size() != expected.size())) {
     throw InputError(path_, 1,
                      "expected " + std::string(exact ? "" : "at least ") +

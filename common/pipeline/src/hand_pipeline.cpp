@@ -11,10 +11,14 @@ std::string_view glove_kind_name(GloveKind g) {
 
 std::string_view command_mode_name(CommandMode m) {
   switch (m) {
-    case CommandMode::kJoint: return "joint";
-    case CommandMode::kPose: return "pose";
-    case CommandMode::kGesture: return "gesture";
-    case CommandMode::kDirect: return "direct";
+    case CommandMode::kJoint:
+      return "joint";
+    case CommandMode::kPose:
+      return "pose";
+    case CommandMode::kGesture:
+      return "gesture";
+    case CommandMode::kDirect:
+      return "direct";
   }
   return "unknown";
 }

@@ -111,11 +111,11 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
   const std::int64_t start = manifest ? manifest->start_ns : min_recv;
   const std::int64_t end = manifest ? manifest->end_ns.value_or(max_recv) : max_recv;
   const std::string span_text =
-      manifest ? "the span of " + manifest->path + " (start_ns " +
-                     std::to_string(manifest->start_ns) +
-                     (manifest->end_ns ? ", duration " + seconds(end - start) + ")"
-                                       : ", still recording: up to the last row)")
-               : "the span of the file's recv_ns (" + seconds(end - start) + ")";
+      manifest
+          ? "the span of " + manifest->path + " (start_ns " + std::to_string(manifest->start_ns) +
+                (manifest->end_ns ? ", duration " + seconds(end - start) + ")"
+                                  : ", still recording: up to the last row)")
+          : "the span of the file's recv_ns (" + seconds(end - start) + ")";
   const std::int64_t lo = sat_sub(start, kToleranceNs);
   const std::int64_t hi = sat_add(end, kToleranceNs);
 
@@ -162,7 +162,8 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
       if (sources.size() == 2) {
         anomalies.note("further sources", h->line,
                        "a second source '" + h->source + "' in this file (the first is '" +
-                           sources.begin()->first + "'): each is timed from its own first "
+                           sources.begin()->first +
+                           "'): each is timed from its own first "
                            "sample");
       }
     }
@@ -172,15 +173,15 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
     if (at < lo || at > hi) {
       throw InputError(path, h->line,
                        "column 'stamp_ns': got '" + std::to_string(h->stamp_ns) + "', " +
-                           seconds(from_first) + " from the first stamp of source '" +
-                           h->source + "' (line " + std::to_string(s.first_line) +
+                           seconds(from_first) + " from the first stamp of source '" + h->source +
+                           "' (line " + std::to_string(s.first_line) +
                            "): expected a stamp within " + span_text);
     }
     if (h->stamp_ns < s.prev_stamp) {
       anomalies.note("stamps going back", h->line,
-                     "stamp_ns goes back by " + millis(s.prev_stamp - h->stamp_ns) +
-                         " from line " + std::to_string(s.prev_line) + " (source '" +
-                         h->source + "'); a replay publishes it right after that line");
+                     "stamp_ns goes back by " + millis(s.prev_stamp - h->stamp_ns) + " from line " +
+                         std::to_string(s.prev_line) + " (source '" + h->source +
+                         "'); a replay publishes it right after that line");
     } else if (std::abs(sat_sub(at, h->recv_ns)) > kToleranceNs) {
       anomalies.note("stamps off their receive time", h->line,
                      "stamp_ns is " + seconds(sat_sub(at, h->recv_ns)) +

@@ -24,8 +24,13 @@ std::vector<std::string> with_header(std::initializer_list<const char*> rest) {
 }
 
 RecordedHeader header_of(const csv::Row& row) {
-  return {row.number<std::int64_t>(0), row.number<std::uint64_t>(1),
-          row.number<std::int64_t>(2), row.number<std::int64_t>(3), row.text(4), row.line(), 0};
+  return {row.number<std::int64_t>(0),
+          row.number<std::uint64_t>(1),
+          row.number<std::int64_t>(2),
+          row.number<std::int64_t>(3),
+          row.text(4),
+          row.line(),
+          0};
 }
 
 // ---- The manifest ----

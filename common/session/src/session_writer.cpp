@@ -11,10 +11,10 @@
 #include <fstream>
 #include <limits>
 
+#include "check.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/time.hpp"
-#include "check.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::session {

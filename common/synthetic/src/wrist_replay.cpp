@@ -36,7 +36,8 @@ WristCsv parse(csv::Reader& in) {
                         std::to_string(prev.stamp_ns) + " (stamps strictly increase)");
       }
       // Unsigned: no overflow, however far apart two corrupt stamps are.
-      const auto gap = static_cast<std::uint64_t>(s.stamp_ns) - static_cast<std::uint64_t>(prev.stamp_ns);
+      const auto gap =
+          static_cast<std::uint64_t>(s.stamp_ns) - static_cast<std::uint64_t>(prev.stamp_ns);
       if (gap > static_cast<std::uint64_t>(kMaxGapNs)) {
         row->bad(0, "a stamp at most 60 s after line " + std::to_string(last_line) + "'s " +
                         std::to_string(prev.stamp_ns) + " (a longer pause is a corrupt stamp)");

@@ -139,11 +139,15 @@ TEST(Reader, SkipsAUtf8ByteOrderMarkBeforeTheHeader) {
   EXPECT_TRUE(r.had_bom());
   EXPECT_EQ(r.columns(), (std::vector<std::string>{"stamp_ns", "v0"}));
   EXPECT_NO_THROW(r.expect_columns({"stamp_ns", "v0"}, true));
-  EXPECT_EQ(rows_of("\xEF\xBB\xBF" "a\n1\n").size(), 1u);
+  EXPECT_EQ(rows_of("\xEF\xBB\xBF"
+                    "a\n1\n")
+                .size(),
+            1u);
 }
 
 TEST(Reader, RefusesAUtf16FileSayingSo) {
-  EXPECT_EQ(error_of("\xFF\xFE" "a\0,\0b\0\n\0"),
+  EXPECT_EQ(error_of("\xFF\xFE"
+                     "a\0,\0b\0\n\0"),
             "t.csv:1: the file is UTF-16 (it starts with a UTF-16 byte order mark); expected "
             "UTF-8 or ASCII text");
 }
@@ -160,8 +164,9 @@ TEST(Reader, ReadsAFileCutMidLineUpToItsLastWholeLineAndNamesTheCut) {
   while (r.next() != nullptr) {
   }
   EXPECT_EQ(r.cut_message(),
-            path + ":3: the file ends inside this line (an interrupted recording or copy); read "
-                   "up to line 2");
+            path +
+                ":3: the file ends inside this line (an interrupted recording or copy); read "
+                "up to line 2");
 }
 
 TEST(Reader, NamesFileLineColumnValueAndExpectation) {

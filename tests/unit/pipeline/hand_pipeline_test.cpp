@@ -26,8 +26,8 @@ TEST_P(Paper1, GivesWhatTheLibrarysHybridMappingGivesSampleBySample) {
   EXPECT_EQ(hand.glove(), GloveKind::kCyberGloveRaw22);
   EXPECT_EQ(hand.channels(), 22u);
   EXPECT_EQ(hand.joints(), 13u);
-  mapping::HybridMapping library(*mapping::mapping_kind_from_name(GetParam()),
-                                 config.joint_space, config.fuzzy, config.poses, config.hybrid);
+  mapping::HybridMapping library(*mapping::mapping_kind_from_name(GetParam()), config.joint_space,
+                                 config.fuzzy, config.poses, config.hybrid);
   synthetic::SyntheticGloveConfig g;
   g.free_motion_s = 1.0;
   g.grasp_s = 1.0;
@@ -123,8 +123,9 @@ TEST(HandPipeline, NamesTheConfigFileOnAnUnknownMappingOrABadModel) {
     HandPipeline hand("telepathy", config, "m.yaml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(),
-                 "m.yaml: mapping: got telepathy, expected joint, fuzzy, hybrid, gesture or direct");
+    EXPECT_STREQ(
+        e.what(),
+        "m.yaml: mapping: got telepathy, expected joint, fuzzy, hybrid, gesture or direct");
   }
   config.learned.gesture_model = "/nonexistent/gesture.model";
   try {

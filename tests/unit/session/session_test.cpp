@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <functional>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <sstream>
 
@@ -152,7 +152,8 @@ TEST(SessionWriter, AnUnfinishedSessionIsReadableUpToItsLastFlush) {
     SessionWriter w(dir, info_for({TopicId::kGlove}));
     for (std::uint64_t i = 0; i < 30; ++i) w.add(glove(i, rng, "g"), realtime_ns());
     w.flush();
-    for (std::uint64_t i = 30; i < 40; ++i) w.add(glove(i, rng, "g"), realtime_ns());  // not flushed
+    for (std::uint64_t i = 30; i < 40; ++i)
+      w.add(glove(i, rng, "g"), realtime_ns());  // not flushed
     // What a SIGKILL leaves: the files as they are now, the manifest still "recording".
     fs::copy(dir, copy);
   }
@@ -217,7 +218,9 @@ TEST(SessionReader, RejectsAFileWhoseHeaderIsNotAGloveFile) {
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.line(), 1u);
-    EXPECT_NE(std::string(e.what()).find("expected at least 7 columns (recv_ns,...,performed), got 2"), std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("expected at least 7 columns (recv_ns,...,performed), got 2"),
+        std::string::npos)
         << e.what();
   }
 }
@@ -303,17 +306,18 @@ TEST(SessionReader, RefusesAStampOutsideTheSessionsSpanNamingFileAndLine) {
   const std::string alone = fresh_dir("farstamp_alone");
   fs::create_directories(alone);
   fs::copy(dir + "/glove.csv", alone + "/glove.csv");
-  EXPECT_NE(input_error([&] { (void)load_glove(alone + "/glove.csv"); })
-                .find("glove.csv:6: column 'stamp_ns'"),
+  EXPECT_NE(input_error([&] {
+              (void)load_glove(alone + "/glove.csv");
+            }).find("glove.csv:6: column 'stamp_ns'"),
             std::string::npos);
 }
 
 TEST(SessionReader, RefusesAReceiveTimeOutsideTheManifestsSpan) {
-  const std::string dir = edited_session("farrecv", 10, [](auto& lines) {
-    set_field(lines, 4, 0, "5");
-  });
-  EXPECT_NE(input_error([&] { (void)load_glove(dir); })
-                .find("glove.csv:4: column 'recv_ns': got '5', expected a receive time within"),
+  const std::string dir =
+      edited_session("farrecv", 10, [](auto& lines) { set_field(lines, 4, 0, "5"); });
+  EXPECT_NE(input_error([&] {
+              (void)load_glove(dir);
+            }).find("glove.csv:4: column 'recv_ns': got '5', expected a receive time within"),
             std::string::npos);
 }
 
@@ -374,12 +378,12 @@ TEST(SessionReader, SeveralSourcesAreEachTimedFromTheirOwnFirstSample) {
 }
 
 TEST(SessionReader, RefusesAGloveModelThatChangesWithinTheFile) {
-  const std::string dir = edited_session("model", 10, [](auto& lines) {
-    set_field(lines, 6, 5, "joint_angles20");
-  });
+  const std::string dir =
+      edited_session("model", 10, [](auto& lines) { set_field(lines, 6, 5, "joint_angles20"); });
   EXPECT_EQ(input_error([&] { (void)load_glove(dir); }),
-            dir + "/glove.csv:6: column 'model': got 'joint_angles20', expected "
-                  "cyberglove_raw22 as on line 2 (one glove file holds one glove model)");
+            dir +
+                "/glove.csv:6: column 'model': got 'joint_angles20', expected "
+                "cyberglove_raw22 as on line 2 (one glove file holds one glove model)");
 }
 
 TEST(SessionReader, RefusesAManifestOfAnotherVersionOrFormat) {
@@ -389,22 +393,21 @@ TEST(SessionReader, RefusesAManifestOfAnotherVersionOrFormat) {
   manifest.replace(manifest.find("version: 1"), 10, "version: 2");
   std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << manifest;
   const std::string error = input_error([&] { (void)inspect(dir); });
-  EXPECT_NE(error.find(dir + "/manifest.yaml:3: version: got '2', expected 1"),
-            std::string::npos)
+  EXPECT_NE(error.find(dir + "/manifest.yaml:3: version: got '2', expected 1"), std::string::npos)
       << error;
   EXPECT_EQ(input_error([&] { (void)load_glove(dir); }), error);  // every reader
   std::string other = good;
   other.replace(other.find("teleop-session"), 14, "other-thing");
   std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << other;
-  EXPECT_NE(input_error([&] { (void)inspect(dir); })
-                .find("format: got 'other-thing', expected teleop-session"),
+  EXPECT_NE(input_error([&] {
+              (void)inspect(dir);
+            }).find("format: got 'other-thing', expected teleop-session"),
             std::string::npos);
 }
 
 TEST(SessionReader, ReadsAGloveFileWithAByteOrderMark) {
-  const std::string dir = edited_session("bom", 5, [](auto& lines) {
-    lines[0] = "\xEF\xBB\xBF" + lines[0];
-  });
+  const std::string dir =
+      edited_session("bom", 5, [](auto& lines) { lines[0] = "\xEF\xBB\xBF" + lines[0]; });
   EXPECT_TRUE(is_session(dir + "/glove.csv"));
   EXPECT_EQ(load_glove(dir).samples.size(), 5u);
 }

@@ -39,8 +39,7 @@ TEST(WristReplay, ReadsSamplesInOrderSkippingEmptyLinesAndCarriageReturns) {
 
 TEST(WristReplay, NamesTheFileLineAndColumnOfEachProblem) {
   EXPECT_EQ(error_of(""), "wrist.csv:1: empty file, expected a header line");
-  EXPECT_EQ(error_of("t,x\n"),
-            "wrist.csv:1: expected 9 columns (stamp_ns,...,deadman), got 2");
+  EXPECT_EQ(error_of("t,x\n"), "wrist.csv:1: expected 9 columns (stamp_ns,...,deadman), got 2");
   EXPECT_EQ(error_of("t,x,y,z,qw,qx,qy,qz,deadman\n"),
             "wrist.csv:1: column 1 should be 'stamp_ns', got 't'");
   EXPECT_EQ(error_of(kHeader), "wrist.csv:1: no samples after the header");

@@ -129,9 +129,9 @@ class SessionWriter {
 
 /// What a session's manifest.yaml says about its span, as checked by read_manifest.
 struct Manifest {
-  std::string path;            // the manifest file
-  std::string status;          // "complete", or "recording" when the recorder never finished
-  std::int64_t start_ns = 0;   // when the recorder started, CLOCK_REALTIME ns
+  std::string path;           // the manifest file
+  std::string status;         // "complete", or "recording" when the recorder never finished
+  std::int64_t start_ns = 0;  // when the recorder started, CLOCK_REALTIME ns
   std::optional<std::int64_t> end_ns;  // start_ns + duration_s, when complete
 };
 /// The version of the format this project writes and reads.
