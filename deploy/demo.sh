@@ -174,6 +174,19 @@ echo "hand bus: $(grep -o 'driving the hand over [^;]*' "$run_dir/hand-server.lo
 echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
 echo "arm server ($arm): $(grep -o 'received .*' "$run_dir/arm-server.log" | tail -n 1)"
 for server in hand-server arm-server; do
+  # Exclusive ownership of the command topics (docs/qos.md): whom the server obeyed, and
+  # whether any other command writer was matched (and so ignored) or took over.
+  log="$run_dir/$server.log"
+  followed=$(grep -oE 'following writer [^ ]+ \(source [^)]*\)' "$log" | head -n 1)
+  others=$(grep -c 'command: [0-9]* writers matched' "$log" || true)
+  handovers=$(grep -c 'command: hand-over #' "$log" || true)
+  if [ "${others:-0}" -eq 0 ] && [ "${handovers:-0}" -eq 0 ]; then
+    echo "$server: ${followed:-no command writer followed}; no other command writer seen"
+  else
+    echo "$server: ${followed:-followed a writer}; OTHER COMMAND WRITERS SEEN: $others log lines, $handovers hand-overs (see $log)"
+  fi
+done
+for server in hand-server arm-server; do
   # The delay a QoS profile injected, as the server's delay line measured it.
   grep -o 'injected delay on .*' "$run_dir/$server.log" | sed "s/^/$server: /" || true
 done

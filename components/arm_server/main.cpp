@@ -10,6 +10,11 @@
 // command writer leaving makes the arm stale, as does no valid command for
 // command_timeout_ms: it decelerates to zero within
 // stop_time_s and holds until the next valid command.
+//
+// teleop/arm/command has EXCLUSIVE ownership (docs/qos.md): the server obeys one command writer
+// at a time, the strongest one alive and within its deadline; each state names it
+// (command_source) and counts the matched command writers (command_writers), and the reader
+// logs any other writer it ignores and every hand-over.
 
 #include <Eigen/Geometry>
 #include <atomic>
@@ -81,6 +86,10 @@ class ArmServerComponent {
               " joints, SIMULATED joint state) at ", config_.rate_hz, " Hz, flange at (", p.x(),
               ", ", p.y(), ", ", p.z(), ") m; ", dds::kArmCommand.name, " -> ", dds::kArmState.name,
               " (QoS: ", participant_.qos_source(), ")");
+    if (!command_reader_.exclusive()) {
+      log::warn(dds::kArmCommand.name, ": the QoS profile sets SHARED ownership: commands of "
+                "every writer would be obeyed interleaved (docs/qos.md)");
+    }
     RateTimer timer(config_.rate_hz);
     const double dt = 1.0 / config_.rate_hz;
     const auto idle_period = static_cast<std::int64_t>(1e9 / config_.idle_publish_hz);
@@ -104,6 +113,9 @@ class ArmServerComponent {
               " refused); published ", seq_, " states; events: ", e.joint_limit_events,
               " joint limit, ", e.velocity_limit_events, " velocity limit, ", e.singularity_events,
               " singularity, ", e.link_lost_events, " link lost");
+    const dds::FollowedWriter f = command_reader_.followed();
+    log::info("command writer followed last: ", f.writer.empty() ? "none" : f.writer, " (source ",
+              f.source, "), ", f.handovers, " hand-overs");
     if (const auto d = command_reader_.delay_stats()) {
       log::info("injected delay on ", dds::kArmCommand.name, ": ", dds::describe(*d));
     }
@@ -153,6 +165,7 @@ class ArmServerComponent {
     }
     ++commands_;
     applied_seq_ = c.header().seq();
+    applied_source_ = c.header().source().to_string();
     applied_origin_ns_ = c.header().origin_stamp_ns();
     // The command is applied (it is the target) from now on: say so at once, so that each
     // command's latency is measured and none is hidden behind the next.
@@ -179,6 +192,8 @@ class ArmServerComponent {
     s.joint_limit_events(e.joint_limit_events);
     s.velocity_limit_events(e.velocity_limit_events);
     s.singularity_events(e.singularity_events);
+    s.command_source(applied_source_);
+    s.command_writers(static_cast<std::uint32_t>(command_reader_.matched()));
     if (!state_writer_.write(s)) log::warn("arm state write failed");
   }
 
@@ -187,6 +202,7 @@ class ArmServerComponent {
   std::mutex mutex_;  // guards everything below up to the DDS entities
   kinematics::ArmController arm_;
   std::uint64_t applied_seq_ = 0;
+  std::string applied_source_;  // header.source of the applied command's writer
   std::int64_t applied_origin_ns_ = 0;  // 0: nothing applied yet
   std::uint64_t deadline_seen_ = 0, liveliness_seen_ = 0;
   int writers_seen_ = 0;

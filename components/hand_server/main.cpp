@@ -359,6 +359,9 @@ class HandServerComponent {
     s.status(status(now));
     s.applied_command_seq(applied.command_seq);
     s.joints(std::vector<double>(measured_.begin(), measured_.end()));
+    const dds::FollowedWriter followed = command_reader_.followed();  // docs/qos.md: ownership
+    s.command_source(followed.source);
+    s.command_writers(static_cast<std::uint32_t>(followed.writers));
     if (!state_writer_.write(s)) log::warn("hand state write failed");
     if (applied.valid && applied.origin_stamp_ns != 0 && first_command_state_ns_ == 0) {
       first_command_state_ns_ = s.header().stamp_ns();  // start-up, for --stats

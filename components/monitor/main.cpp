@@ -16,6 +16,8 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/config_node.hpp"
@@ -199,6 +201,56 @@ class ArmTrackingStats {
   std::map<std::string, Events> events_;  // per arm server
 };
 
+/// Whom each server obeys (HandState / ArmState command_source, command_writers; docs/qos.md):
+/// the sources seen in order, how often the source changed, the most command writers matched.
+class CommandSourceStats {
+ public:
+  void on_state(const std::string& source, std::uint32_t writers) {
+    const std::lock_guard lock(mutex_);
+    max_writers_ = std::max(max_writers_, writers);
+    if (source.empty()) return;  // no command applied yet
+    if (sources_.empty() || sources_.back().first != source) {
+      if (!sources_.empty()) ++changes_;
+      if (sources_.size() < kMaxSources) sources_.emplace_back(source, 0);
+    }
+    if (sources_.back().first == source) ++sources_.back().second;
+  }
+  nlohmann::json report() const {
+    const std::lock_guard lock(mutex_);
+    nlohmann::json j;
+    j["sources"] = nlohmann::json::array();
+    for (const auto& [name, states] : sources_) {
+      j["sources"].push_back({{"source", name}, {"states", states}});
+    }
+    j["changes"] = changes_;
+    j["max_command_writers"] = max_writers_;
+    return j;
+  }
+
+ private:
+  static constexpr std::size_t kMaxSources = 16;  // a flapping source is counted, not listed
+  mutable std::mutex mutex_;
+  std::vector<std::pair<std::string, std::uint64_t>> sources_;
+  std::uint64_t changes_ = 0;
+  std::uint32_t max_writers_ = 0;
+};
+
+void print_command_sources(const nlohmann::json& r) {
+  if (!r.contains("command_sources")) return;
+  for (const auto& [server, c] : r["command_sources"].items()) {
+    std::printf("%s command source:", server.c_str());
+    if (c["sources"].empty()) std::printf(" none applied");
+    for (const auto& s : c["sources"]) {
+      std::printf(" %s (%llu states)", s["source"].get<std::string>().c_str(),
+                  s["states"].get<unsigned long long>());
+    }
+    const auto writers = c["max_command_writers"].get<unsigned>();
+    std::printf("; %llu changes; other command writers: %s\n",
+                c["changes"].get<unsigned long long>(),
+                writers > 1 ? (std::to_string(writers - 1) + " seen and ignored").c_str() : "none");
+  }
+}
+
 
 /// The monitor observes the wire as it is: it never applies a profile's injected delay.
 constexpr dds::ReaderOptions kWire{.apply_delay = false};
@@ -236,6 +288,7 @@ class MonitorComponent {
                     [this](const HandState& s, const dds::SampleMeta&) {
                       hand_state_stats_.record(s.header(), s.applied_command_seq());
                       hand_state_stats_.count_status(session::hand_status_name(s.status()));
+                      hand_source_.on_state(s.command_source().to_string(), s.command_writers());
                     },
                     kWire),
         arm_state_(participant_, dds::kArmState,
@@ -243,6 +296,7 @@ class MonitorComponent {
                      arm_state_stats_.record(s.header(), s.applied_command_seq());
                      arm_state_stats_.count_status(session::arm_status_name(s.status()));
                      arm_tracking_.on_state(s);
+                     arm_source_.on_state(s.command_source().to_string(), s.command_writers());
                    },
                    kWire) {}
   MonitorComponent(const MonitorComponent&) = delete;
@@ -269,6 +323,8 @@ class MonitorComponent {
          hand_state_stats_.report(elapsed), arm_state_stats_.report(elapsed)});
     j["recognition"] = recognition_.report();
     j["arm"] = arm_tracking_.report();
+    j["command_sources"] = {{"hand server", hand_source_.report()},
+                            {"arm server", arm_source_.report()}};
     return j;
   }
 
@@ -280,6 +336,7 @@ class MonitorComponent {
       hand_state_stats_{dds::kHandState.name}, arm_state_stats_{dds::kArmState.name};
   RecognitionStats recognition_;
   ArmTrackingStats arm_tracking_;
+  CommandSourceStats hand_source_, arm_source_;  // on the state readers' threads
   dds::Participant participant_;
   dds::Reader<GloveSamplePubSubType> glove_;
   dds::Reader<WristPosePubSubType> wrist_;
@@ -420,6 +477,7 @@ int main(int argc, char** argv) {
       report = monitor.run(duration);
     }
     print_summary(report);
+    print_command_sources(report);
     if (!report_path.empty()) {
       const std::string tmp = report_path + ".tmp";
       std::ofstream(tmp) << report.dump(2) << "\n";

@@ -60,5 +60,86 @@
         </liveliness>
       </qos>
     </data_reader>
+
+    <!-- Command topics: EXCLUSIVE ownership. A server obeys one command writer at a time,
+         the strongest one alive and within its deadline (docs/qos.md). A backup mapper runs
+         with a copy of this file whose strength is lower (50), a supervisor higher (200). -->
+    <data_writer profile_name="teleop/hand/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_writer profile_name="teleop/arm/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <ownershipStrength><value>100</value></ownershipStrength>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop/hand/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <!-- One command writer at a time: the owner (docs/qos.md). -->
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <data_reader profile_name="teleop/arm/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <!-- One command writer at a time: the owner (docs/qos.md). -->
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
   </profiles>
 </dds>

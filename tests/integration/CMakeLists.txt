@@ -39,3 +39,5 @@ target_compile_definitions(integration_security PRIVATE
 integration_test(integration_learned learned_test.cpp 900 teleop::dds teleop::config teleop::gesture
                  teleop::synthetic)
 integration_test(integration_arm arm_test.cpp 120 teleop::dds teleop::config)
+# Two command sources on one domain: exclusive ownership of the command topics (docs/qos.md).
+integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)

@@ -18,6 +18,7 @@
 #include "teleop/core/stats.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/delay.hpp"
+#include "teleop/dds/ownership.hpp"
 
 namespace teleop::dds {
 
@@ -25,6 +26,7 @@ namespace teleop::dds {
 struct SampleMeta {
   std::int64_t source_stamp_ns;     // writer's source timestamp, CLOCK_REALTIME
   std::int64_t reception_stamp_ns;  // reception time, CLOCK_REALTIME
+  WriterId writer{};                // GUID of the writer that published it
 };
 
 /// Counts of a delay line and the error of the delay it added (release time minus due time).

@@ -22,18 +22,21 @@
 
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/delay_line.hpp"
+#include "teleop/dds/ownership.hpp"
 #include "teleop/dds/topics.hpp"
 
 namespace teleop::dds {
@@ -116,6 +119,10 @@ class Writer {
       throw ResourceError(std::string("cannot create the DataWriter of ") + spec.name +
                           " (check its QoS profile)");
     }
+    const fdds::DataWriterQos& qos = writer_->get_qos();
+    if (qos.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS) {
+      log::info(spec.name, ": exclusive ownership, strength ", qos.ownership_strength().value);
+    }
   }
   ~Writer() { participant_.publisher()->delete_datawriter(writer_); }
   Writer(const Writer&) = delete;
@@ -179,15 +186,23 @@ class Reader {
     const fdds::DataReaderQos qos = participant.reader_qos(spec.name);
     const DelayPolicy policy = parse_delay_policy(
         qos.properties(), participant.qos_source() + ": data_reader profile " + spec.name);
+    follower_ = std::make_unique<WriterFollower>(
+        spec.name, qos.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS);
+    // Every sample the component is given (after the delay line, if any) names its writer.
+    Callback deliver = [follower = follower_.get(), cb = std::move(on_sample)](const Sample& s,
+                                                                        const SampleMeta& m) {
+      follower->delivered(m.writer, std::string_view(s.header().source().c_str()));
+      cb(s, m);
+    };
     if (policy.active() && options.apply_delay) {
-      delay_line_ = std::make_unique<DelayLine<Sample>>(policy, on_sample);
+      delay_line_ = std::make_unique<DelayLine<Sample>>(policy, std::move(deliver));
       log::info(spec.name, ": injecting ", policy.describe());
-      listener_.emplace(counters_, [line = delay_line_.get()](const Sample& s,
+      listener_.emplace(counters_, *follower_, [line = delay_line_.get()](const Sample& s,
                                                               const SampleMeta& m) {
         line->push(s, m);
       });
     } else {
-      listener_.emplace(counters_, std::move(on_sample));
+      listener_.emplace(counters_, *follower_, std::move(deliver));
     }
     fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
     reader_ = participant.subscriber()->create_datareader(topic, qos, &*listener_);
@@ -205,6 +220,10 @@ class Reader {
 
   int matched() const { return counters_.matched.load(); }
   const EndpointCounters& counters() const { return counters_; }
+  /// The writer whose samples the component is given, and the matched writers it ignores.
+  FollowedWriter followed() const { return follower_->snapshot(); }
+  /// The reader's ownership QoS is EXCLUSIVE (the command topics' profiles set it).
+  bool exclusive() const { return follower_->exclusive(); }
   /// The injected delay's counts and error; nullopt when no delay is injected.
   std::optional<DelayStats> delay_stats() const {
     if (!delay_line_) return std::nullopt;
@@ -214,17 +233,22 @@ class Reader {
  private:
   class Listener : public fdds::DataReaderListener {
    public:
-    Listener(EndpointCounters& c, Callback cb) : c_(c), cb_(std::move(cb)) {}
+    Listener(EndpointCounters& c, WriterFollower& f, Callback cb)
+        : c_(c), follower_(f), cb_(std::move(cb)) {}
     void on_data_available(fdds::DataReader* reader) override {
       fdds::SampleInfo info;
       while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
-        cb_(sample_, SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp)});
+        cb_(sample_, SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp),
+                                to_id(info.publication_handle)});
       }
     }
     void on_subscription_matched(fdds::DataReader*,
                                  const fdds::SubscriptionMatchedStatus& s) override {
       c_.matched = s.current_count;
+      if (s.current_count_change != 0) {
+        follower_.matched(to_id(s.last_publication_handle), s.current_count_change > 0);
+      }
     }
     void on_requested_deadline_missed(fdds::DataReader*,
                                       const fdds::RequestedDeadlineMissedStatus&) override {
@@ -242,13 +266,21 @@ class Reader {
     static std::int64_t to_ns(const eprosima::fastrtps::rtps::Time_t& t) {
       return static_cast<std::int64_t>(t.seconds()) * 1'000'000'000 + t.nanosec();
     }
+    static WriterId to_id(const fdds::InstanceHandle_t& h) {
+      WriterId id;
+      std::memcpy(id.data(), static_cast<const eprosima::fastrtps::rtps::octet*>(h.value),
+                  id.size());
+      return id;
+    }
     EndpointCounters& c_;
+    WriterFollower& follower_;
     Callback cb_;
     Sample sample_;  // reused: take_next_sample runs on one listener thread
   };
 
   Participant& participant_;
   EndpointCounters counters_;
+  std::unique_ptr<WriterFollower> follower_;  // stable address: the callbacks hold it
   std::unique_ptr<DelayLine<Sample>> delay_line_;  // destroyed after the reader is deleted
   std::optional<Listener> listener_;
   fdds::DataReader* reader_ = nullptr;

@@ -1,0 +1,65 @@
+#pragma once
+// Which writer a reader follows, and the other writers it ignores.
+//
+// The command topics have EXCLUSIVE ownership in every QoS file (docs/qos.md): Fast DDS
+// delivers only the samples of the owner, the highest-strength writer that is alive and not
+// past its deadline (equal strengths: the lowest GUID). A WriterFollower watches what the
+// reader is given: the writer of each delivered sample and the matched writers, so that a
+// component can report whom it obeys, that others are being ignored, and every hand-over.
+
+#include <array>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace teleop::dds {
+
+/// A DDS writer's GUID: 12 bytes of participant prefix, 4 of entity id.
+using WriterId = std::array<std::uint8_t, 16>;
+
+/// "01.0f.4a.…|0.0.1.3", the way Fast DDS prints a GUID; "none" for all zeros.
+std::string to_string(const WriterId& id);
+
+/// What a reader follows, at one moment.
+struct FollowedWriter {
+  std::string writer;               // GUID of the writer of the last delivered sample; "" before any
+  std::string source;               // header.source of that sample
+  int writers = 0;                  // writers matched on the topic now
+  std::uint64_t handovers = 0;      // changes of the delivered samples' writer (the first is none)
+  std::vector<std::string> others;  // GUIDs of the matched writers not followed
+};
+
+/// Thread-safe: matched() runs on a Fast DDS thread, delivered() on the component's.
+class WriterFollower {
+ public:
+  /// `topic` names the log lines; `exclusive`: the reader's ownership QoS is EXCLUSIVE.
+  WriterFollower(std::string topic, bool exclusive);
+
+  /// A writer matched (`added`) or unmatched. Logs one line when more than one writer is
+  /// matched, or when that ends.
+  void matched(const WriterId& writer, bool added);
+  /// A sample of `writer` with header.source `source` reaches the component. Logs the first
+  /// writer followed and every hand-over to another one.
+  void delivered(const WriterId& writer, std::string_view source);
+
+  [[nodiscard]] FollowedWriter snapshot() const;
+  [[nodiscard]] bool exclusive() const { return exclusive_; }
+  /// The rule a hand-over follows, as logged.
+  [[nodiscard]] const char* rule() const;
+
+ private:
+  void log_others_locked(const char* what) const;
+
+  const std::string topic_;
+  const bool exclusive_;
+  mutable std::mutex mutex_;
+  std::vector<WriterId> matched_;  // in match order
+  WriterId followed_{};
+  bool following_ = false;
+  std::string source_;
+  std::uint64_t handovers_ = 0;
+};
+
+}  // namespace teleop::dds

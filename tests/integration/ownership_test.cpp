@@ -1,0 +1,235 @@
+// Two command sources on one domain (docs/qos.md, "Ownership"): two teleop-mapper with different
+// mappings drive the hand server and the arm server from one glove and one tracker. The
+// servers must obey one of them only (HandState / ArmState command_source constant, the other
+// reported: command_writers 2 and a log line), hand over to the other when the owner is killed
+// (SIGKILL: within the command readers' 100 ms deadline, bounded here generously), and hand
+// over to a stronger writer (a third mapper whose QoS file gives strength 200) when it starts.
+// Everything real: executables, Fast DDS on loopback, the compiled-in default QoS.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "support/process.hpp"
+#include "teleop/core/time.hpp"
+#include "teleop/dds/participant.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// The command_source and command_writers of every state one server published, in order.
+class SourceLog {
+ public:
+  struct Entry {
+    std::int64_t t_ns;  // CLOCK_MONOTONIC at reception
+    std::string source;
+    std::uint32_t writers;
+  };
+  void add(const std::string& source, std::uint32_t writers) {
+    const std::lock_guard lock(mutex_);
+    entries_.push_back({monotonic_ns(), source, writers});
+  }
+  std::vector<Entry> since(std::int64_t t_ns) const {
+    const std::lock_guard lock(mutex_);
+    std::vector<Entry> out;
+    for (const Entry& e : entries_) {
+      if (e.t_ns >= t_ns) out.push_back(e);
+    }
+    return out;
+  }
+  std::optional<Entry> last() const {
+    const std::lock_guard lock(mutex_);
+    if (entries_.empty()) return std::nullopt;
+    return entries_.back();
+  }
+  std::string last_source() const {
+    const auto e = last();
+    return e ? e->source : std::string();
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<Entry> entries_;
+};
+
+/// The distinct sources in order of change ("a b a b ..."), for failure messages.
+std::string changes(const std::vector<SourceLog::Entry>& entries, std::size_t* count) {
+  std::string out;
+  std::string prev;
+  *count = 0;
+  for (const auto& e : entries) {
+    if (e.source == prev) continue;
+    if (!prev.empty()) ++*count;
+    if (*count < 20) out += (out.empty() ? "" : " -> ") + e.source;
+    prev = e.source;
+  }
+  return out;
+}
+
+/// config/qos/default.xml with the command writers' ownership strength 100 -> `strength`: how a
+/// lab makes a supervisor's (higher) or a backup mapper's (lower) QoS file.
+std::string qos_with_strength(int strength) {
+  std::ifstream in(source_dir() + "/config/qos/default.xml");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  std::string xml = buf.str();
+  const std::string from = "<ownershipStrength><value>100</value></ownershipStrength>";
+  const std::string to =
+      "<ownershipStrength><value>" + std::to_string(strength) + "</value></ownershipStrength>";
+  int replaced = 0;
+  for (auto pos = xml.find(from); pos != std::string::npos; pos = xml.find(from, pos)) {
+    xml.replace(pos, from.size(), to);
+    ++replaced;
+  }
+  EXPECT_EQ(replaced, 2) << "default.xml should give both command writers strength 100";
+  const std::string path = temp_path("strength_" + std::to_string(strength) + ".xml");
+  std::ofstream(path) << xml;
+  return path;
+}
+
+/// Every entry's source is `source` (and at least `min` entries).
+::testing::AssertionResult all_from(const std::vector<SourceLog::Entry>& entries,
+                                    const std::string& source, std::size_t min) {
+  if (entries.size() < min) {
+    return ::testing::AssertionFailure() << "only " << entries.size() << " states";
+  }
+  std::size_t n = 0;
+  for (const auto& e : entries) {
+    if (e.source != source) {
+      return ::testing::AssertionFailure()
+             << "a state applied commands of " << e.source << ", not " << source
+             << "; sources in order: " << changes(entries, &n);
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
+  TestDomain domain;
+  const std::vector<std::string> common{"--domain", domain.str()};  // compiled-in default QoS
+  const auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return extra;
+  };
+  const std::string strong_qos = qos_with_strength(200);
+
+  dds::Participant participant({domain.id(), "", "ownership-test"});
+  SourceLog hand, arm;
+  dds::Reader<HandStatePubSubType> hand_reader(
+      participant, dds::kHandState, [&](const HandState& s, const dds::SampleMeta&) {
+        hand.add(s.command_source().to_string(), s.command_writers());
+      });
+  dds::Reader<ArmStatePubSubType> arm_reader(
+      participant, dds::kArmState, [&](const ArmState& s, const dds::SampleMeta&) {
+        arm.add(s.command_source().to_string(), s.command_writers());
+      });
+
+  Process sim("teleop-hand-sim", with({}));
+  Process hand_server("teleop-hand-server", with({}));
+  Process arm_server("teleop-arm-server", with({}));
+  std::optional<Process> hybrid, joint, supervisor;
+  hybrid.emplace("teleop-mapper", with({"--mapping", "hybrid", "--name", "mapper-hybrid"}));
+  joint.emplace("teleop-mapper", with({"--mapping", "joint", "--name", "mapper-joint"}));
+  ASSERT_TRUE(eventually([&] { return hand_reader.matched() >= 1 && arm_reader.matched() >= 1; },
+                         10s))
+      << "the servers' state writers never matched";
+  Process glove("teleop-glove", with({"--rate", "100", "--duration", "60"}));
+  Process tracker("teleop-tracker", with({"--duration", "60"}));
+
+  // 1. Both mappers matched and commanding: each server follows one and reports the other.
+  const auto both_matched = [](const SourceLog& log) {
+    const auto e = log.last();
+    return e && e->writers == 2 && !e->source.empty();
+  };
+  ASSERT_TRUE(eventually([&] { return both_matched(hand) && both_matched(arm); }, 15s))
+      << "the servers never reported two command writers; hand: " << hand.last_source()
+      << ", arm: " << arm.last_source() << "\n" << hand_server.stderr_text();
+  // Equal strengths: the lowest GUID owns (the DDS rule), and may take over from the first
+  // writer heard once its own first sample arrives: let the start-up settle.
+  std::this_thread::sleep_for(1s);
+  const std::int64_t window1 = monotonic_ns();
+  std::this_thread::sleep_for(2500ms);
+  const std::string hand_owner = hand.last_source();
+  const std::string arm_owner = arm.last_source();
+  ASSERT_TRUE(hand_owner == "mapper-hybrid" || hand_owner == "mapper-joint") << hand_owner;
+  ASSERT_TRUE(arm_owner == "mapper-hybrid" || arm_owner == "mapper-joint") << arm_owner;
+  EXPECT_TRUE(all_from(hand.since(window1), hand_owner, 20)) << "hand server";
+  EXPECT_TRUE(all_from(arm.since(window1), arm_owner, 20)) << "arm server";
+  for (const auto& e : hand.since(window1)) ASSERT_EQ(e.writers, 2u);
+  for (const auto& e : arm.since(window1)) ASSERT_EQ(e.writers, 2u);
+  // The servers said so in their logs: whom they follow and whom they ignore.
+  EXPECT_NE(hand_server.stderr_text().find("teleop/hand/command: 2 writers matched"),
+            std::string::npos)
+      << hand_server.stderr_text();
+  EXPECT_NE(arm_server.stderr_text().find("teleop/arm/command: 2 writers matched"),
+            std::string::npos)
+      << arm_server.stderr_text();
+
+  // 2. SIGKILL the hand's owner: the other mapper takes over (its samples arrive, the dead
+  // one's deadline passes: 100 ms), and nothing flips back.
+  std::optional<Process>& owner = hand_owner == "mapper-hybrid" ? hybrid : joint;
+  const std::string other = hand_owner == "mapper-hybrid" ? "mapper-joint" : "mapper-hybrid";
+  const std::int64_t killed = monotonic_ns();
+  owner->stop(2s, SIGKILL);
+  ASSERT_TRUE(eventually([&] { return hand.last_source() == other && arm.last_source() == other; },
+                         2s))
+      << "no hand-over to " << other << " within 2 s of killing " << hand_owner
+      << "; hand follows " << hand.last_source() << ", arm " << arm.last_source();
+  std::printf("hand-over after SIGKILL of the owner: %.0f ms (bound: the readers' 100 ms deadline)\n",
+              static_cast<double>(monotonic_ns() - killed) * 1e-6);
+  std::this_thread::sleep_for(300ms);
+  const std::int64_t window2 = monotonic_ns();
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_TRUE(all_from(hand.since(window2), other, 10)) << "hand server after the kill";
+  EXPECT_TRUE(all_from(arm.since(window2), other, 10)) << "arm server after the kill";
+
+  // 3. A supervisor's mapper with strength 200 starts: it takes over both servers as soon as
+  // its commands arrive, and keeps them.
+  supervisor.emplace("teleop-mapper", with({"--mapping", "joint", "--name", "mapper-supervisor",
+                                            "--qos", strong_qos}));
+  ASSERT_TRUE(eventually(
+      [&] {
+        return hand.last_source() == "mapper-supervisor" && arm.last_source() == "mapper-supervisor";
+      },
+      15s))
+      << "the stronger writer never took over; hand follows " << hand.last_source() << ", arm "
+      << arm.last_source() << "\n" << supervisor->stderr_text();
+  std::this_thread::sleep_for(300ms);
+  const std::int64_t window3 = monotonic_ns();
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_TRUE(all_from(hand.since(window3), "mapper-supervisor", 10)) << "hand server";
+  EXPECT_TRUE(all_from(arm.since(window3), "mapper-supervisor", 10)) << "arm server";
+  for (const auto& e : hand.since(window3)) EXPECT_GE(e.writers, 2u);
+  EXPECT_NE(supervisor->stderr_text().find("exclusive ownership, strength 200"), std::string::npos)
+      << supervisor->stderr_text();
+
+  // Over the whole run after start-up, each server changed source exactly twice: to the
+  // survivor at the kill and to the supervisor.
+  std::size_t n = 0;
+  const std::string hand_changes = changes(hand.since(window1), &n);
+  EXPECT_EQ(n, 2u) << "hand server sources: " << hand_changes;
+  const std::string arm_changes = changes(arm.since(window1), &n);
+  EXPECT_LE(n, 2u) << "arm server sources: " << arm_changes;
+  EXPECT_NE(hand_server.stderr_text().find("hand-over"), std::string::npos);
+
+  EXPECT_EQ(glove.stop(2s), 0);
+  EXPECT_EQ(tracker.stop(2s), 0);
+  EXPECT_EQ(supervisor->stop(2s), 0) << supervisor->stderr_text();
+  std::optional<Process>& survivor = hand_owner == "mapper-hybrid" ? joint : hybrid;
+  EXPECT_EQ(survivor->stop(2s), 0) << survivor->stderr_text();
+  EXPECT_EQ(arm_server.stop(2s), 0) << arm_server.stderr_text();
+  EXPECT_EQ(hand_server.stop(2s), 0) << hand_server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
+}
+
+}  // namespace
+}  // namespace teleop::testing
