@@ -87,7 +87,8 @@ class ArmServerComponent {
               ", ", p.y(), ", ", p.z(), ") m; ", dds::kArmCommand.name, " -> ", dds::kArmState.name,
               " (QoS: ", participant_.qos_source(), ")");
     if (!command_reader_.exclusive()) {
-      log::warn(dds::kArmCommand.name, ": the QoS profile sets SHARED ownership: commands of "
+      log::warn(dds::kArmCommand.name,
+                ": the QoS profile sets SHARED ownership: commands of "
                 "every writer would be obeyed interleaved (docs/qos.md)");
     }
     RateTimer timer(config_.rate_hz);
@@ -202,7 +203,7 @@ class ArmServerComponent {
   std::mutex mutex_;  // guards everything below up to the DDS entities
   kinematics::ArmController arm_;
   std::uint64_t applied_seq_ = 0;
-  std::string applied_source_;  // header.source of the applied command's writer
+  std::string applied_source_;          // header.source of the applied command's writer
   std::int64_t applied_origin_ns_ = 0;  // 0: nothing applied yet
   std::uint64_t deadline_seen_ = 0, liveliness_seen_ = 0;
   int writers_seen_ = 0;

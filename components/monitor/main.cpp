@@ -251,7 +251,6 @@ void print_command_sources(const nlohmann::json& r) {
   }
 }
 
-
 /// The monitor observes the wire as it is: it never applies a profile's injected delay.
 constexpr dds::ReaderOptions kWire{.apply_delay = false};
 

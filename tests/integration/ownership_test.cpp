@@ -139,8 +139,8 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   std::optional<Process> hybrid, joint, supervisor;
   hybrid.emplace("teleop-mapper", with({"--mapping", "hybrid", "--name", "mapper-hybrid"}));
   joint.emplace("teleop-mapper", with({"--mapping", "joint", "--name", "mapper-joint"}));
-  ASSERT_TRUE(eventually([&] { return hand_reader.matched() >= 1 && arm_reader.matched() >= 1; },
-                         10s))
+  ASSERT_TRUE(
+      eventually([&] { return hand_reader.matched() >= 1 && arm_reader.matched() >= 1; }, 10s))
       << "the servers' state writers never matched";
   Process glove("teleop-glove", with({"--rate", "100", "--duration", "60"}));
   Process tracker("teleop-tracker", with({"--duration", "60"}));
@@ -152,7 +152,8 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   };
   ASSERT_TRUE(eventually([&] { return both_matched(hand) && both_matched(arm); }, 15s))
       << "the servers never reported two command writers; hand: " << hand.last_source()
-      << ", arm: " << arm.last_source() << "\n" << hand_server.stderr_text();
+      << ", arm: " << arm.last_source() << "\n"
+      << hand_server.stderr_text();
   // Equal strengths: the lowest GUID owns (the DDS rule), and may take over from the first
   // writer heard once its own first sample arrives: let the start-up settle.
   std::this_thread::sleep_for(1s);
@@ -180,12 +181,13 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   const std::string other = hand_owner == "mapper-hybrid" ? "mapper-joint" : "mapper-hybrid";
   const std::int64_t killed = monotonic_ns();
   owner->stop(2s, SIGKILL);
-  ASSERT_TRUE(eventually([&] { return hand.last_source() == other && arm.last_source() == other; },
-                         2s))
-      << "no hand-over to " << other << " within 2 s of killing " << hand_owner
-      << "; hand follows " << hand.last_source() << ", arm " << arm.last_source();
-  std::printf("hand-over after SIGKILL of the owner: %.0f ms (bound: the readers' 100 ms deadline)\n",
-              static_cast<double>(monotonic_ns() - killed) * 1e-6);
+  ASSERT_TRUE(
+      eventually([&] { return hand.last_source() == other && arm.last_source() == other; }, 2s))
+      << "no hand-over to " << other << " within 2 s of killing " << hand_owner << "; hand follows "
+      << hand.last_source() << ", arm " << arm.last_source();
+  std::printf(
+      "hand-over after SIGKILL of the owner: %.0f ms (bound: the readers' 100 ms deadline)\n",
+      static_cast<double>(monotonic_ns() - killed) * 1e-6);
   std::this_thread::sleep_for(300ms);
   const std::int64_t window2 = monotonic_ns();
   std::this_thread::sleep_for(1500ms);
@@ -198,11 +200,13 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
                                             "--qos", strong_qos}));
   ASSERT_TRUE(eventually(
       [&] {
-        return hand.last_source() == "mapper-supervisor" && arm.last_source() == "mapper-supervisor";
+        return hand.last_source() == "mapper-supervisor" &&
+               arm.last_source() == "mapper-supervisor";
       },
       15s))
       << "the stronger writer never took over; hand follows " << hand.last_source() << ", arm "
-      << arm.last_source() << "\n" << supervisor->stderr_text();
+      << arm.last_source() << "\n"
+      << supervisor->stderr_text();
   std::this_thread::sleep_for(300ms);
   const std::int64_t window3 = monotonic_ns();
   std::this_thread::sleep_for(1500ms);

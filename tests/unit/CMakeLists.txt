@@ -40,6 +40,7 @@ teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
 # dds
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_security SOURCES dds/security_test.cpp LIBS teleop::dds)
+teleop_test(unit_dds_ownership SOURCES dds/ownership_test.cpp LIBS teleop::dds)
 
 # session
 teleop_test(unit_session_csv SOURCES session/csv_test.cpp LIBS teleop::session)

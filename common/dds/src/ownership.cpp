@@ -30,14 +30,28 @@ std::string to_string(const WriterId& id) {
   return out;
 }
 
-WriterFollower::WriterFollower(std::string topic, bool exclusive)
-    : topic_(std::move(topic)), exclusive_(exclusive) {}
+WriterFollower::WriterFollower(std::string topic, bool exclusive, std::int64_t confirm_ns)
+    : topic_(std::move(topic)),
+      exclusive_(exclusive),
+      confirm_ns_(confirm_ns),
+      rule_(make_rule()) {}
 
-const char* WriterFollower::rule() const {
+std::string WriterFollower::make_rule() const {
+  const std::string confirm = std::to_string(confirm_ns_ / 1'000'000) + " ms";
+  if (confirm_ns_ > 0) {
+    return exclusive_ ? "exclusive ownership: the highest-strength writer that is alive and within "
+                        "its deadline is obeyed, equal strengths: the lowest GUID; a new one once "
+                        "it was the only one for " +
+                            confirm
+                      : "SHARED ownership in the QoS profile: the first writer is obeyed until it "
+                        "was silent for " +
+                            confirm +
+                            " while another published; set <ownership> EXCLUSIVE for strengths "
+                            "(docs/qos.md)";
+  }
   return exclusive_ ? "exclusive ownership: the highest-strength writer that is alive and within "
                       "its deadline is obeyed; equal strengths: the lowest GUID"
-                    : "SHARED ownership in the QoS profile: the samples of every writer are "
-                      "delivered interleaved; set <ownership> EXCLUSIVE (docs/qos.md)";
+                    : "SHARED ownership: the samples of every writer are delivered interleaved";
 }
 
 void WriterFollower::matched(const WriterId& writer, bool added) {
@@ -58,12 +72,26 @@ void WriterFollower::matched(const WriterId& writer, bool added) {
   }
 }
 
-void WriterFollower::delivered(const WriterId& writer, std::string_view source) {
+bool WriterFollower::delivered(const WriterId& writer, std::string_view source,
+                               std::int64_t now_ns) {
   const std::lock_guard lock(mutex_);
   if (following_ && writer == followed_) {
     if (source != source_) source_ = source;  // a writer does not change its name; cheap anyway
-    return;
+    has_candidate_ = false;                   // the followed writer is alive: no hand-over pending
+    return true;
   }
+  if (following_ && confirm_ns_ > 0) {
+    if (!has_candidate_ || writer != candidate_) {
+      has_candidate_ = true;
+      candidate_ = writer;
+      candidate_since_ns_ = now_ns;
+    }
+    if (now_ns - candidate_since_ns_ < confirm_ns_) {
+      ++held_back_;
+      return false;
+    }
+  }
+  has_candidate_ = false;
   const std::string previous = following_ ? to_string(followed_) + " (source " + source_ + ")" : "";
   const bool first = !following_;
   following_ = true;
@@ -75,7 +103,7 @@ void WriterFollower::delivered(const WriterId& writer, std::string_view source) 
     } else if (exclusive_) {
       log::info(topic_, ": following writer ", to_string(writer), " (source ", source_, ")");
     }
-    return;
+    return true;
   }
   ++handovers_;
   if (handovers_ <= kHandoversLogged || handovers_ % kHandoverLogEvery == 0) {
@@ -83,6 +111,7 @@ void WriterFollower::delivered(const WriterId& writer, std::string_view source) 
               source_, ") from ", previous, "; ", matched_.size(), " writers matched (", rule(),
               ")", handovers_ == kHandoversLogged ? "; further hand-overs logged 1 in 1000" : "");
   }
+  return true;
 }
 
 void WriterFollower::log_others_locked(const char* what) const {
@@ -96,7 +125,7 @@ void WriterFollower::log_others_locked(const char* what) const {
       following_ ? "following writer " + to_string(followed_) + " (source " + source_ + ")"
                  : std::string("following none yet");
   log::warn(topic_, ": ", matched_.size(), " writers matched (", what, "); ", followed,
-            ", ignoring ", n, ": ", others, " (", rule(), ")");
+            ", ignoring ", n, ": ", others, " (", rule_, ")");
 }
 
 FollowedWriter WriterFollower::snapshot() const {
@@ -106,6 +135,7 @@ FollowedWriter WriterFollower::snapshot() const {
   out.source = source_;
   out.writers = static_cast<int>(matched_.size());
   out.handovers = handovers_;
+  out.held_back = held_back_;
   for (const WriterId& w : matched_) {
     if (!following_ || w != followed_) out.others.push_back(to_string(w));
   }

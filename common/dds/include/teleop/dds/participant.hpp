@@ -186,21 +186,29 @@ class Reader {
     const fdds::DataReaderQos qos = participant.reader_qos(spec.name);
     const DelayPolicy policy = parse_delay_policy(
         qos.properties(), participant.qos_source() + ": data_reader profile " + spec.name);
+    // A command topic's reader follows one writer: a new one once it was the only one for
+    // half the reader's deadline (50 ms of the 100 ms in the QoS files; ownership.hpp).
+    const bool infinite = qos.deadline().period == eprosima::fastrtps::c_TimeInfinite;
+    const std::int64_t confirm_ns =
+        !spec.command ? 0
+        : infinite    ? 50 * kNsPerMs
+                      : static_cast<std::int64_t>(qos.deadline().period.to_ns() / 2);
     follower_ = std::make_unique<WriterFollower>(
-        spec.name, qos.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS);
+        spec.name, qos.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS, confirm_ns);
     // Every sample the component is given (after the delay line, if any) names its writer.
-    Callback deliver = [follower = follower_.get(), cb = std::move(on_sample)](const Sample& s,
-                                                                        const SampleMeta& m) {
-      follower->delivered(m.writer, std::string_view(s.header().source().c_str()));
-      cb(s, m);
+    Callback deliver = [follower = follower_.get(), cb = std::move(on_sample)](
+                           const Sample& s, const SampleMeta& m) {
+      if (follower->delivered(m.writer, std::string_view(s.header().source().c_str()),
+                              monotonic_ns())) {
+        cb(s, m);
+      }
     };
     if (policy.active() && options.apply_delay) {
       delay_line_ = std::make_unique<DelayLine<Sample>>(policy, std::move(deliver));
       log::info(spec.name, ": injecting ", policy.describe());
-      listener_.emplace(counters_, *follower_, [line = delay_line_.get()](const Sample& s,
-                                                              const SampleMeta& m) {
-        line->push(s, m);
-      });
+      listener_.emplace(
+          counters_, *follower_,
+          [line = delay_line_.get()](const Sample& s, const SampleMeta& m) { line->push(s, m); });
     } else {
       listener_.emplace(counters_, *follower_, std::move(deliver));
     }
@@ -280,7 +288,7 @@ class Reader {
 
   Participant& participant_;
   EndpointCounters counters_;
-  std::unique_ptr<WriterFollower> follower_;  // stable address: the callbacks hold it
+  std::unique_ptr<WriterFollower> follower_;       // stable address: the callbacks hold it
   std::unique_ptr<DelayLine<Sample>> delay_line_;  // destroyed after the reader is deleted
   std::optional<Listener> listener_;
   fdds::DataReader* reader_ = nullptr;
