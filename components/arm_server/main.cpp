@@ -86,11 +86,6 @@ class ArmServerComponent {
               " joints, SIMULATED joint state) at ", config_.rate_hz, " Hz, flange at (", p.x(),
               ", ", p.y(), ", ", p.z(), ") m; ", dds::kArmCommand.name, " -> ", dds::kArmState.name,
               " (QoS: ", participant_.qos_source(), ")");
-    if (!command_reader_.exclusive()) {
-      log::warn(dds::kArmCommand.name,
-                ": the QoS profile sets SHARED ownership: commands of "
-                "every writer would be obeyed interleaved (docs/qos.md)");
-    }
     RateTimer timer(config_.rate_hz);
     const double dt = 1.0 / config_.rate_hz;
     const auto idle_period = static_cast<std::int64_t>(1e9 / config_.idle_publish_hz);

@@ -64,6 +64,7 @@ void WriterFollower::matched(const WriterId& writer, bool added) {
   } else {
     if (it == matched_.end()) return;
     matched_.erase(it);
+    if (following_ && writer == followed_) followed_left_ = true;
     if (matched_.size() == 1) {
       log::info(topic_, ": one writer matched again (", to_string(matched_.front()), ")");
     } else if (matched_.size() > 1) {
@@ -80,7 +81,7 @@ bool WriterFollower::delivered(const WriterId& writer, std::string_view source,
     has_candidate_ = false;                   // the followed writer is alive: no hand-over pending
     return true;
   }
-  if (following_ && confirm_ns_ > 0) {
+  if (following_ && confirm_ns_ > 0 && !followed_left_) {  // gone: no one to wait for
     if (!has_candidate_ || writer != candidate_) {
       has_candidate_ = true;
       candidate_ = writer;
@@ -92,6 +93,7 @@ bool WriterFollower::delivered(const WriterId& writer, std::string_view source,
     }
   }
   has_candidate_ = false;
+  followed_left_ = false;
   const std::string previous = following_ ? to_string(followed_) + " (source " + source_ + ")" : "";
   const bool first = !following_;
   following_ = true;

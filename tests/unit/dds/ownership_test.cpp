@@ -128,6 +128,16 @@ TEST(WriterFollowerArbitration, TheOtherWriterTakesOverOnceItWasTheOnlyOneForThe
   EXPECT_FALSE(f.delivered(id(1, 3), "a", t + 20 * kMs));
 }
 
+TEST(WriterFollowerArbitration, AWriterThatLeftIsNotWaitedFor) {
+  WriterFollower f("teleop/arm/command", true, 50 * kMs);
+  f.matched(id(1, 3), true);
+  EXPECT_TRUE(f.delivered(id(1, 3), "a", 0));
+  f.matched(id(1, 3), false);  // a exited cleanly
+  f.matched(id(2, 3), true);
+  EXPECT_TRUE(f.delivered(id(2, 3), "b", 10 * kMs));
+  EXPECT_EQ(f.snapshot().source, "b");
+}
+
 TEST(WriterFollowerArbitration, WithoutConfirmTimeEverySampleIsDelivered) {
   WriterFollower f("teleop/glove", false);
   EXPECT_TRUE(f.delivered(id(1, 3), "a", 0));

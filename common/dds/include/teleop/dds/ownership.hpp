@@ -74,6 +74,7 @@ class WriterFollower {
   std::vector<WriterId> matched_;  // in match order
   WriterId followed_{};
   bool following_ = false;
+  bool followed_left_ = false;  // the followed writer was unmatched
   std::string source_;
   std::uint64_t handovers_ = 0;
   std::uint64_t held_back_ = 0;

@@ -195,6 +195,11 @@ class Reader {
                       : static_cast<std::int64_t>(qos.deadline().period.to_ns() / 2);
     follower_ = std::make_unique<WriterFollower>(
         spec.name, qos.ownership().kind == fdds::EXCLUSIVE_OWNERSHIP_QOS, confirm_ns);
+    if (spec.command && !follower_->exclusive()) {
+      log::warn(spec.name, ": SHARED ownership in ", participant.qos_source(),
+                ": no strengths, the first command writer is followed until it is silent "
+                "(docs/qos.md: ownership)");
+    }
     // Every sample the component is given (after the delay line, if any) names its writer.
     Callback deliver = [follower = follower_.get(), cb = std::move(on_sample)](
                            const Sample& s, const SampleMeta& m) {
