@@ -2,8 +2,9 @@
 // mappings drive the hand server and the arm server from one glove and one tracker. The
 // servers must obey one of them only (HandState / ArmState command_source constant, the other
 // reported: command_writers 2 and a log line), hand over to the other when the owner is killed
-// (SIGKILL: within the command readers' 100 ms deadline, bounded here generously), and hand
-// over to a stronger writer (a third mapper whose QoS file gives strength 200) when it starts.
+// (SIGKILL: the command readers' 100 ms deadline plus the 50 ms a new writer must be alone,
+// bounded here generously), and hand over to a stronger writer (a third mapper whose QoS file
+// gives strength 200) when it starts.
 // Everything real: executables, Fast DDS on loopback, the compiled-in default QoS.
 
 #include <gtest/gtest.h>
@@ -185,9 +186,8 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
       eventually([&] { return hand.last_source() == other && arm.last_source() == other; }, 2s))
       << "no hand-over to " << other << " within 2 s of killing " << hand_owner << "; hand follows "
       << hand.last_source() << ", arm " << arm.last_source();
-  std::printf(
-      "hand-over after SIGKILL of the owner: %.0f ms (bound: the readers' 100 ms deadline)\n",
-      static_cast<double>(monotonic_ns() - killed) * 1e-6);
+  std::printf("hand-over after SIGKILL of the owner: %.0f ms (100 ms deadline + 50 ms alone)\n",
+              static_cast<double>(monotonic_ns() - killed) * 1e-6);
   std::this_thread::sleep_for(300ms);
   const std::int64_t window2 = monotonic_ns();
   std::this_thread::sleep_for(1500ms);
