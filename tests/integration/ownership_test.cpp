@@ -5,11 +5,13 @@
 // (SIGKILL: the command readers' 100 ms deadline plus the 50 ms a new writer must be alone,
 // bounded here generously), and hand over to a stronger writer (a third mapper whose QoS file
 // gives strength 200) when it starts.
-// Everything real: executables, Fast DDS on loopback, the compiled-in default QoS.
+// Everything real: executables, Fast DDS on loopback, the compiled-in default QoS
+// (TELEOP_OWNERSHIP_QOS=FILE runs it on another QoS file).
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <optional>
@@ -76,10 +78,18 @@ std::string changes(const std::vector<SourceLog::Entry>& entries, std::size_t* c
   return out;
 }
 
-/// config/qos/default.xml with the command writers' ownership strength 100 -> `strength`: how a
-/// lab makes a supervisor's (higher) or a backup mapper's (lower) QoS file.
+/// The QoS file under test: the compiled-in default (""), or the file TELEOP_OWNERSHIP_QOS
+/// names (e.g. a file without ownership, to see this test fail).
+std::string qos_under_test() {
+  const char* env = std::getenv("TELEOP_OWNERSHIP_QOS");
+  return env != nullptr ? env : "";
+}
+
+/// The QoS file under test with the command writers' ownership strength 100 -> `strength`: how
+/// a lab makes a supervisor's (higher) or a backup mapper's (lower) QoS file.
 std::string qos_with_strength(int strength) {
-  std::ifstream in(source_dir() + "/config/qos/default.xml");
+  const std::string base = qos_under_test();
+  std::ifstream in(base.empty() ? source_dir() + "/config/qos/default.xml" : base);
   std::stringstream buf;
   buf << in.rdbuf();
   std::string xml = buf.str();
@@ -116,14 +126,16 @@ std::string qos_with_strength(int strength) {
 
 TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   TestDomain domain;
-  const std::vector<std::string> common{"--domain", domain.str()};  // compiled-in default QoS
+  const std::string qos = qos_under_test();
+  std::vector<std::string> common{"--domain", domain.str()};
+  if (!qos.empty()) common.insert(common.end(), {"--qos", qos});
   const auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
     return extra;
   };
   const std::string strong_qos = qos_with_strength(200);
 
-  dds::Participant participant({domain.id(), "", "ownership-test"});
+  dds::Participant participant({domain.id(), qos, "ownership-test"});
   SourceLog hand, arm;
   dds::Reader<HandStatePubSubType> hand_reader(
       participant, dds::kHandState, [&](const HandState& s, const dds::SampleMeta&) {
@@ -196,8 +208,9 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
 
   // 3. A supervisor's mapper with strength 200 starts: it takes over both servers as soon as
   // its commands arrive, and keeps them.
-  supervisor.emplace("teleop-mapper", with({"--mapping", "joint", "--name", "mapper-supervisor",
-                                            "--qos", strong_qos}));
+  supervisor.emplace("teleop-mapper",
+                     std::vector<std::string>{"--mapping", "joint", "--name", "mapper-supervisor",
+                                              "--domain", domain.str(), "--qos", strong_qos});
   ASSERT_TRUE(eventually(
       [&] {
         return hand.last_source() == "mapper-supervisor" &&
