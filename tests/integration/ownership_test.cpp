@@ -194,12 +194,20 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   const std::string other = hand_owner == "mapper-hybrid" ? "mapper-joint" : "mapper-hybrid";
   const std::int64_t killed = monotonic_ns();
   owner->stop(2s, SIGKILL);
-  ASSERT_TRUE(
-      eventually([&] { return hand.last_source() == other && arm.last_source() == other; }, 2s))
-      << "no hand-over to " << other << " within 2 s of killing " << hand_owner << "; hand follows "
-      << hand.last_source() << ", arm " << arm.last_source();
+  std::optional<Process>& survivor = hand_owner == "mapper-hybrid" ? joint : hybrid;
+  const bool handed_over =
+      eventually([&] { return hand.last_source() == other && arm.last_source() == other; }, 2s);
+  const std::int64_t handed_over_ns = monotonic_ns();
+  // Fast DDS 2.9.1's shared-memory transport may leave a mutex locked by the killed process;
+  // a survivor that then aborts is a defect of its own, named as such.
+  ASSERT_TRUE(survivor->running())
+      << "the surviving mapper died after " << hand_owner << " was killed:\n"
+      << survivor->stderr_text();
+  ASSERT_TRUE(handed_over) << "no hand-over to " << other << " within 2 s of killing " << hand_owner
+                           << "; hand follows " << hand.last_source() << ", arm "
+                           << arm.last_source();
   std::printf("hand-over after SIGKILL of the owner: %.0f ms (100 ms deadline + 50 ms alone)\n",
-              static_cast<double>(monotonic_ns() - killed) * 1e-6);
+              static_cast<double>(handed_over_ns - killed) * 1e-6);
   std::this_thread::sleep_for(300ms);
   const std::int64_t window2 = monotonic_ns();
   std::this_thread::sleep_for(1500ms);
@@ -241,7 +249,6 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   EXPECT_EQ(glove.stop(2s), 0);
   EXPECT_EQ(tracker.stop(2s), 0);
   EXPECT_EQ(supervisor->stop(2s), 0) << supervisor->stderr_text();
-  std::optional<Process>& survivor = hand_owner == "mapper-hybrid" ? joint : hybrid;
   EXPECT_EQ(survivor->stop(2s), 0) << survivor->stderr_text();
   EXPECT_EQ(arm_server.stop(2s), 0) << arm_server.stderr_text();
   EXPECT_EQ(hand_server.stop(2s), 0) << hand_server.stderr_text();
