@@ -42,3 +42,5 @@ integration_test(integration_learned learned_test.cpp 900 teleop::dds teleop::co
 integration_test(integration_arm arm_test.cpp 120 teleop::dds teleop::config)
 integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::dds nlohmann_json::nlohmann_json)
 integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)
+# Two command sources on one domain: exclusive ownership of the command topics (docs/qos.md).
+integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)

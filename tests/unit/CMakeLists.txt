@@ -49,6 +49,7 @@ teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
 # dds
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_security SOURCES dds/security_test.cpp LIBS teleop::dds)
+teleop_test(unit_dds_ownership SOURCES dds/ownership_test.cpp LIBS teleop::dds)
 
 # csv
 teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
