@@ -1,13 +1,15 @@
-# Libraries of the project; dependencies point one way: core <- config, dds, mapping, kinematics, can, synthetic.
+# Libraries of the project; dependencies point one way (the layers of docs/architecture.md):
+# core <- can <- hand <- mapping <- config, synthetic, ...; core <- kinematics, dds.
 # Nothing here includes components/.
 add_subdirectory(core)
 add_subdirectory(config)
 add_subdirectory(kinematics)
+add_subdirectory(can)
+add_subdirectory(hand)
 add_subdirectory(mapping)
 add_subdirectory(calibration)
 add_subdirectory(learning)
 add_subdirectory(gesture)
-add_subdirectory(can)
 add_subdirectory(synthetic)
 add_subdirectory(dds)
 add_subdirectory(session)

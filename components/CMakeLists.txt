@@ -11,10 +11,10 @@ teleop_component(teleop-tracker SOURCES tracker/main.cpp
   LIBS teleop::dds teleop::config teleop::synthetic teleop::session)
 teleop_component(teleop-mapper SOURCES mapper/main.cpp
   LIBS teleop::dds teleop::config teleop::mapping)
-teleop_component(teleop-hand-server SOURCES hand_server/main.cpp
-  LIBS teleop::dds teleop::config teleop::can teleop::mapping)
+teleop_component(teleop-hand-server SOURCES hand_server/main.cpp hand_server/stage_times.hpp
+  LIBS teleop::dds teleop::config teleop::can teleop::hand)
 teleop_component(teleop-hand-sim SOURCES hand_sim/main.cpp
-  LIBS teleop::config teleop::can teleop::mapping)
+  LIBS teleop::config teleop::can teleop::hand)
 teleop_component(teleop-arm-server SOURCES arm_server/main.cpp
   LIBS teleop::dds teleop::config teleop::kinematics)
 teleop_component(teleop-map SOURCES map/main.cpp

@@ -1,6 +1,7 @@
 // teleop-hand-sim: the SIMULATED hand at the far end of the CAN bus (docs/can-protocol.md).
-// It applies complete setpoint vectors whose sequence number is newer than the last and
-// whose values lie in the joint ranges, moves each joint toward its setpoint at a bounded
+// It applies complete setpoint vectors whose sequence number is newer than the last (any
+// number, for the first vector of a new host session: a host heartbeat with another session)
+// and whose values lie in the joint ranges, moves each joint toward its setpoint at a bounded
 // speed (the distal joints follow the medium ones in the hardware, so they are not
 // modelled), answers each applied command with its state (at most one state per
 // min_state_period_ms), sends its state every state_period_ms when idle, and a heartbeat.
@@ -27,21 +28,20 @@
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
-#include "teleop/mapping/joint_space.hpp"
+#include "teleop/hand/sah.hpp"
 
 namespace teleop::hand_sim {
 namespace {
 
 struct HandSimConfig {
-  std::array<mapping::Range, mapping::kSahJointCount> joint_ranges =
-      mapping::JointSpaceConfig::default_sah_joint_ranges();  // rad
-  double range_tolerance_rad = 0.01;  // setpoints this far beyond a range are still clamped
-  double max_speed_rad_s = 6.0;       // joint speed limit, rad/s
-  double state_period_ms = 10.0;      // state frames when no command arrives, ms
-  double min_state_period_ms = 0.0;   // at most one state per this, ms; 0: one per command
-                                      // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
-  double heartbeat_period_ms = 100.0; // hand heartbeat period, ms
-  double host_timeout_ms = 500.0;     // no host heartbeat for this long: hold
+  std::array<hand::Range, hand::kSahJointCount> joint_ranges = hand::sah_joint_ranges();  // rad
+  double range_tolerance_rad = 0.01;   // setpoints this far beyond a range are still clamped
+  double max_speed_rad_s = 6.0;        // joint speed limit, rad/s
+  double state_period_ms = 10.0;       // state frames when no command arrives, ms
+  double min_state_period_ms = 0.0;    // at most one state per this, ms; 0: one per command
+                                       // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
+  double heartbeat_period_ms = 100.0;  // hand heartbeat period, ms
+  double host_timeout_ms = 500.0;      // no host heartbeat for this long: hold
   can::BusConfig can;
 };
 
@@ -75,7 +75,7 @@ class HandSimComponent {
       : config_(config),
         faults_(faults),
         bus_(can::open_bus(config.can, can::BusEnd::kHand, domain)),
-        assembler_(can::kCommandBaseId, mapping::kSahJointCount) {
+        assembler_(can::kCommandBaseId, hand::kSahJointCount) {
     for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j] = config.joint_ranges[j].min;
     setpoint_ = joints_;
   }
@@ -111,8 +111,9 @@ class HandSimComponent {
       }
       if (now >= next_heartbeat) {
         if (!faults_.stop_heartbeat_after_s || elapsed_s(now) < *faults_.stop_heartbeat_after_s) {
-          const can::HandCondition condition =
-              error_ == can::HandError::kFrozen ? can::HandCondition::kFault : can::HandCondition::kOk;
+          const can::HandCondition condition = error_ == can::HandError::kFrozen
+                                                   ? can::HandCondition::kFault
+                                                   : can::HandCondition::kOk;
           (void)bus_->send(can::encode_heartbeat(
               can::kHandHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(condition),
                                       static_cast<std::uint8_t>(error_)}));
@@ -133,14 +134,23 @@ class HandSimComponent {
     const std::int64_t now = monotonic_ns();
     const bool setpoint_frame =
         !frame.is_error() && frame.id >= can::kCommandBaseId &&
-        frame.id < can::kCommandBaseId + can::segment_count(mapping::kSahJointCount);
+        frame.id < can::kCommandBaseId + can::segment_count(hand::kSahJointCount);
     if (setpoint_frame && dropped_ < static_cast<std::uint64_t>(faults_.drop_frames) &&
         applied_ >= static_cast<std::uint64_t>(faults_.drop_after_commands)) {
       ++dropped_;
       return;
     }
-    if (can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
+    if (const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
       last_host_heartbeat_ns_ = now;
+      // A new host (version 2) numbers its setpoints afresh: forget the last one's numbers.
+      // A version-1 host says nothing of its session: keep them.
+      if (hb->session != can::kNoSession && hb->session != host_session_) {
+        if (host_session_ != can::kNoSession || have_applied_) {
+          log::info("new host session ", hb->session, ": accepting its sequence numbers afresh");
+        }
+        host_session_ = hb->session;
+        have_applied_ = false;
+      }
       return;
     }
     const can::FeedStatus st = assembler_.feed(frame);
@@ -154,7 +164,8 @@ class HandSimComponent {
     const auto& v = assembler_.vector();
     for (std::size_t j = 0; j < v.size(); ++j) {
       const auto& r = config_.joint_ranges[j];
-      if (v[j] < r.min - config_.range_tolerance_rad || v[j] > r.max + config_.range_tolerance_rad) {
+      if (v[j] < r.min - config_.range_tolerance_rad ||
+          v[j] > r.max + config_.range_tolerance_rad) {
         ++refused_range_;
         error_ = can::HandError::kSetpointOutOfRange;
         return;
@@ -180,8 +191,7 @@ class HandSimComponent {
       last_update_ns_ = now;
       return;
     }
-    const double step =
-        config_.max_speed_rad_s * static_cast<double>(now - last_update_ns_) * 1e-9;
+    const double step = config_.max_speed_rad_s * static_cast<double>(now - last_update_ns_) * 1e-9;
     last_update_ns_ = now;
     for (std::size_t j = 0; j < joints_.size(); ++j) {
       joints_[j] += std::clamp(setpoint_[j] - joints_[j], -step, step);
@@ -223,13 +233,14 @@ class HandSimComponent {
   Faults faults_;
   std::unique_ptr<can::Bus> bus_;
   can::SegmentAssembler assembler_;
-  std::array<double, mapping::kSahJointCount> joints_{};    // measured, rad
-  std::array<double, mapping::kSahJointCount> setpoint_{};  // rad
+  std::array<double, hand::kSahJointCount> joints_{};    // measured, rad
+  std::array<double, hand::kSahJointCount> setpoint_{};  // rad
   std::vector<can::Frame> frames_;
   std::int64_t start_ns_ = 0, last_update_ns_ = 0, last_state_ns_ = 0;
   std::int64_t last_host_heartbeat_ns_ = 0;
   std::uint8_t last_seq_ = 255;  // the host numbers from 0: nothing applied yet
-  bool have_applied_ = false;
+  bool have_applied_ = false;    // false: the next complete vector is applied whatever its number
+  std::uint32_t host_session_ = can::kNoSession;
   bool host_lost_ = false;
   bool state_pending_ = false;  // a command was applied and its state is not sent yet
   bool bus_off_sent_ = false, restart_sent_ = false;
@@ -250,17 +261,22 @@ int main(int argc, char** argv) {
   app::add_common_options(cli, common);
   Faults faults;
   cli.add_option("--stop-heartbeat-after", faults.stop_heartbeat_after_s,
-                 "fault: stop the heartbeat S s after start")->check(CLI::NonNegativeNumber);
+                 "fault: stop the heartbeat S s after start")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--drop-frames", faults.drop_frames, "fault: ignore N received setpoint frames")
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--drop-after-commands", faults.drop_after_commands,
-                 "fault: ... once M commands were applied")->check(CLI::NonNegativeNumber);
+                 "fault: ... once M commands were applied")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--bus-off-at", faults.bus_off_at_s,
-                 "fault (udp bus): simulated bus-off S s after start")->check(CLI::NonNegativeNumber);
+                 "fault (udp bus): simulated bus-off S s after start")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--bus-off-for", faults.bus_off_for_s,
-                 "fault: ... and controller restart D s later")->check(CLI::NonNegativeNumber);
+                 "fault: ... and controller restart D s later")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--freeze-after", faults.freeze_after_s,
-                 "fault: joints stop following S s after start")->check(CLI::NonNegativeNumber);
+                 "fault: joints stop following S s after start")
+      ->check(CLI::NonNegativeNumber);
   return app::run(cli, argc, argv, "hand-sim", common, [&] {
     const HandSimConfig config = load_config(common.config);
     HandSimComponent sim(config, faults, common.domain);

@@ -10,6 +10,7 @@ safe_pose_speed_rad_s: 0.5        # ramp speed to the safe pose, rad/s
 hand_heartbeat_timeout_ms: 500.0  # no hand heartbeat for this long: FAULT
 heartbeat_period_ms: 100.0        # host heartbeat period on the bus
 state_period_ms: 50.0             # publish a state at least this often, even if the hand is silent
+apply_timeout_ms: 100.0           # a sent setpoint the hand has not confirmed this long: UNCONFIRMED
 bus_off_recovery: auto            # auto: retry bus_off_retry_ms after a bus-off; manual: never
 bus_off_retry_ms: 1000.0
 can:

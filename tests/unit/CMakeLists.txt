@@ -30,6 +30,10 @@ teleop_test(unit_can_codec SOURCES can/codec_test.cpp LIBS teleop::can)
 teleop_test(unit_can_udp_loopback_bus SOURCES can/udp_loopback_bus_test.cpp LIBS teleop::can)
 teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can)
 
+# hand
+teleop_test(unit_hand_sah SOURCES hand/sah_test.cpp LIBS teleop::hand)
+teleop_test(unit_hand_server_core SOURCES hand/hand_server_core_test.cpp LIBS teleop::hand)
+
 # synthetic
 teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)
 teleop_test(unit_synthetic_wrist SOURCES synthetic/synthetic_wrist_test.cpp LIBS teleop::synthetic)

@@ -5,8 +5,8 @@
 
 namespace teleop::can {
 
-EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
-                           std::span<const double> joints, std::vector<Frame>& frames) {
+EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq, std::span<const double> joints,
+                           std::vector<Frame>& frames) {
   frames.clear();  // a refused vector leaves nothing to send
   if (joints.size() > kMaxJoints) return EncodeStatus::kTooManyJoints;
   std::uint8_t stream[2 * kMaxJoints] = {};
@@ -37,27 +37,41 @@ EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
 Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb) {
   Frame f;
   f.id = id;
-  f.dlc = id == kHandHeartbeatId ? 3 : 2;
   f.data[0] = hb.counter;
   f.data[1] = hb.state;
-  f.data[2] = id == kHandHeartbeatId ? hb.error : 0;
+  if (id == kHandHeartbeatId) {
+    f.dlc = 3;
+    f.data[2] = hb.error;
+  } else {
+    f.dlc = 6;
+    for (std::size_t i = 0; i < 4; ++i) {
+      f.data[2 + i] = static_cast<std::uint8_t>(hb.session >> (8 * i));
+    }
+  }
   return f;
 }
 
 std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame) {
   if (frame.is_error() || frame.id != id) return std::nullopt;
   if (id == kHostHeartbeatId) {
-    if (frame.dlc != 2 || frame.data[1] > static_cast<std::uint8_t>(HostState::kSafePose)) {
+    if ((frame.dlc != 2 && frame.dlc != 6) ||
+        frame.data[1] > static_cast<std::uint8_t>(HostState::kSafePose)) {
       return std::nullopt;
     }
-    return Heartbeat{frame.data[0], frame.data[1], 0};
+    if (frame.dlc == 2) return Heartbeat{frame.data[0], frame.data[1], 0, kNoSession};
+    std::uint32_t session = 0;
+    for (std::size_t i = 0; i < 4; ++i) {
+      session |= static_cast<std::uint32_t>(frame.data[2 + i]) << (8 * i);
+    }
+    if (session == kNoSession) return std::nullopt;
+    return Heartbeat{frame.data[0], frame.data[1], 0, session};
   }
   if (id == kHandHeartbeatId) {
     if (frame.dlc != 3 || frame.data[1] > static_cast<std::uint8_t>(HandCondition::kFault) ||
         frame.data[2] > static_cast<std::uint8_t>(HandError::kFrozen)) {
       return std::nullopt;
     }
-    return Heartbeat{frame.data[0], frame.data[1], frame.data[2]};
+    return Heartbeat{frame.data[0], frame.data[1], frame.data[2], kNoSession};
   }
   return std::nullopt;
 }

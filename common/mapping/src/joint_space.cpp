@@ -6,18 +6,6 @@
 
 namespace teleop::mapping {
 
-std::array<Range, kSahJointCount> JointSpaceConfig::default_sah_joint_ranges() {
-  constexpr double deg = std::numbers::pi / 180.0;
-  const Range flex{0.0, 90.0 * deg};
-  const Range abd{-15.0 * deg, 15.0 * deg};
-  return {Range{0.0, 90.0 * deg},  // thumb base (roll)
-          abd,                     // thumb abduction
-          flex, flex,              // thumb proximal, medium
-          abd, flex, flex,         // index
-          abd, flex, flex,         // middle
-          abd, flex, flex};        // ring
-}
-
 double saturate(double x) { return std::clamp(x, 0.0, 1.0); }
 
 double normalise(double raw, const Range& calibration) {

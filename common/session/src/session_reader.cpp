@@ -106,6 +106,7 @@ const char* hand_status_name(HandStatus s) {
     case HAND_SAFE_POSE: return "SAFE_POSE";
     case HAND_FAULT: return "FAULT";
     case HAND_BUS_OFF: return "BUS_OFF";
+    case HAND_UNCONFIRMED: return "UNCONFIRMED";
   }
   return "UNKNOWN";
 }

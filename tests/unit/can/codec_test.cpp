@@ -17,7 +17,7 @@ namespace {
 constexpr double kRoundTripTolerance = 0.5e-4 + 1e-12;  // half a count, plus rounding
 
 std::vector<double> sah_like_joints() {
-  return {0.0,  -0.26, 1.57, 0.7854, 0.1234, -0.0001, 1.0,
+  return {0.0,  -0.26, 1.57, 0.7854, 0.1234,  -0.0001, 1.0,
           0.26, 0.333, 3.2,  -3.2,   0.00005, -1.23456};
 }
 
@@ -192,8 +192,8 @@ TEST(SegmentAssembler, IgnoresFramesOutsideItsIdRange) {
   SegmentAssembler assembler(kCommandBaseId, 13);
   Frame f;
   f.dlc = 8;
-  for (std::uint32_t id : {kCommandBaseId - 1, kCommandBaseId + 4, kStateBaseId, kHostHeartbeatId,
-                           kHandHeartbeatId}) {
+  for (std::uint32_t id :
+       {kCommandBaseId - 1, kCommandBaseId + 4, kStateBaseId, kHostHeartbeatId, kHandHeartbeatId}) {
     f.id = id;
     EXPECT_EQ(assembler.feed(f), FeedStatus::kIgnored) << "id " << id;
   }
@@ -276,25 +276,65 @@ namespace {
 
 TEST(SequenceNumbers, NewerIsUpTo127AheadModulo256) {
   EXPECT_TRUE(seq_newer(1, 0));
-  EXPECT_TRUE(seq_newer(0, 255));    // wraps
+  EXPECT_TRUE(seq_newer(0, 255));  // wraps
   EXPECT_TRUE(seq_newer(127, 0));
-  EXPECT_FALSE(seq_newer(128, 0));   // too far ahead: older, from the other side
-  EXPECT_FALSE(seq_newer(5, 5));     // a repeat is stale
+  EXPECT_FALSE(seq_newer(128, 0));  // too far ahead: older, from the other side
+  EXPECT_FALSE(seq_newer(5, 5));    // a repeat is stale
   EXPECT_FALSE(seq_newer(4, 5));
 }
 
 TEST(Heartbeat, RoundTripsBothDirections) {
-  const Frame host = encode_heartbeat(kHostHeartbeatId, {7, 1, 0});
-  EXPECT_EQ(host.dlc, 2);
+  const Frame host = encode_heartbeat(kHostHeartbeatId, {7, 1, 0, 0xA1B2C3D4});
+  EXPECT_EQ(host.dlc, 6);
   const auto h = decode_heartbeat(kHostHeartbeatId, host);
   ASSERT_TRUE(h.has_value());
   EXPECT_EQ(h->counter, 7);
   EXPECT_EQ(h->state, 1);
+  EXPECT_EQ(h->session, 0xA1B2C3D4u);
   const Frame hand = encode_heartbeat(kHandHeartbeatId, {9, 1, 4});
   EXPECT_EQ(hand.dlc, 3);
   const auto d = decode_heartbeat(kHandHeartbeatId, hand);
   ASSERT_TRUE(d.has_value());
   EXPECT_EQ(d->error, 4);
+  EXPECT_EQ(d->session, kNoSession);
+}
+
+TEST(Heartbeat, CarriesTheHostSessionLittleEndianInBytesTwoToFive) {
+  const Frame host = encode_heartbeat(kHostHeartbeatId, {0, 0, 0, 0x04030201});
+  EXPECT_EQ(host.data[2], 0x01);
+  EXPECT_EQ(host.data[3], 0x02);
+  EXPECT_EQ(host.data[4], 0x03);
+  EXPECT_EQ(host.data[5], 0x04);
+}
+
+TEST(Heartbeat, ReadsAVersionOneHostHeartbeatAsOneWithoutASession) {
+  // What a version-1 host sends: DLC 2, counter and host state; no codec writes it any more.
+  Frame v1;
+  v1.id = kHostHeartbeatId;
+  v1.dlc = 2;
+  v1.data[0] = 3;
+  v1.data[1] = static_cast<std::uint8_t>(HostState::kCommanding);
+  const auto h = decode_heartbeat(kHostHeartbeatId, v1);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(h->counter, 3);
+  EXPECT_EQ(h->state, 1);
+  EXPECT_EQ(h->session, kNoSession);
+}
+
+TEST(Heartbeat, RejectsAVersionTwoHostHeartbeatWithoutASession) {
+  const Frame f = encode_heartbeat(kHostHeartbeatId, {1, 0, 0, kNoSession});
+  EXPECT_EQ(f.dlc, 6);
+  EXPECT_FALSE(decode_heartbeat(kHostHeartbeatId, f).has_value());
+}
+
+TEST(Heartbeat, RejectsAHostHeartbeatOfAnotherLengthOrAnUnknownState) {
+  Frame f = encode_heartbeat(kHostHeartbeatId, {1, 0, 0, 42});
+  for (int dlc : {0, 1, 3, 4, 5, 7, 8}) {
+    f.dlc = static_cast<std::uint8_t>(dlc);
+    EXPECT_FALSE(decode_heartbeat(kHostHeartbeatId, f).has_value()) << "DLC " << dlc;
+  }
+  f = encode_heartbeat(kHostHeartbeatId, {1, 4, 0, 42});  // host state 4 unknown
+  EXPECT_FALSE(decode_heartbeat(kHostHeartbeatId, f).has_value());
 }
 
 TEST(Heartbeat, RejectsWrongIdDlcAndFieldsOutOfRange) {
@@ -304,7 +344,7 @@ TEST(Heartbeat, RejectsWrongIdDlcAndFieldsOutOfRange) {
   EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());  // wrong DLC
   f = encode_heartbeat(kHandHeartbeatId, {1, 2, 0});                // condition 2 unknown
   EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());
-  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 9});                // error 9 unknown
+  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 9});  // error 9 unknown
   EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value());
   Frame err;
   err.error_class = CAN_ERR_BUSOFF;

@@ -1,5 +1,6 @@
 #pragma once
-// The hand protocol's joint-vector codec (docs/can-protocol.md). Pure code.
+// The hand protocol's codec, version 2 (docs/can-protocol.md): joint vectors and heartbeats.
+// Pure code.
 //
 // A vector of N joints travels as int16 little-endian in units of 0.1 mrad, packed as a byte
 // stream of 2N bytes over ceil(2N / 7) segment frames with ids base+0, base+1, ...; byte 0 of
@@ -26,9 +27,7 @@ constexpr double kJointLimitRad = 32767 * kJointUnitRad;
 constexpr std::size_t kMaxJoints = 16;
 
 /// Number of segment frames a vector of `joint_count` joints needs.
-constexpr std::size_t segment_count(std::size_t joint_count) {
-  return (2 * joint_count + 6) / 7;
-}
+constexpr std::size_t segment_count(std::size_t joint_count) { return (2 * joint_count + 6) / 7; }
 constexpr std::uint32_t kMaxSegments = segment_count(kMaxJoints);
 
 /// True when 8-bit sequence number `seq` is newer than `last` (serial-number arithmetic:
@@ -52,17 +51,27 @@ enum class HandError : std::uint8_t {
   kFrozen = 4,              // the joints do not follow the setpoints
 };
 
+constexpr std::uint8_t kProtocolVersion = 2;
+
+/// A host session number of 0: not known (a version-1 host heartbeat carries none).
+constexpr std::uint32_t kNoSession = 0;
+
 struct Heartbeat {
-  std::uint8_t counter = 0;   // +1 per heartbeat
-  std::uint8_t state = 0;     // HostState (host) or HandCondition (hand)
-  std::uint8_t error = 0;     // HandError (hand); 0 from the host
+  std::uint8_t counter = 0;  // +1 per heartbeat
+  std::uint8_t state = 0;    // HostState (host) or HandCondition (hand)
+  std::uint8_t error = 0;    // HandError (hand); 0 from the host
+  /// Host only: the host session, a nonzero number the host picks at start (different from
+  /// its previous run's). A hand resets its sequence expectation when it changes.
+  /// kNoSession from a version-1 host, and in hand heartbeats.
+  std::uint32_t session = kNoSession;
 };
 
-/// Host heartbeat: id 0x700, DLC 2 (counter, HostState). Hand heartbeat: id 0x701, DLC 3
-/// (counter, HandCondition, HandError).
+/// Host heartbeat: id 0x700, DLC 6 (counter, HostState, session as u32 little-endian).
+/// Hand heartbeat: id 0x701, DLC 3 (counter, HandCondition, HandError).
 Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb);
 /// nullopt when the frame is not a heartbeat of that id with the right DLC, or a field is out
-/// of range.
+/// of range. A version-1 host heartbeat (DLC 2: counter, HostState) decodes with session
+/// kNoSession; a version-2 one with session 0 is malformed.
 [[nodiscard]] std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame);
 
 enum class EncodeStatus { kOk, kOutOfRange, kTooManyJoints };
@@ -74,11 +83,11 @@ enum class EncodeStatus { kOk, kOutOfRange, kTooManyJoints };
                                          std::vector<Frame>& frames);
 
 enum class FeedStatus {
-  kIncomplete,   // segment accepted, more to come
-  kComplete,     // commit received: vector() and seq() hold a whole vector
-  kIgnored,      // not a segment of this assembler's id range
-  kBadLength,    // wrong DLC for this segment
-  kOutOfOrder,   // a segment arrived without its predecessors, or with another seq
+  kIncomplete,  // segment accepted, more to come
+  kComplete,    // commit received: vector() and seq() hold a whole vector
+  kIgnored,     // not a segment of this assembler's id range
+  kBadLength,   // wrong DLC for this segment
+  kOutOfOrder,  // a segment arrived without its predecessors, or with another seq
 };
 
 /// Reassembles one joint vector from its segments. Not thread-safe.

@@ -20,8 +20,10 @@ struct JointSpaceConfig {
   /// µ of Algorithm 2, the least separation between neighbouring fingers' abduction, in deg.
   double mu_deg = 6.0;
 
-  /// Nominal SAH ranges (rad); see config/mapping/sah_cyberglove.yaml for their source.
-  static std::array<Range, kSahJointCount> default_sah_joint_ranges();
+  /// Nominal SAH ranges (rad): hand::sah_joint_ranges().
+  static std::array<Range, kSahJointCount> default_sah_joint_ranges() {
+    return hand::sah_joint_ranges();
+  }
   bool operator==(const JointSpaceConfig&) const = default;
 };
 

@@ -1,39 +1,21 @@
 #pragma once
-// The Schunk SAH hand and the CyberGlove as paper 1 (Colasanto et al.) uses them.
+// The CyberGlove as paper 1 (Colasanto et al.) uses it, and the SAH hand's names the
+// mapping computes in (teleop/hand/sah.hpp).
 
 #include <array>
 #include <cstddef>
 
+#include "teleop/hand/sah.hpp"
+
 namespace teleop::mapping {
 
-/// SAH joint ids as in paper 1, Fig. 1. The distal joints are coupled to the medium ones
-/// in hardware and are not commanded.
-enum SahJoint : std::size_t {
-  kThumbBase = 0,         // J_B^T
-  kThumbAbduction = 1,    // J_A^T
-  kThumbProximal = 2,     // J_P^T
-  kThumbMedium = 3,       // J_M^T
-  kIndexAbduction = 4,    // J_A^I
-  kIndexProximal = 5,     // J_P^I
-  kIndexMedium = 6,       // J_M^I
-  kMiddleAbduction = 7,   // J_A^M
-  kMiddleProximal = 8,    // J_P^M
-  kMiddleMedium = 9,      // J_M^M
-  kRingAbduction = 10,    // J_A^R
-  kRingProximal = 11,     // J_P^R
-  kRingMedium = 12,       // J_M^R
-};
-constexpr std::size_t kSahJointCount = 13;
-
-/// Joint setpoints of the SAH hand in rad, indexed by SahJoint.
-using SahJoints = std::array<double, kSahJointCount>;
-
-/// A closed interval [min, max].
-struct Range {
-  double min = 0.0;
-  double max = 1.0;
-  bool operator==(const Range&) const = default;
-};
+// The SAH hand's model (joints, their ranges) lives with the hand profiles in teleop::hand;
+// the mapping computes in its terms.
+using hand::kSahJointCount;
+using hand::Range;
+using hand::SahJoint;
+using hand::SahJoints;
+using enum hand::SahJoint;
 
 /// Which glove channel carries each sensor that paper 1's mappings read (Fig. 3 ids).
 /// Data, not code: another glove is another layout.
@@ -58,10 +40,10 @@ struct GloveLayout {
 
   /// Every channel index the mappings read, for validation.
   std::array<std::size_t, 15> channels() const {
-    return {thumb_base,     thumb_index_abduction, thumb_medium,          thumb_distal,
-            index_proximal, index_medium,          index_distal,          index_middle_abduction,
-            middle_proximal, middle_medium,        middle_distal,         middle_ring_abduction,
-            ring_proximal,  ring_medium,           ring_distal};
+    return {thumb_base,      thumb_index_abduction, thumb_medium,  thumb_distal,
+            index_proximal,  index_medium,          index_distal,  index_middle_abduction,
+            middle_proximal, middle_medium,         middle_distal, middle_ring_abduction,
+            ring_proximal,   ring_medium,           ring_distal};
   }
 };
 

@@ -1,0 +1,9 @@
+# The hand: its profiles (the SAH model: joints, names, ranges) and the hand server's control
+# core (the fail-safe state machine over the CAN codec). Pure code: no DDS, clocks or sockets;
+# time is an argument. Depends on teleop::can's codec only; teleop::mapping depends on this.
+add_library(teleop_hand STATIC
+  src/hand_server_core.cpp
+  src/sah.cpp)
+add_library(teleop::hand ALIAS teleop_hand)
+target_include_directories(teleop_hand PUBLIC include)
+target_link_libraries(teleop_hand PUBLIC teleop::can PRIVATE teleop::warnings)

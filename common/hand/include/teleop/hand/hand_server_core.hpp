@@ -1,0 +1,191 @@
+#pragma once
+// The hand server's control core: the fail-safe state machine between teleop/hand/command
+// and the hand's CAN bus (docs/can-protocol.md). Pure code: time is an argument (any
+// monotonic ns), CAN frames go to a sink, states come out as plain structs. Not thread-safe:
+// the caller serialises every call (the component holds one mutex).
+//
+// Status of every published state (the state table of docs/can-protocol.md), first match:
+//   kBusOff       a bus-off error frame, until a controller restart frame or, with
+//                 BusOffRecovery::kAuto, bus_off_retry_ms later; nothing is sent meanwhile
+//   kFault        no hand heartbeat for hand_heartbeat_timeout_ms, or the hand reports a fault
+//   kNoCommand    no valid command yet
+//   kSafePose     no valid command for command_timeout_ms + safe_pose_after_ms: the setpoint
+//                 ramps to safe_pose_rad at safe_pose_speed_rad_s, then holds
+//   kStaleCommand no valid command for command_timeout_ms: nothing new is sent, the hand holds
+//   kUnconfirmed  setpoints are sent, but the hand has not yet confirmed applying one of this
+//                 core's setpoints, or the oldest setpoint sent after the last confirmed one is
+//                 older than apply_timeout_ms
+//   kOk           otherwise
+// The hand confirms a setpoint by answering with state frames that carry its 8-bit sequence
+// number. A state frame whose number this core has not sent, or had not sent when the hand was
+// already reporting that same number (the hand's left-over from an earlier host), confirms
+// nothing: only the hand's answers to this core's setpoints map back to a command.
+// A new core is a new host session: its heartbeats carry `session`, and it sends one before
+// its first setpoint, so that a hand of protocol version 2 resets its sequence expectation.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "teleop/can/codec.hpp"
+#include "teleop/can/frame.hpp"
+#include "teleop/hand/sah.hpp"
+
+namespace teleop::hand {
+
+/// The statuses of teleop/hand/state, in the order of the IDL's HandStatus.
+enum class HandServerStatus {
+  kNoCommand,
+  kOk,
+  kStaleCommand,
+  kSafePose,
+  kFault,
+  kBusOff,
+  kUnconfirmed,
+};
+const char* hand_server_status_name(HandServerStatus s);
+
+enum class BusOffRecovery {
+  kAuto,    // resume bus_off_retry_ms after a bus-off, or at a controller restart
+  kManual,  // resume only at a controller restart
+};
+
+struct HandServerCoreConfig {
+  /// Saturation limits per joint, rad: the SAH ranges by default.
+  std::array<Range, kSahJointCount> joint_limits = sah_joint_ranges();
+  double command_timeout_ms = 200.0;         // no command for this long: kStaleCommand
+  double safe_pose_after_ms = 1000.0;        // stale for this long more: kSafePose
+  SahJoints safe_pose_rad = {};              // rad; clamped into joint_limits by the core
+  double safe_pose_speed_rad_s = 0.5;        // ramp speed to the safe pose, rad/s, > 0
+  double hand_heartbeat_timeout_ms = 500.0;  // no hand heartbeat for this long: kFault
+  double heartbeat_period_ms = 100.0;        // host heartbeat period, > 0
+  double state_period_ms = 50.0;             // publish at least this often, > 0
+  double apply_timeout_ms = 100.0;           // a sent setpoint unconfirmed this long: kUnconfirmed
+  BusOffRecovery bus_off_recovery = BusOffRecovery::kAuto;
+  double bus_off_retry_ms = 1000.0;
+};
+
+/// What the core hands to the component to publish as teleop::HandState.
+struct HandStateReport {
+  HandServerStatus status = HandServerStatus::kNoCommand;
+  /// The DDS seq of the command the hand last confirmed applying (0: none yet). The hand's
+  /// answers to the safe-pose ramp carry the command the ramp started from.
+  std::uint64_t applied_command_seq = 0;
+  /// That command's origin_stamp_ns when this report answers the hand's state frames for an
+  /// operator command; 0 otherwise (periodic reports, the hand's answers to the ramp).
+  std::int64_t origin_stamp_ns = 0;
+  /// The hand's last measured joints, rad; each joint's lower limit until the hand reports.
+  SahJoints joints_rad{};
+  /// True when the hand's state frames caused this report (false: the periodic one).
+  bool from_hand = false;
+  /// The state frames' 8-bit sequence number, when from_hand.
+  std::uint8_t can_seq = 0;
+};
+
+/// Where the core's output goes. Called from inside the core's methods, under the caller's
+/// serialisation; must not call back into the core.
+class HandServerSink {
+ public:
+  virtual ~HandServerSink() = default;
+  /// A frame for the bus, in the order given. A frame the transport drops is the transport's
+  /// to count; the core does not retry.
+  virtual void send(const can::Frame& frame) = 0;
+  virtual void publish(const HandStateReport& state) = 0;
+};
+
+/// A command from teleop/hand/command: the fields the core needs.
+struct HandCommandInput {
+  std::uint64_t seq = 0;             // Header.seq
+  std::int64_t origin_stamp_ns = 0;  // Header.origin_stamp_ns
+  std::span<const double> joints;    // rad, SAH order
+};
+
+enum class CommandResult {
+  kSent,            // saturated if needed, encoded and handed to the sink
+  kRefused,         // not kSahJointCount finite values: nothing sent, the hand holds
+  kHeldBackBusOff,  // valid, but the bus is off: nothing sent
+};
+
+struct HandServerCounters {
+  std::uint64_t commands_sent = 0;
+  std::uint64_t refused = 0;    // commands that were not kSahJointCount finite values
+  std::uint64_t saturated = 0;  // setpoint values cut at a joint limit
+  std::uint64_t held_back = 0;  // setpoints not sent because the bus was off
+  std::uint64_t states_published = 0;
+  std::uint64_t bad_frames = 0;     // state segments of a wrong length or out of order
+  std::uint64_t error_passive = 0;  // error-passive reports of the controller
+};
+
+class HandServerCore {
+ public:
+  /// `session`: this host session's number, nonzero, different from the previous session's
+  /// (a random one). `now_ns`: the start; the hand gets one heartbeat timeout to show up.
+  /// @pre session != 0, the config's periods and speeds > 0.
+  HandServerCore(const HandServerCoreConfig& config, std::uint32_t session, std::int64_t now_ns,
+                 HandServerSink& sink);
+  HandServerCore(const HandServerCore&) = delete;
+  HandServerCore& operator=(const HandServerCore&) = delete;
+
+  /// A command received at now_ns.
+  [[nodiscard]] CommandResult command(const HandCommandInput& cmd, std::int64_t now_ns);
+  /// A frame received from the bus at now_ns (data or error frame).
+  void on_frame(const can::Frame& frame, std::int64_t now_ns);
+  /// Periodic work, every 10 ms or so: heartbeats every heartbeat_period_ms, the safe-pose
+  /// ramp (a step of safe_pose_speed_rad_s times the time since the last tick, at most
+  /// 0.1 s of it), the bus-off retry, a state at least every state_period_ms.
+  void tick(std::int64_t now_ns);
+
+  [[nodiscard]] HandServerStatus status(std::int64_t now_ns) const;
+  bool bus_off() const { return bus_off_; }
+  std::uint32_t session() const { return session_; }
+  const HandServerCounters& counters() const { return counters_; }
+  const HandServerCoreConfig& config() const { return config_; }
+
+ private:
+  struct InFlight {
+    std::uint64_t command_seq = 0;
+    std::int64_t origin_stamp_ns = 0;  // 0 for the core's own safe-pose setpoints
+    std::int64_t sent_ns = 0;
+    std::uint64_t sent_index = 0;  // 1 for this core's first setpoint, then +1 each
+    bool valid = false;            // sent by this core
+    bool ambiguous = false;        // the hand was reporting this number when it was sent
+  };
+  static std::int64_t ns(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
+  bool send_setpoint(const SahJoints& setpoint, const InFlight& what, std::int64_t now_ns);
+  void send_heartbeat(std::int64_t now_ns);
+  void on_state_vector(std::uint8_t can_seq, std::int64_t now_ns);
+  void publish(const InFlight& applied, bool from_hand, std::uint8_t can_seq, std::int64_t now_ns);
+
+  HandServerCoreConfig config_;
+  std::uint32_t session_;
+  HandServerSink& sink_;
+  can::SegmentAssembler state_assembler_;
+  std::vector<can::Frame> frames_;
+  std::array<InFlight, 256> in_flight_{};  // by 8-bit CAN sequence number
+  unsigned next_seq8_ = 0;
+  SahJoints last_setpoint_{};
+  SahJoints measured_{};
+  bool have_command_ = false;
+  std::int64_t last_command_ns_ = 0;
+  std::uint64_t last_command_seq_ = 0;
+  std::int64_t last_hand_heartbeat_ns_;
+  can::HandCondition hand_condition_ = can::HandCondition::kOk;
+  std::optional<std::uint8_t> last_reported_seq8_;  // of the hand's latest state vector
+  // Confirmation: the newest confirmed setpoint, and when the oldest one sent after it was.
+  std::uint64_t setpoints_sent_ = 0;
+  std::uint64_t confirmed_index_ = 0;  // sent_index of the newest confirmed setpoint; 0: none
+  std::uint64_t confirmed_command_seq_ = 0;
+  std::optional<std::int64_t> unconfirmed_since_ns_;  // nullopt: all sent ones confirmed
+  bool bus_off_ = false;
+  std::int64_t bus_off_since_ns_ = 0;
+  bool heartbeat_sent_ = false;
+  std::int64_t next_heartbeat_ns_ = 0;
+  std::uint8_t heartbeat_counter_ = 0;
+  std::int64_t last_tick_ns_ = 0;
+  std::int64_t last_state_published_ns_ = 0;
+  HandServerCounters counters_;
+};
+
+}  // namespace teleop::hand

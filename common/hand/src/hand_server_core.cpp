@@ -1,0 +1,215 @@
+#include "teleop/hand/hand_server_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace teleop::hand {
+
+const char* hand_server_status_name(HandServerStatus s) {
+  switch (s) {
+    case HandServerStatus::kNoCommand:
+      return "NO_COMMAND";
+    case HandServerStatus::kOk:
+      return "OK";
+    case HandServerStatus::kStaleCommand:
+      return "STALE_COMMAND";
+    case HandServerStatus::kSafePose:
+      return "SAFE_POSE";
+    case HandServerStatus::kFault:
+      return "FAULT";
+    case HandServerStatus::kBusOff:
+      return "BUS_OFF";
+    case HandServerStatus::kUnconfirmed:
+      return "UNCONFIRMED";
+  }
+  return "UNKNOWN";
+}
+
+HandServerCore::HandServerCore(const HandServerCoreConfig& config, std::uint32_t session,
+                               std::int64_t now_ns, HandServerSink& sink)
+    : config_(config),
+      session_(session),
+      sink_(sink),
+      state_assembler_(can::kStateBaseId, kSahJointCount),
+      last_hand_heartbeat_ns_(now_ns),
+      last_tick_ns_(now_ns),
+      last_state_published_ns_(now_ns) {
+  // Preconditions of the caller's validated configuration; broken ones are bugs, in every
+  // build type.
+  if (session == can::kNoSession || !(config.safe_pose_speed_rad_s > 0.0) ||
+      !(config.heartbeat_period_ms > 0.0) || !(config.state_period_ms > 0.0)) {
+    std::abort();
+  }
+  for (std::size_t j = 0; j < kSahJointCount; ++j) {
+    const Range& lim = config_.joint_limits[j];
+    measured_[j] = lim.min;
+    config_.safe_pose_rad[j] = std::clamp(config_.safe_pose_rad[j], lim.min, lim.max);
+  }
+}
+
+CommandResult HandServerCore::command(const HandCommandInput& cmd, std::int64_t now_ns) {
+  bool finite = cmd.joints.size() == kSahJointCount;
+  for (double v : cmd.joints) finite = finite && std::isfinite(v);
+  if (!finite) {
+    ++counters_.refused;
+    return CommandResult::kRefused;
+  }
+  SahJoints setpoint{};
+  for (std::size_t j = 0; j < setpoint.size(); ++j) {
+    const Range& lim = config_.joint_limits[j];
+    setpoint[j] = std::clamp(cmd.joints[j], lim.min, lim.max);
+    if (setpoint[j] != cmd.joints[j]) ++counters_.saturated;
+  }
+  have_command_ = true;
+  last_command_ns_ = now_ns;
+  last_command_seq_ = cmd.seq;
+  if (!send_setpoint(setpoint, {cmd.seq, cmd.origin_stamp_ns, 0, 0, true, false}, now_ns)) {
+    return CommandResult::kHeldBackBusOff;
+  }
+  ++counters_.commands_sent;
+  return CommandResult::kSent;
+}
+
+bool HandServerCore::send_setpoint(const SahJoints& setpoint, const InFlight& what,
+                                   std::int64_t now_ns) {
+  if (bus_off_) {
+    ++counters_.held_back;
+    return false;
+  }
+  // The hand learns of this session before it sees a setpoint of it.
+  if (!heartbeat_sent_) send_heartbeat(now_ns);
+  const auto seq8 = static_cast<std::uint8_t>(next_seq8_++);
+  // Saturated values are within the joint limits, which the loader keeps within the codec's
+  // range: a refusal here is a broken invariant, not an input error.
+  if (can::encode_joints(can::kCommandBaseId, seq8, setpoint, frames_) != can::EncodeStatus::kOk) {
+    std::abort();
+  }
+  InFlight& entry = in_flight_[seq8];
+  entry = what;
+  entry.sent_ns = now_ns;
+  entry.sent_index = ++setpoints_sent_;
+  entry.valid = true;
+  entry.ambiguous = last_reported_seq8_ == seq8;
+  if (!unconfirmed_since_ns_) unconfirmed_since_ns_ = now_ns;
+  for (const can::Frame& f : frames_) sink_.send(f);
+  last_setpoint_ = setpoint;
+  return true;
+}
+
+void HandServerCore::on_frame(const can::Frame& frame, std::int64_t now_ns) {
+  if (frame.is_error()) {
+    if (frame.is_bus_off() && !bus_off_) {
+      bus_off_ = true;
+      bus_off_since_ns_ = now_ns;
+    }
+    if (frame.is_restarted() && bus_off_) bus_off_ = false;
+    if (frame.is_error_passive()) ++counters_.error_passive;
+    return;
+  }
+  if (const auto hb = can::decode_heartbeat(can::kHandHeartbeatId, frame)) {
+    last_hand_heartbeat_ns_ = now_ns;
+    hand_condition_ = static_cast<can::HandCondition>(hb->state);
+    return;
+  }
+  const can::FeedStatus st = state_assembler_.feed(frame);
+  if (st == can::FeedStatus::kComplete) {
+    on_state_vector(state_assembler_.seq(), now_ns);
+  } else if (st == can::FeedStatus::kBadLength || st == can::FeedStatus::kOutOfOrder) {
+    ++counters_.bad_frames;
+  }
+}
+
+void HandServerCore::on_state_vector(std::uint8_t can_seq, std::int64_t now_ns) {
+  std::copy_n(state_assembler_.vector().begin(), measured_.size(), measured_.begin());
+  last_reported_seq8_ = can_seq;
+  const InFlight& entry = in_flight_[can_seq];
+  if (!entry.valid || entry.ambiguous) {
+    // Not an answer to a setpoint of this session: the hand's own number from before.
+    publish({confirmed_command_seq_}, true, can_seq, now_ns);
+    return;
+  }
+  if (entry.sent_index > confirmed_index_) {
+    confirmed_index_ = entry.sent_index;
+    confirmed_command_seq_ = entry.command_seq;
+    // Still pending: from the first setpoint sent after this one, if any.
+    if (entry.sent_index == setpoints_sent_) {
+      unconfirmed_since_ns_.reset();
+    } else {
+      unconfirmed_since_ns_ = in_flight_[static_cast<std::uint8_t>(can_seq + 1)].sent_ns;
+    }
+  }
+  publish(entry, true, can_seq, now_ns);
+}
+
+HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
+  if (bus_off_) return HandServerStatus::kBusOff;
+  if (now_ns - last_hand_heartbeat_ns_ > ns(config_.hand_heartbeat_timeout_ms) ||
+      hand_condition_ == can::HandCondition::kFault) {
+    return HandServerStatus::kFault;
+  }
+  if (!have_command_) return HandServerStatus::kNoCommand;
+  const std::int64_t silent = now_ns - last_command_ns_;
+  if (silent > ns(config_.command_timeout_ms + config_.safe_pose_after_ms)) {
+    return HandServerStatus::kSafePose;
+  }
+  if (silent > ns(config_.command_timeout_ms)) return HandServerStatus::kStaleCommand;
+  if (confirmed_index_ == 0 ||
+      (unconfirmed_since_ns_ && now_ns - *unconfirmed_since_ns_ > ns(config_.apply_timeout_ms))) {
+    return HandServerStatus::kUnconfirmed;
+  }
+  return HandServerStatus::kOk;
+}
+
+void HandServerCore::tick(std::int64_t now_ns) {
+  constexpr std::int64_t kMaxStepNs = 100 * 1'000'000;  // a late tick steps at most 0.1 s
+  const double dt_s =
+      static_cast<double>(std::clamp<std::int64_t>(now_ns - last_tick_ns_, 0, kMaxStepNs)) * 1e-9;
+  last_tick_ns_ = now_ns;
+  if (bus_off_ && config_.bus_off_recovery == BusOffRecovery::kAuto &&
+      now_ns - bus_off_since_ns_ > ns(config_.bus_off_retry_ms)) {
+    bus_off_ = false;
+  }
+  if (status(now_ns) == HandServerStatus::kSafePose && last_setpoint_ != config_.safe_pose_rad) {
+    SahJoints next = last_setpoint_;
+    const double step = config_.safe_pose_speed_rad_s * dt_s;
+    for (std::size_t j = 0; j < next.size(); ++j) {
+      next[j] += std::clamp(config_.safe_pose_rad[j] - next[j], -step, step);
+    }
+    (void)send_setpoint(next, {last_command_seq_, 0, 0, 0, true, false}, now_ns);
+  }
+  if (now_ns >= next_heartbeat_ns_) send_heartbeat(now_ns);
+  if (now_ns - last_state_published_ns_ > ns(config_.state_period_ms)) {
+    publish({confirmed_command_seq_}, false, 0, now_ns);  // the hand is quiet
+  }
+}
+
+void HandServerCore::send_heartbeat(std::int64_t now_ns) {
+  next_heartbeat_ns_ = now_ns + ns(config_.heartbeat_period_ms);
+  if (bus_off_) return;
+  const HandServerStatus st = status(now_ns);
+  const can::HostState host = st == HandServerStatus::kOk || st == HandServerStatus::kUnconfirmed
+                                  ? can::HostState::kCommanding
+                              : st == HandServerStatus::kStaleCommand ? can::HostState::kHolding
+                              : st == HandServerStatus::kSafePose     ? can::HostState::kSafePose
+                                                                      : can::HostState::kIdle;
+  sink_.send(can::encode_heartbeat(
+      can::kHostHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(host), 0, session_}));
+  heartbeat_sent_ = true;
+}
+
+void HandServerCore::publish(const InFlight& applied, bool from_hand, std::uint8_t can_seq,
+                             std::int64_t now_ns) {
+  last_state_published_ns_ = now_ns;
+  HandStateReport r;
+  r.status = status(now_ns);
+  r.applied_command_seq = applied.command_seq;
+  r.origin_stamp_ns = applied.valid ? applied.origin_stamp_ns : 0;
+  r.joints_rad = measured_;
+  r.from_hand = from_hand;
+  r.can_seq = can_seq;
+  ++counters_.states_published;
+  sink_.publish(r);
+}
+
+}  // namespace teleop::hand

@@ -1,0 +1,538 @@
+// The hand server's control core, driven deterministically: time is an argument, the CAN
+// frames go to a small hand model in this file that answers with the real codec, and every
+// row of the state table of docs/can-protocol.md is checked. No sleeps, no processes.
+
+#include "teleop/hand/hand_server_core.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "teleop/can/codec.hpp"
+#include "teleop/hand/sah.hpp"
+
+namespace teleop::hand {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;  // ns
+constexpr std::uint32_t kSession = 0x5E551011;
+
+/// A hand at the far end of the bus: applies complete setpoint vectors whose sequence number
+/// is newer than the last one it applied (any number after a new host session, if it honours
+/// sessions, as protocol version 2 says), moves there at once, and answers each applied one
+/// with its state frames. Heartbeats on request.
+class ModelHand {
+ public:
+  /// `left_over_seq`: the last number it applied for an earlier host, if any.
+  explicit ModelHand(bool honours_sessions = true,
+                     std::optional<std::uint8_t> left_over_seq = std::nullopt)
+      : honours_sessions_(honours_sessions),
+        last_seq_(left_over_seq.value_or(255)),
+        have_applied_(left_over_seq.has_value()) {
+    const auto ranges = sah_joint_ranges();
+    for (std::size_t j = 0; j < kSahJointCount; ++j) joints_[j] = ranges[j].min;
+  }
+
+  /// A frame from the host; the hand's answer frames are appended to `out`.
+  void receive(const can::Frame& frame, std::vector<can::Frame>& out) {
+    if (const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
+      ++host_heartbeats_;
+      last_host_session_ = hb->session;
+      if (honours_sessions_ && hb->session != can::kNoSession && hb->session != session_) {
+        session_ = hb->session;
+        have_applied_ = false;
+      }
+      return;
+    }
+    if (assembler_.feed(frame) != can::FeedStatus::kComplete) return;
+    ++vectors_received_;
+    if (!applying_ || (have_applied_ && !can::seq_newer(assembler_.seq(), last_seq_))) return;
+    last_seq_ = assembler_.seq();
+    have_applied_ = true;
+    std::copy_n(assembler_.vector().begin(), kSahJointCount, joints_.begin());
+    ++applied_;
+    state(out);
+  }
+  /// Its state frames, carrying the number of the vector it applied last.
+  void state(std::vector<can::Frame>& out) const {
+    std::vector<can::Frame> frames;
+    EXPECT_EQ(can::encode_joints(can::kStateBaseId, last_seq_, joints_, frames),
+              can::EncodeStatus::kOk);
+    out.insert(out.end(), frames.begin(), frames.end());
+  }
+  can::Frame heartbeat(can::HandCondition condition = can::HandCondition::kOk) {
+    return can::encode_heartbeat(can::kHandHeartbeatId,
+                                 {counter_++, static_cast<std::uint8_t>(condition), 0});
+  }
+
+  /// false: the setpoints still arrive but none is applied (a hand that stopped listening).
+  void set_applying(bool applying) { applying_ = applying; }
+  const SahJoints& joints() const { return joints_; }
+  std::uint64_t applied() const { return applied_; }
+  std::uint64_t vectors_received() const { return vectors_received_; }
+  std::uint64_t host_heartbeats() const { return host_heartbeats_; }
+  std::uint32_t last_host_session() const { return last_host_session_; }
+  std::uint8_t last_seq() const { return last_seq_; }
+
+ private:
+  bool honours_sessions_;
+  std::uint8_t last_seq_;
+  bool have_applied_;
+  bool applying_ = true;
+  std::uint32_t session_ = can::kNoSession, last_host_session_ = can::kNoSession;
+  can::SegmentAssembler assembler_{can::kCommandBaseId, kSahJointCount};
+  SahJoints joints_{};
+  std::uint8_t counter_ = 0;
+  std::uint64_t applied_ = 0, vectors_received_ = 0, host_heartbeats_ = 0;
+};
+
+struct Published {
+  std::int64_t t_ns;
+  HandStateReport report;
+};
+
+/// Collects what the core sends and publishes.
+class Recorder : public HandServerSink {
+ public:
+  void send(const can::Frame& frame) override { frames.push_back({now_ns, frame}); }
+  void publish(const HandStateReport& state) override { states.push_back({now_ns, state}); }
+  struct Sent {
+    std::int64_t t_ns;
+    can::Frame frame;
+  };
+  std::vector<Sent> frames;
+  std::vector<Published> states;
+  std::int64_t now_ns = 0;
+};
+
+/// A core, a hand, a bus between them that delivers every frame at once, and a clock that
+/// moves only when the test says so.
+class HandServerCoreTest : public ::testing::Test {
+ protected:
+  void start(const HandServerCoreConfig& config = {}, ModelHand hand = ModelHand()) {
+    config_ = config;
+    hand_ = hand;
+    core_ = std::make_unique<HandServerCore>(config_, kSession, now_, out_);
+  }
+  /// Lets `ms` pass in 10 ms ticks; the hand heartbeats every 100 ms unless told not to.
+  void run_for_ms(std::int64_t ms) {
+    for (std::int64_t t = 0; t < ms; t += 10) step();
+  }
+  void step() {
+    now_ += 10 * kMs;
+    out_.now_ns = now_;
+    if (hand_heartbeats_ && now_ - last_hand_heartbeat_ >= 100 * kMs) {
+      last_hand_heartbeat_ = now_;
+      core_->on_frame(hand_.heartbeat(hand_condition_), now_);
+    }
+    core_->tick(now_);
+    pump();
+  }
+  /// A command at now_, and the hand's answer.
+  CommandResult command(std::uint64_t seq, const std::vector<double>& joints,
+                        std::int64_t origin = 0) {
+    out_.now_ns = now_;
+    const CommandResult r = core_->command(
+        {seq, origin == 0 ? 1000 + static_cast<std::int64_t>(seq) : origin, joints}, now_);
+    pump();
+    return r;
+  }
+  /// Streams commands at 100 Hz for `ms` (one per 10 ms tick), joints all `value`.
+  void stream_for_ms(std::int64_t ms, double value = 0.2) {
+    for (std::int64_t t = 0; t < ms; t += 10) {
+      EXPECT_NE(command(next_seq_++, std::vector<double>(kSahJointCount, value)),
+                CommandResult::kRefused);
+      step();
+    }
+  }
+  /// Delivers every frame the core sent since the last pump to the hand, and the hand's
+  /// answers to the core.
+  void pump() {
+    std::vector<can::Frame> answers;
+    for (; delivered_ < out_.frames.size(); ++delivered_) {
+      if (bus_delivers_) hand_.receive(out_.frames[delivered_].frame, answers);
+    }
+    for (const can::Frame& f : answers) core_->on_frame(f, now_);
+  }
+  HandServerStatus status() const { return core_->status(now_); }
+  const HandStateReport& last_state() const {
+    EXPECT_FALSE(out_.states.empty());
+    return out_.states.back().report;
+  }
+  /// Setpoint vectors the core sent since `from` (an index into out_.frames).
+  std::size_t setpoints_sent_since(std::size_t from) const {
+    std::size_t n = 0;
+    for (std::size_t i = from; i < out_.frames.size(); ++i) {
+      n += out_.frames[i].frame.id == can::kCommandBaseId ? 1 : 0;
+    }
+    return n;
+  }
+  /// The last setpoint vector the core sent, decoded with the codec.
+  std::vector<double> last_setpoint() const {
+    can::SegmentAssembler a(can::kCommandBaseId, kSahJointCount);
+    std::vector<double> v;
+    for (const auto& s : out_.frames) {
+      if (a.feed(s.frame) == can::FeedStatus::kComplete) v = a.vector();
+    }
+    return v;
+  }
+  static can::Frame error_frame(std::uint32_t error_class) {
+    can::Frame f;
+    f.error_class = error_class;
+    f.dlc = 8;
+    return f;
+  }
+
+  HandServerCoreConfig config_;
+  ModelHand hand_;
+  Recorder out_;
+  std::unique_ptr<HandServerCore> core_;
+  std::int64_t now_ = 1000 * kMs;
+  std::int64_t last_hand_heartbeat_ = 0;
+  bool hand_heartbeats_ = true;
+  bool bus_delivers_ = true;
+  can::HandCondition hand_condition_ = can::HandCondition::kOk;
+  std::uint64_t next_seq_ = 1;
+  std::size_t delivered_ = 0;
+};
+
+const std::vector<double> kGood(kSahJointCount, 0.2);  // rad, within every range
+
+TEST_F(HandServerCoreTest, ReportsNoCommandUntilTheFirstCommand) {
+  start();
+  run_for_ms(300);
+  EXPECT_EQ(status(), HandServerStatus::kNoCommand);
+  ASSERT_FALSE(out_.states.empty());
+  for (const auto& s : out_.states) EXPECT_EQ(s.report.status, HandServerStatus::kNoCommand);
+  EXPECT_EQ(setpoints_sent_since(0), 0u);
+}
+
+TEST_F(HandServerCoreTest, ReportsOkWithTheAppliedCommandOnceTheHandConfirmsIt) {
+  start();
+  run_for_ms(100);
+  ASSERT_EQ(command(7, kGood, 123456), CommandResult::kSent);
+  EXPECT_EQ(hand_.applied(), 1u);
+  const HandStateReport& s = last_state();
+  EXPECT_TRUE(s.from_hand);
+  EXPECT_EQ(s.status, HandServerStatus::kOk);
+  EXPECT_EQ(s.applied_command_seq, 7u);
+  EXPECT_EQ(s.origin_stamp_ns, 123456);
+  for (double v : s.joints_rad) EXPECT_NEAR(v, 0.2, 1e-4);
+}
+
+TEST_F(HandServerCoreTest, SendsAHeartbeatWithItsSessionBeforeItsFirstSetpoint) {
+  start();
+  ASSERT_EQ(command(1, kGood), CommandResult::kSent);  // before any tick
+  ASSERT_GE(out_.frames.size(), 5u);
+  const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, out_.frames[0].frame);
+  ASSERT_TRUE(hb.has_value()) << "the first frame is not a host heartbeat";
+  EXPECT_EQ(hb->session, kSession);
+  EXPECT_EQ(hb->state, static_cast<std::uint8_t>(can::HostState::kCommanding));
+  EXPECT_EQ(out_.frames[1].frame.id, can::kCommandBaseId);
+}
+
+TEST_F(HandServerCoreTest, HeartbeatsEveryHeartbeatPeriodWithItsSession) {
+  HandServerCoreConfig c;
+  c.heartbeat_period_ms = 100.0;
+  start(c);
+  run_for_ms(1000);
+  EXPECT_GE(hand_.host_heartbeats(), 10u);
+  EXPECT_LE(hand_.host_heartbeats(), 11u);
+  EXPECT_EQ(hand_.last_host_session(), kSession);
+}
+
+TEST_F(HandServerCoreTest, GoesStaleAfterTheCommandTimeoutAndSendsNothingNew) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 1000.0;
+  start(c);
+  stream_for_ms(500);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  const std::size_t frames_before = out_.frames.size();
+  run_for_ms(190);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  run_for_ms(20);
+  EXPECT_EQ(status(), HandServerStatus::kStaleCommand);
+  run_for_ms(900);
+  EXPECT_EQ(status(), HandServerStatus::kStaleCommand);
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u) << "the hand must hold the last setpoint";
+  for (double v : hand_.joints()) EXPECT_NEAR(v, 0.2, 1e-4);
+}
+
+TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 300.0;
+  c.safe_pose_speed_rad_s = 0.5;
+  c.safe_pose_rad.fill(0.0);  // clamped into the ranges: the flexions' minimum is 0
+  start(c);
+  stream_for_ms(200, 1.0);
+  const std::int64_t last_command = now_ - 10 * kMs;
+  run_for_ms(480);  // up to 490 ms after the last command: stale, not yet the safe pose
+  EXPECT_EQ(status(), HandServerStatus::kStaleCommand);
+  run_for_ms(20);
+  EXPECT_EQ(status(), HandServerStatus::kSafePose);
+  // The setpoint moves at 0.5 rad/s: 1.0 rad takes 2 s. Check the speed each 10 ms tick.
+  std::vector<double> previous = last_setpoint();
+  std::size_t steps = 0;
+  for (int i = 0; i < 250; ++i) {
+    step();
+    const std::vector<double> now = last_setpoint();
+    ASSERT_EQ(now.size(), kSahJointCount);
+    for (std::size_t j = 0; j < kSahJointCount; ++j) {
+      EXPECT_LE(std::abs(now[j] - previous[j]), 0.5 * 0.010 + 1.5e-4) << "joint " << j;
+    }
+    steps += now != previous ? 1 : 0;
+    previous = now;
+  }
+  EXPECT_GT(steps, 150u);
+  const auto ranges = sah_joint_ranges();
+  for (std::size_t j = 0; j < kSahJointCount; ++j) {
+    const double target = std::clamp(0.0, ranges[j].min, ranges[j].max);
+    EXPECT_NEAR(previous[j], target, 1e-4) << "joint " << j;
+    EXPECT_NEAR(hand_.joints()[j], target, 1e-4) << "joint " << j;
+  }
+  // At the safe pose the setpoints stop: the hand holds it.
+  const std::size_t frames_before = out_.frames.size();
+  run_for_ms(500);
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u);
+  EXPECT_EQ(status(), HandServerStatus::kSafePose);
+  // The hand's answers to the ramp carry the command the ramp started from, no origin.
+  EXPECT_EQ(last_state().applied_command_seq, next_seq_ - 1);
+  EXPECT_EQ(last_state().origin_stamp_ns, 0);
+  EXPECT_GT(now_, last_command);
+}
+
+TEST_F(HandServerCoreTest, ANewCommandResumesOkFromTheSafePose) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 300.0;
+  start(c);
+  stream_for_ms(100);
+  run_for_ms(1000);
+  ASSERT_EQ(status(), HandServerStatus::kSafePose);
+  ASSERT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_EQ(last_state().status, HandServerStatus::kOk);
+}
+
+TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandHeartbeatStopsAndRecoversWhenItReturns) {
+  HandServerCoreConfig c;
+  c.hand_heartbeat_timeout_ms = 500.0;
+  start(c);
+  stream_for_ms(300);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  hand_heartbeats_ = false;
+  stream_for_ms(480);  // the last heartbeat came at most 100 ms before
+  stream_for_ms(150);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  EXPECT_EQ(last_state().status, HandServerStatus::kFault);
+  hand_heartbeats_ = true;
+  stream_for_ms(20);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandReportsOne) {
+  start();
+  stream_for_ms(200);
+  hand_condition_ = can::HandCondition::kFault;
+  stream_for_ms(110);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  hand_condition_ = can::HandCondition::kOk;
+  stream_for_ms(110);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandNeverShowsUp) {
+  hand_heartbeats_ = false;
+  start();
+  run_for_ms(490);
+  EXPECT_EQ(status(), HandServerStatus::kNoCommand);
+  run_for_ms(20);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+}
+
+TEST_F(HandServerCoreTest, SendsNothingWhileBusOffAndResumesAtAControllerRestart) {
+  HandServerCoreConfig c;
+  c.bus_off_recovery = BusOffRecovery::kManual;
+  start(c);
+  stream_for_ms(200);
+  core_->on_frame(error_frame(CAN_ERR_BUSOFF), now_);
+  EXPECT_TRUE(core_->bus_off());
+  const std::size_t frames_before = out_.frames.size();
+  EXPECT_EQ(command(next_seq_++, kGood), CommandResult::kHeldBackBusOff);
+  stream_for_ms(3000);  // manual: no retry, however long
+  EXPECT_EQ(status(), HandServerStatus::kBusOff);
+  EXPECT_EQ(last_state().status, HandServerStatus::kBusOff);
+  EXPECT_EQ(out_.frames.size(), frames_before) << "not even a heartbeat while bus-off";
+  EXPECT_EQ(core_->counters().held_back, 301u);
+  core_->on_frame(error_frame(CAN_ERR_RESTARTED), now_);
+  EXPECT_FALSE(core_->bus_off());
+  stream_for_ms(20);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_GT(setpoints_sent_since(frames_before), 0u);
+}
+
+TEST_F(HandServerCoreTest, RetriesAfterTheRetryTimeWithAutomaticRecovery) {
+  HandServerCoreConfig c;
+  c.bus_off_recovery = BusOffRecovery::kAuto;
+  c.bus_off_retry_ms = 1000.0;
+  start(c);
+  stream_for_ms(200);
+  core_->on_frame(error_frame(CAN_ERR_BUSOFF), now_);
+  stream_for_ms(990);
+  EXPECT_EQ(status(), HandServerStatus::kBusOff);
+  stream_for_ms(30);
+  EXPECT_FALSE(core_->bus_off());
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+TEST_F(HandServerCoreTest, RefusesCommandsOfTheWrongSizeOrNonFiniteAndCountsThemWhileTheHandHolds) {
+  start();
+  ASSERT_EQ(command(1, kGood), CommandResult::kSent);
+  const std::size_t frames_before = out_.frames.size();
+  std::vector<double> nan = kGood;
+  nan[5] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> inf = kGood;
+  inf[0] = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(command(2, nan), CommandResult::kRefused);
+  EXPECT_EQ(command(3, inf), CommandResult::kRefused);
+  EXPECT_EQ(command(4, std::vector<double>(12, 0.0)), CommandResult::kRefused);
+  EXPECT_EQ(command(5, std::vector<double>(14, 0.0)), CommandResult::kRefused);
+  EXPECT_EQ(command(6, {}), CommandResult::kRefused);
+  EXPECT_EQ(core_->counters().refused, 5u);
+  EXPECT_EQ(out_.frames.size(), frames_before) << "a refused command sent something";
+  EXPECT_EQ(last_state().applied_command_seq, 1u);
+  for (double v : hand_.joints()) EXPECT_NEAR(v, 0.2, 1e-4);
+  // A refused command does not refresh the command timeout either.
+  run_for_ms(210);
+  EXPECT_EQ(status(), HandServerStatus::kStaleCommand);
+}
+
+TEST_F(HandServerCoreTest, SaturatesToTheJointLimitsAndCountsEveryValueItCut) {
+  start();
+  std::vector<double> wild = kGood;
+  wild[kThumbBase] = 50.0;       // far beyond the range: saturated, never passed on
+  wild[kIndexAbduction] = -1.0;  // below -15 deg
+  wild[kRingMedium] = 1.6;       // just beyond 90 deg
+  ASSERT_EQ(command(1, wild), CommandResult::kSent);
+  EXPECT_EQ(core_->counters().saturated, 3u);
+  const auto ranges = sah_joint_ranges();
+  const std::vector<double> sent = last_setpoint();
+  ASSERT_EQ(sent.size(), kSahJointCount);
+  EXPECT_NEAR(sent[kThumbBase], ranges[kThumbBase].max, 1e-4);
+  EXPECT_NEAR(sent[kIndexAbduction], ranges[kIndexAbduction].min, 1e-4);
+  EXPECT_NEAR(sent[kRingMedium], ranges[kRingMedium].max, 1e-4);
+  EXPECT_NEAR(sent[kMiddleProximal], 0.2, 1e-4);
+}
+
+TEST_F(HandServerCoreTest, PublishesAStateAtLeastEveryStatePeriodWhenTheHandIsSilent) {
+  HandServerCoreConfig c;
+  c.state_period_ms = 50.0;
+  start(c);
+  stream_for_ms(100);
+  bus_delivers_ = false;  // the hand hears nothing and says nothing but its heartbeat
+  const std::size_t first = out_.states.size();
+  run_for_ms(1000);
+  ASSERT_GT(out_.states.size(), first + 10);
+  for (std::size_t i = first + 1; i < out_.states.size(); ++i) {
+    EXPECT_LE(out_.states[i].t_ns - out_.states[i - 1].t_ns, 60 * kMs);  // 50 ms + a tick
+    EXPECT_FALSE(out_.states[i].report.from_hand);
+    EXPECT_EQ(out_.states[i].report.origin_stamp_ns, 0);
+  }
+}
+
+TEST_F(HandServerCoreTest, MapsTheHandsSequenceNumberBackToTheCommandPastTheWrapAt256) {
+  start();
+  for (std::uint64_t seq = 1000; seq < 1600; ++seq) {
+    ASSERT_EQ(command(seq, kGood, 5'000'000 + static_cast<std::int64_t>(seq)),
+              CommandResult::kSent);
+    const HandStateReport& s = last_state();
+    ASSERT_TRUE(s.from_hand);
+    EXPECT_EQ(s.can_seq, static_cast<std::uint8_t>(seq - 1000));
+    EXPECT_EQ(s.applied_command_seq, seq);
+    EXPECT_EQ(s.origin_stamp_ns, 5'000'000 + static_cast<std::int64_t>(seq));
+    EXPECT_EQ(s.status, HandServerStatus::kOk);
+    if (seq % 10 == 0) step();
+  }
+}
+
+TEST_F(HandServerCoreTest, ReportsUnconfirmedUntilTheHandConfirmsACommandOfThisSession) {
+  start();
+  bus_delivers_ = false;  // the frames get lost
+  ASSERT_EQ(command(1, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed) << "OK before the hand confirmed anything";
+  run_for_ms(60);  // a periodic state
+  EXPECT_EQ(last_state().status, HandServerStatus::kUnconfirmed);
+  EXPECT_EQ(last_state().applied_command_seq, 0u);
+  bus_delivers_ = true;
+  ASSERT_EQ(command(2, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_EQ(last_state().applied_command_seq, 2u);
+}
+
+TEST_F(HandServerCoreTest, ReportsUnconfirmedWhenTheHandStopsConfirmingWhileCommandsAreSent) {
+  HandServerCoreConfig c;
+  c.apply_timeout_ms = 100.0;
+  start(c);
+  stream_for_ms(200);
+  ASSERT_EQ(status(), HandServerStatus::kOk);
+  const std::uint64_t last_applied = last_state().applied_command_seq;
+  hand_.set_applying(false);
+  stream_for_ms(90);  // the oldest unconfirmed one was sent 90 ms ago
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  stream_for_ms(30);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed);
+  const std::size_t first = out_.states.size();
+  stream_for_ms(500);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed);
+  ASSERT_GT(out_.states.size(), first + 5);
+  for (std::size_t i = first; i < out_.states.size(); ++i) {
+    EXPECT_EQ(out_.states[i].report.status, HandServerStatus::kUnconfirmed);
+    EXPECT_EQ(out_.states[i].report.applied_command_seq, last_applied);
+  }
+  hand_.set_applying(true);
+  stream_for_ms(10);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+// The restart of the hand server: the hand still expects the numbers after the previous
+// host's last one (79), and the new core starts at 0.
+TEST_F(HandServerCoreTest, NeverReportsOkWhileAHandOfTheOldProtocolRefusesItsNumbersAsStale) {
+  start({}, ModelHand(/*honours_sessions=*/false, /*left_over_seq=*/79));
+  for (int i = 0; i < 80; ++i) {
+    std::vector<can::Frame> idle;
+    hand_.state(idle);  // the hand keeps reporting its left-over 79 between commands
+    for (const can::Frame& f : idle) core_->on_frame(f, now_);
+    ASSERT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+    EXPECT_NE(status(), HandServerStatus::kOk) << "command " << i << ": the hand applied nothing";
+    EXPECT_EQ(last_state().applied_command_seq, 0u);
+    EXPECT_EQ(last_state().origin_stamp_ns, 0);
+    step();
+  }
+  EXPECT_EQ(hand_.applied(), 0u);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed);
+  // Number 80 is newer than 79: applied and confirmed.
+  ASSERT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+  EXPECT_EQ(hand_.applied(), 1u);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_EQ(last_state().applied_command_seq, next_seq_ - 1);
+}
+
+TEST_F(HandServerCoreTest, IsConfirmedAtOnceByAHandThatResetsItsNumbersForTheNewSession) {
+  start({}, ModelHand(/*honours_sessions=*/true, /*left_over_seq=*/79));
+  ASSERT_EQ(command(1, kGood), CommandResult::kSent);
+  EXPECT_EQ(hand_.applied(), 1u);
+  EXPECT_EQ(hand_.last_seq(), 0u);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_EQ(last_state().applied_command_seq, 1u);
+}
+
+}  // namespace
+}  // namespace teleop::hand
