@@ -45,7 +45,7 @@ class HandServerRestart : public ::testing::Test {
         reader_(participant_, dds::kHandState,
                 [this](const HandState& s, const dds::SampleMeta&) {
                   const std::lock_guard lock(mutex_);
-                  states_.push_back({monotonic_ns(), s.header().source(), s.status(),
+                  states_.push_back({monotonic_ns(), s.header().source().to_string(), s.status(),
                                      s.applied_command_seq(), s.header().origin_stamp_ns()});
                 }),
         writer_(participant_, dds::kHandCommand) {}
