@@ -43,6 +43,9 @@ HandServerCore::HandServerCore(const HandServerCoreConfig& config, std::uint32_t
   }
   for (std::size_t j = 0; j < kSahJointCount; ++j) {
     const Range& lim = config_.joint_limits[j];
+    if (!(lim.min < lim.max) || lim.min < -can::kJointLimitRad || lim.max > can::kJointLimitRad) {
+      std::abort();
+    }
     measured_[j] = lim.min;
     config_.safe_pose_rad[j] = std::clamp(config_.safe_pose_rad[j], lim.min, lim.max);
   }

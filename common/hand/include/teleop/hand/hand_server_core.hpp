@@ -122,7 +122,8 @@ class HandServerCore {
  public:
   /// `session`: this host session's number, nonzero, different from the previous session's
   /// (a random one). `now_ns`: the start; the hand gets one heartbeat timeout to show up.
-  /// @pre session != 0, the config's periods and speeds > 0.
+  /// @pre session != 0, the config's periods and speeds > 0, every joint limit min < max
+  /// within +-can::kJointLimitRad (aborts otherwise: the loader validates user input).
   HandServerCore(const HandServerCoreConfig& config, std::uint32_t session, std::int64_t now_ns,
                  HandServerSink& sink);
   HandServerCore(const HandServerCore&) = delete;
