@@ -27,6 +27,7 @@
 #include "teleop/app/app.hpp"
 #include "teleop/config/config_node.hpp"
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/histogram.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/seq_window.hpp"
@@ -579,10 +580,10 @@ int main(int argc, char** argv) {
     print_summary(report);
     print_command_sources(report);
     if (!report_path.empty()) {
-      const std::string tmp = report_path + ".tmp";
-      std::ofstream(tmp) << report.dump(2) << "\n";
-      if (std::rename(tmp.c_str(), report_path.c_str()) != 0) {
-        log::error("cannot write the report to ", report_path);
+      try {
+        write_file_atomic(report_path, report.dump(2) + "\n");
+      } catch (const Error& e) {
+        log::error("cannot write the report: ", e.what());
         return app::kExitFailure;
       }
     }

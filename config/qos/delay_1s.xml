@@ -8,6 +8,17 @@
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
+    <!-- UDPv4 only, data-sharing off on every writer and reader: Fast DDS 2.9's shared-memory
+         transport and data-sharing lock inter-process mutexes, and a process SIGKILLed while
+         it holds one leaves it locked: the other processes on the host then abort about 2 s
+         later ("Interprocess mutex timeout when locking"), a robot server among them
+         (docs/qos.md). -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>teleop_transport</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
     <participant profile_name="teleop_participant" is_default_profile="true">
       <rtps>
         <builtin>
@@ -21,6 +32,8 @@
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>
+        <userTransports><transport_id>teleop_transport</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
       </rtps>
     </participant>
 
@@ -32,6 +45,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
@@ -50,6 +64,7 @@
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
              process is gone for 1 s (liveliness). -->
@@ -72,6 +87,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>100</value></ownershipStrength>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
@@ -92,6 +108,7 @@
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <ownershipStrength><value>100</value></ownershipStrength>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
@@ -112,6 +129,7 @@
         <!-- One command writer at a time: the owner (docs/qos.md). -->
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
              process is gone for 1 s (liveliness). -->
@@ -137,6 +155,7 @@
         <!-- One command writer at a time: the owner (docs/qos.md). -->
         <ownership><kind>EXCLUSIVE</kind></ownership>
         <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
         <durability><kind>VOLATILE</kind></durability>
         <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
              process is gone for 1 s (liveliness). -->

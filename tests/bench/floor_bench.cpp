@@ -25,6 +25,7 @@
 
 #include "teleop/app/app.hpp"
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
@@ -41,23 +42,16 @@ struct Options {
   std::string out;
 };
 
-/// Writes `rows` to `path` through a temporary file and a rename: never half a file.
+/// Writes `rows` to `path` atomically (write_file_atomic): never half a file.
 void write_csv(const std::string& path, const std::string& header,
                const std::vector<std::pair<std::int64_t, std::int64_t>>& rows,
                const std::vector<std::uint64_t>* seqs) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    if (!f) throw ResourceError("cannot write " + tmp);
-    f << header << '\n';
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      if (seqs != nullptr) f << (*seqs)[i] << ',';
-      f << rows[i].first << ',' << rows[i].second << '\n';
-    }
-    f.flush();
-    if (!f) throw ResourceError("cannot write " + tmp);
+  std::string f = header + '\n';
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    if (seqs != nullptr) f += std::to_string((*seqs)[i]) + ',';
+    f += std::to_string(rows[i].first) + ',' + std::to_string(rows[i].second) + '\n';
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw ResourceError("cannot rename " + tmp);
+  write_file_atomic(path, f);
 }
 
 HandCommand floor_sample(const std::string& source) {

@@ -420,7 +420,7 @@ TEST(TrackerReplay, RefusesAMalformedFileNamingTheLine) {
   }
   Process tracker("teleop-tracker", {"--replay", csv});
   ASSERT_EQ(tracker.wait(10s), 1);
-  EXPECT_NE(tracker.stderr_text().find(csv + ":3: deadman is not 0 or 1: 'maybe'"),
+  EXPECT_NE(tracker.stderr_text().find(csv + ":3: column 'deadman': got 'maybe', expected 0 or 1"),
             std::string::npos)
       << tracker.stderr_text();
 }
