@@ -76,17 +76,8 @@ command -v python3 >/dev/null || { echo "bench: FAILED: python3 is missing (depl
 mkdir -p "$out"
 qos_dir="$TELEOP_ROOT/config/qos"
 
-# One DDS domain for the whole run, held like the tests hold theirs (flock in
-# /tmp/teleop-dds-test-domains), so that no test or other bench shares it (or its CAN ports).
-mkdir -p /tmp/teleop-dds-test-domains
-domain=""
-for ((n = 0; n < 133; n++)); do
-  d=$(( 100 + ($$ + n) % 133 ))
-  exec {lock_fd}>"/tmp/teleop-dds-test-domains/$d.lock"
-  if flock -n "$lock_fd"; then domain="$d"; break; fi
-  exec {lock_fd}>&-
-done
-[ -n "$domain" ] || { echo "bench: FAILED: no free DDS domain in 100..232" >&2; exit 1; }
+# One DDS domain (and so CAN ports) for the whole run that no test or bench shares.
+teleop_claim_domain bench || exit 1
 
 declare -A pids=()
 stop_all() { for name in "${!pids[@]}"; do kill -TERM "${pids[$name]}" 2>/dev/null || true; done; }

@@ -12,6 +12,23 @@ teleop_build() {
   cmake --build "$dir"
 }
 
+# teleop_claim_domain TAG: sets `domain` to a DDS domain (and so CAN ports) that no test,
+# bench or soak running on this machine shares, held like the tests hold theirs (flock on
+# /tmp/teleop-dds-test-domains/N.lock, kept open in fd `lock_fd` until the script exits).
+teleop_claim_domain() {
+  local tag="$1" n d
+  mkdir -p /tmp/teleop-dds-test-domains
+  domain=""
+  for ((n = 0; n < 133; n++)); do
+    d=$(( 100 + ($$ + n) % 133 ))
+    exec {lock_fd}>"/tmp/teleop-dds-test-domains/$d.lock"
+    if flock -n "$lock_fd"; then domain="$d"; return 0; fi
+    exec {lock_fd}>&-
+  done
+  echo "$tag: FAILED: no free DDS domain in 100..232" >&2
+  return 1
+}
+
 # --- Host roles (deploy/operator.sh, deploy/robot.sh) -------------------------------------
 # teleop_role ROLE [options...]: runs the components of one host role, ROLE operator
 # (glove, tracker, mapper) or robot (hand-sim, hand-server, arm-server), until SIGINT or

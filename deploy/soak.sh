@@ -54,16 +54,8 @@ done
 [ -n "$out" ] || out="$build_dir/soak/$(date -u +%Y%m%d-%H%M%S)"
 mkdir -p "$out"
 
-# A DDS domain (and so CAN ports) no test or bench shares: held like theirs, by flock.
-mkdir -p /tmp/teleop-dds-test-domains
-domain=""
-for ((n = 0; n < 133; n++)); do
-  d=$(( 100 + ($$ + n) % 133 ))
-  exec {lock_fd}>"/tmp/teleop-dds-test-domains/$d.lock"
-  if flock -n "$lock_fd"; then domain="$d"; break; fi
-  exec {lock_fd}>&-
-done
-[ -n "$domain" ] || { echo "soak: FAILED: no free DDS domain in 100..232" >&2; exit 1; }
+# One DDS domain (and so CAN ports) for the whole run that no test or bench shares.
+teleop_claim_domain soak || exit 1
 
 declare -A pids=()
 stop_all() {  # SIGTERM, then SIGKILL after 5 s, every component still running

@@ -33,13 +33,6 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
-
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> f;
   std::stringstream s(line);

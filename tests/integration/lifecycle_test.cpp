@@ -27,16 +27,6 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::string line;
-  std::istringstream in(text);
-  while (std::getline(in, line)) {
-    if (!line.empty()) lines.push_back(line);
-  }
-  return lines;
-}
-
 /// Nested keys are written as YAML paths: "joint_space.mu_deg" -> "joint_space:\n  mu_deg: v".
 std::string yaml_for(const std::string& key, const std::string& value) {
   const auto dot = key.find('.');

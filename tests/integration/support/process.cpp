@@ -25,6 +25,16 @@ std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
 }
 std::string source_dir() { return TELEOP_SOURCE_DIR; }
 
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::istringstream in(text);
+  while (std::getline(in, line)) {
+    if (!line.empty()) lines.push_back(line);
+  }
+  return lines;
+}
+
 std::string temp_path(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string dir = ::testing::TempDir() + "teleop-" + std::to_string(getpid());

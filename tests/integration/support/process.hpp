@@ -17,6 +17,8 @@ std::string bin_dir();
 std::string source_dir();
 /// A path for a file of this test, under a fresh per-test directory.
 std::string temp_path(const std::string& name);
+/// The non-empty lines of `text` (a process's stderr, say), without their line breaks.
+std::vector<std::string> lines_of(const std::string& text);
 
 /// `t` times TELEOP_TEST_TIMEOUT_SCALE (at least 1): tests/vcan runs integration tests under
 /// software emulation, several times slower; what a test checks does not change.

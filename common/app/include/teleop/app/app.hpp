@@ -1,5 +1,5 @@
 #pragma once
-// The common command line of every executable (../shared/spec/interfaces.md) and the
+// The common command line of every executable (docs/interfaces.md) and the
 // main() wrapper that turns exceptions into one clear line and an exit code.
 
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #pragma once
-// The six topics of the public contract (../shared/spec/interfaces.md) and their types.
+// The six topics of the public contract (docs/interfaces.md) and their types.
 
 #include <teleop/idl/teleopPubSubTypes.h>
 

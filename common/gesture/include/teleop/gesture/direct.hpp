@@ -1,7 +1,7 @@
 #pragma once
 // Paper 2, Appendix A: the direct-mapping baseline. One MLP per finger group maps that
 // group's glove angles to its motor commands. Which inputs and outputs each group uses is
-// config (spec/mapping.md, pinned); the model file records them and must agree.
+// config (docs/mapping.md: a reading this project pins); the model file records them and must agree.
 
 #include <optional>
 #include <span>

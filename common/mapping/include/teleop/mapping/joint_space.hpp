@@ -1,5 +1,5 @@
 #pragma once
-// Paper 1's joint-space mapping (Section III, Algorithms 1-4), as ../shared/spec/mapping.md
+// Paper 1's joint-space mapping (Section III, Algorithms 1-4), as docs/mapping.md
 // reads it. Pure functions: no state, no clock, no I/O.
 
 #include <optional>
