@@ -36,6 +36,12 @@ long rss_kb(pid_t pid) {
 }
 
 TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer keeps freed memory in a quarantine (up to 256 MB) and its allocator
+  // never returns it, so RSS grows with every allocation whatever the monitor keeps; the
+  // bound is checked in the normal build (deploy/test.sh's first pass).
+  GTEST_SKIP() << "RSS is not the monitor's under AddressSanitizer (its quarantine grows it)";
+#endif
   TestDomain domain;
   dds::Participant participant({domain.id(), "", "monitor-memory-test"});
   dds::Writer<HandStatePubSubType> writer(participant, dds::kHandState);
