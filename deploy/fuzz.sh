@@ -4,6 +4,8 @@
 # starting from its seed corpus tests/fuzz/corpus/<target>/.
 #   deploy/fuzz.sh [--seconds N] [--build-only] [TARGET...]
 #     --seconds N    run each target N seconds (default 25)
+#     --seed N       libFuzzer's -seed (default 0: a random one); deploy/test.sh fixes it so that
+#                    a CI run is repeatable
 #     --build-only   build, do not run
 #     TARGET...      only these targets (default: every *_fuzz target)
 # Fails (exit 1) naming each target that found an input breaking it and the path of that
@@ -15,18 +17,21 @@ set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 seconds=25
+seed=0
 build_only=0
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
+    --seed) seed="$2"; shift 2 ;;
     --build-only) build_only=1; shift ;;
-    -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
 done
 case "$seconds" in ''|*[!0-9]*) echo "fuzz.sh: --seconds needs a whole number, got '$seconds'" >&2; exit 2 ;; esac
+case "$seed" in ''|*[!0-9]*) echo "fuzz.sh: --seed needs a whole number, got '$seed'" >&2; exit 2 ;; esac
 
 "$TELEOP_ROOT/deploy/setup.sh"
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 not found (deploy/setup.sh installs clang-14)" >&2; exit 1; }
@@ -63,7 +68,7 @@ run_one() {
   mkdir -p "$work" "$artifacts" "$seeds"
   # -rss_limit_mb/-malloc_limit_mb: a 2 GB allocation is a finding (a file that makes a reader
   # allocate that much is a denial of service); -timeout: one input taking 10 s is a hang.
-  (cd "$work" && "$exe" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
+  (cd "$work" && "$exe" -seed="$seed" -max_total_time="$seconds" -rss_limit_mb=2048 -malloc_limit_mb=2048 \
      -timeout=10 -print_final_stats=1 -artifact_prefix="$artifacts/" "$work" "$seeds") \
     >"$build/fuzz/logs/$t.log" 2>&1
 }

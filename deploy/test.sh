@@ -66,8 +66,9 @@ if [ "$sanitize" = 1 ]; then
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j "$jobs" "$@")
   phase_done "tests (sanitizers)"
-  echo "=== fuzzing: deploy/fuzz.sh --seconds 10 ==="
-  "$TELEOP_ROOT/deploy/fuzz.sh" --seconds 10
+  echo "=== fuzzing: deploy/fuzz.sh --seconds 10 --seed 1 ==="
+  # A fixed seed: a CI run replays the same inputs (longer or random runs: deploy/fuzz.sh).
+  "$TELEOP_ROOT/deploy/fuzz.sh" --seconds 10 --seed 1
   phase_done "fuzzing"
   echo "=== ThreadSanitizer: deploy/tsan.sh --unit-only ==="
   "$TELEOP_ROOT/deploy/tsan.sh" --unit-only

@@ -19,7 +19,7 @@ teleop_fuzzer(session_dir_fuzz SOURCES session_dir_fuzz.cpp LIBS teleop::session
 teleop_fuzzer(wrist_replay_fuzz SOURCES wrist_replay_fuzz.cpp LIBS teleop::synthetic)
 # teleop-map's own main.cpp, compiled in (its main() renamed): the executable's input path.
 teleop_fuzzer(map_glove_csv_fuzz SOURCES map_glove_csv_fuzz.cpp
-  LIBS teleop::app teleop::config teleop::mapping teleop::session teleop::gesture)
+  LIBS teleop::app teleop::config teleop::pipeline teleop::csv teleop::session teleop::gesture)
 teleop_fuzzer(can_codec_fuzz SOURCES can_codec_fuzz.cpp LIBS teleop::can)
 teleop_fuzzer(model_file_fuzz SOURCES model_file_fuzz.cpp LIBS teleop::gesture teleop::learning)
 teleop_fuzzer(delay_policy_fuzz SOURCES delay_policy_fuzz.cpp LIBS teleop::dds)

@@ -1,10 +1,12 @@
-// Fuzzes the session CSV readers (teleop::session: read_csv, read_glove, read_wrist) on one
-// arbitrary topic file, and the CSV field codec (split_csv, append_text) on its lines.
+// Fuzzes the CSV reader (teleop::csv::Reader) and the session readers (teleop::session:
+// read_glove, read_wrist) on one arbitrary topic file, and the CSV field codec (split_line,
+// append_text) on its lines.
 //
 // Invariants: only teleop::Error (InputError naming the file and a line) leaves a reader;
-// every row of an accepted table has the header's width and a line number after the header;
-// glove rows carry one value per v column, wrist rows a 0/1 dead-man; and a line split into
-// fields, written back with append_text and split again gives the same fields.
+// every row the reader returns has the header's width and a line number after the previous
+// one; a cut last line comes after every row read; glove rows carry one value per v column,
+// wrist rows a 0/1 dead-man; and a line split into fields, written back with append_text and
+// split again gives the same fields.
 
 #include <cmath>
 #include <string>
@@ -13,7 +15,7 @@
 
 #include "fuzz_support.hpp"
 #include "teleop/core/error.hpp"
-#include "teleop/session/csv.hpp"
+#include "teleop/csv/csv.hpp"
 #include "teleop/session/session.hpp"
 
 namespace {
@@ -34,7 +36,7 @@ void expect_input_errors_only(const std::string& path, F&& read) {
 
 void check_field_round_trip(std::string_view line) {
   std::string error;
-  const auto fields = teleop::session::split_csv(line, error);
+  const auto fields = teleop::csv::split_line(line, error);
   if (!fields) {
     FUZZ_CHECK(!error.empty());
     return;
@@ -44,10 +46,10 @@ void check_field_round_trip(std::string_view line) {
   bool control = false;
   for (std::size_t i = 0; i < fields->size(); ++i) {
     if (i) written.push_back(',');
-    teleop::session::append_text(written, (*fields)[i]);
+    teleop::csv::append_text(written, (*fields)[i]);
     for (const char c : (*fields)[i]) control = control || static_cast<unsigned char>(c) < 0x20;
   }
-  const auto again = teleop::session::split_csv(written, error);
+  const auto again = teleop::csv::split_line(written, error);
   FUZZ_CHECK(again.has_value());
   FUZZ_CHECK(again->size() == fields->size());
   // append_text turns control characters into spaces (one record, one line); all else is kept.
@@ -61,25 +63,31 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = (teleop::fuzz::scratch_dir() / "topic.csv").string();
   teleop::fuzz::write_file(path, text);
 
+  std::vector<std::size_t> row_lines;  // the lines of the rows the reader returned
+  std::size_t columns = 0;
+  bool table_whole = false;
   expect_input_errors_only(path, [&] {
-    const teleop::session::CsvTable t = teleop::session::read_csv(path);
-    FUZZ_CHECK(!t.columns.empty());
-    FUZZ_CHECK(t.rows.size() == t.lines.size());
+    teleop::csv::Reader reader(path);
+    columns = reader.columns().size();
+    FUZZ_CHECK(columns > 0);
     std::size_t previous = 1;
-    for (std::size_t r = 0; r < t.rows.size(); ++r) {
-      FUZZ_CHECK(t.rows[r].size() == t.columns.size());
-      FUZZ_CHECK(t.lines[r] > previous);
-      previous = t.lines[r];
+    while (const teleop::csv::Row* row = reader.next()) {
+      FUZZ_CHECK(row->size() == columns);
+      FUZZ_CHECK(row->line() > previous);
+      previous = row->line();
+      row_lines.push_back(row->line());
     }
-    FUZZ_CHECK(t.truncated_line == 0 || t.truncated_line > previous);
+    FUZZ_CHECK(reader.cut_line() == 0 || reader.cut_line() > previous);
+    table_whole = true;
   });
   expect_input_errors_only(path, [&] {
     const auto gloves = teleop::session::read_glove(path);
-    const auto t = teleop::session::read_csv(path);
-    FUZZ_CHECK(gloves.size() == t.rows.size());
+    // An accepted glove file is an accepted CSV table, row for row.
+    FUZZ_CHECK(table_whole);
+    FUZZ_CHECK(gloves.size() == row_lines.size());
     for (std::size_t i = 0; i < gloves.size(); ++i) {
-      FUZZ_CHECK(gloves[i].values.size() == t.columns.size() - 7);
-      FUZZ_CHECK(gloves[i].header.line == t.lines[i]);
+      FUZZ_CHECK(gloves[i].values.size() == columns - 7);
+      FUZZ_CHECK(gloves[i].header.line == row_lines[i]);
     }
   });
   expect_input_errors_only(path, [&] {
