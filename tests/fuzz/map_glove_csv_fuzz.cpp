@@ -32,7 +32,6 @@ std::vector<std::string> fields_of(const std::string& line) {
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  using teleop::mapping::MappingKind;
   if (size < 1) return 0;
   static const std::filesystem::path in_path = teleop::fuzz::scratch_dir() / "glove.csv";
   static const std::filesystem::path out_path = teleop::fuzz::scratch_dir() / "commands.csv";
@@ -40,9 +39,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::filesystem::remove(out_path);
 
   teleop::config::MappingConfig config;
-  const MappingKind kind = data[0] % 3 == 0   ? MappingKind::kJoint
-                           : data[0] % 3 == 1 ? MappingKind::kFuzzy
-                                              : MappingKind::kHybrid;
+  const char* kind = data[0] % 3 == 0 ? "joint" : data[0] % 3 == 1 ? "fuzzy" : "hybrid";
   if (data[0] & 0x80) {
     config.hybrid.blend_s = 0.2;
     config.hybrid.max_joint_speed_rad_s = 3.0;
@@ -50,7 +47,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   teleop::map::Counts counts;
   try {
-    counts = teleop::map::run_mapping(config, kind, {}, in_path.string(), out_path.string());
+    teleop::pipeline::HandPipeline hand(kind, config, "");
+    counts = teleop::map::run_mapping(hand, in_path.string(), out_path.string());
   } catch (const teleop::InputError& e) {
     FUZZ_CHECK(e.file() == in_path.string());
     FUZZ_CHECK(e.line() >= 1);
@@ -78,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(f[1] == "joint" || f[1] == "pose");
     for (std::size_t j = 0; j < teleop::mapping::kSahJointCount; ++j) {
       double q = 0;
-      FUZZ_CHECK(teleop::map::parse_number(f[13 + j], q));
+      FUZZ_CHECK(teleop::csv::parse_field(f[13 + j], q));
       FUZZ_CHECK(q >= ranges[j].min && q <= ranges[j].max);
     }
   }
