@@ -104,11 +104,15 @@ class ArmServerComponent {
       }
       timer.wait();
     }
-    const kinematics::ArmEvents& e = arm_.events();
-    log::info("received ", commands_.load(), " commands (", e.refused_commands,
-              " refused); published ", seq_, " states; events: ", e.joint_limit_events,
-              " joint limit, ", e.velocity_limit_events, " velocity limit, ", e.singularity_events,
-              " singularity, ", e.link_lost_events, " link lost");
+    {
+      // The DDS listener may still be delivering a command: read under its lock.
+      const std::lock_guard lock(mutex_);
+      const kinematics::ArmEvents& e = arm_.events();
+      log::info("received ", commands_.load(), " commands (", e.refused_commands,
+                " refused); published ", seq_, " states; events: ", e.joint_limit_events,
+                " joint limit, ", e.velocity_limit_events, " velocity limit, ",
+                e.singularity_events, " singularity, ", e.link_lost_events, " link lost");
+    }
     const dds::FollowedWriter f = command_reader_.followed();
     log::info("command writer followed last: ", f.writer.empty() ? "none" : f.writer, " (source ",
               f.source, "), ", f.handovers, " hand-overs");

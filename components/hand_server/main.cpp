@@ -59,7 +59,8 @@ HandServerConfig load_config(const std::string& path) {
   root.get<double>("safe_pose_speed_rad_s", c.safe_pose_speed_rad_s, config::in_range(0.01, 10.0));
   root.get<double>("hand_heartbeat_timeout_ms", c.hand_heartbeat_timeout_ms,
                    config::in_range(10.0, 60000.0));
-  root.get<double>("heartbeat_period_ms", c.heartbeat_period_ms, config::in_range(1.0, 10000.0));
+  // At most 200 ms: a hand holds after host_timeout_ms (500 ms) without one; two may be lost.
+  root.get<double>("heartbeat_period_ms", c.heartbeat_period_ms, config::in_range(1.0, 200.0));
   root.get<double>("state_period_ms", c.state_period_ms, config::in_range(1.0, 10000.0));
   root.get<double>("apply_timeout_ms", c.apply_timeout_ms, config::in_range(1.0, 60000.0));
   std::string recovery = "auto";
@@ -125,7 +126,8 @@ class HandServerComponent : private hand::HandServerSink {
     const hand::HandServerCounters& n = core_.counters();
     const can::BusCounters bus = bus_->counters();
     log::info("sent ", n.commands_sent, " commands (", n.refused, " rejected, ", n.saturated,
-              " saturated, ", n.held_back, " held back while bus-off, ", bus.dropped,
+              " saturated, ", n.held_back, " held back while bus-off, ", n.held_back_other_host,
+              " held back for another host on the bus, ", bus.dropped,
               " frames dropped); published ", n.states_published, " states; ", n.bad_frames,
               " bad state frames, ", bus.error_frames, " error frames");
     std::string extra = "\"commands_sent\": " + std::to_string(n.commands_sent) + ", ";
@@ -166,7 +168,15 @@ class HandServerComponent : private hand::HandServerSink {
     }
     have_valid_seq_ = true;
     last_valid_seq_ = cmd.header().seq();
+    if (result == hand::CommandResult::kHeldBackOtherHost &&
+        core_.counters().held_back_other_host % 1000 == 1) {
+      log::error("another host (session ", *core_.other_host_session(),
+                 ") is on the CAN bus: sending no setpoints while its heartbeats are seen (",
+                 core_.counters().held_back_other_host, " commands held back so far); stop it");
+    }
     if (result == hand::CommandResult::kSent) {
+      // The source whose commands the hand is sent (a refused owner's are not applied).
+      applied_source_ = command_reader_.followed().source;
       stage_times_.add(StageTimes::kCommandHop, received_ns - cmd.header().stamp_ns());
       stage_times_.add(StageTimes::kOperatorToServer, received_ns - cmd.header().origin_stamp_ns());
       stage_times_.add(StageTimes::kCommandToFrames, monotonic_ns() - received_mono);
@@ -226,7 +236,7 @@ class HandServerComponent : private hand::HandServerSink {
     s.applied_command_seq(r.applied_command_seq);
     s.joints(std::vector<double>(r.joints_rad.begin(), r.joints_rad.end()));
     const dds::FollowedWriter followed = command_reader_.followed();  // docs/qos.md: ownership
-    s.command_source(followed.source);
+    s.command_source(applied_source_);
     s.command_writers(static_cast<std::uint32_t>(followed.writers));
     if (!state_writer_.write(s)) log::warn("hand state write failed");
     if (r.origin_stamp_ns != 0 && first_command_state_ns_ == 0) {
@@ -254,6 +264,7 @@ class HandServerComponent : private hand::HandServerSink {
   std::uint64_t command_seq_gaps_ = 0;       // commands missing between two received ones
   std::int64_t first_command_state_ns_ = 0;  // CLOCK_REALTIME of the first state with a command
   std::uint64_t states_published_ = 0;
+  std::string applied_source_;  // header.source of the last command sent to the hand
   dds::Participant participant_;
   dds::Writer<HandStatePubSubType> state_writer_;
   dds::Reader<HandCommandPubSubType> command_reader_;  // last: calls into everything above

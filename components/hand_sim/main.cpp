@@ -142,6 +142,11 @@ class HandSimComponent {
     }
     if (const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
       last_host_heartbeat_ns_ = now;
+      if (host_lost_) {
+        // The host is back: no longer "lost" (the held setpoint stays until a command).
+        host_lost_ = false;
+        if (error_ == can::HandError::kHostHeartbeatLost) error_ = can::HandError::kNone;
+      }
       // A new host (version 2) numbers its setpoints afresh: forget the last one's numbers.
       // A version-1 host says nothing of its session: keep them.
       if (hb->session != can::kNoSession && hb->session != host_session_) {

@@ -11,7 +11,7 @@ hand_heartbeat_timeout_ms: 500.0  # no hand heartbeat for this long: FAULT
 heartbeat_period_ms: 100.0        # host heartbeat period on the bus
 state_period_ms: 50.0             # publish a state at least this often, even if the hand is silent
 apply_timeout_ms: 100.0           # a sent setpoint the hand has not confirmed this long: UNCONFIRMED
-bus_off_recovery: auto            # auto: retry bus_off_retry_ms after a bus-off; manual: never
+bus_off_recovery: auto            # auto: resume at a controller restart or bus_off_retry_ms after a bus-off; manual: only at a controller restart
 bus_off_retry_ms: 1000.0
 can:
   interface: auto        # auto: socketcan if `device` exists, else udp (CAN simulated over UDP)

@@ -6,7 +6,8 @@
 // a DLC above 8 is what a broken transport could hand over), 8 data bytes. The top bit of the
 // id bytes marks an error frame.
 //
-// Invariants: a decoded heartbeat has its fields in range and encodes back to the frame; a
+// Invariants: a decoded heartbeat has its fields in range and encodes back to the frame (a
+// version-1 host heartbeat, DLC 2, back to its counter and state in a version-2 frame); a
 // complete vector has the configured length, finite values within the int16 range of 0.1 mrad
 // and, encoded again with its sequence number, gives exactly the segments that were fed;
 // encode_joints of a vector the assembler produced is accepted and round-trips.
@@ -34,7 +35,16 @@ void check_heartbeat(std::uint32_t id, const tc::Frame& f) {
     FUZZ_CHECK(hb->error <= static_cast<std::uint8_t>(tc::HandError::kFrozen));
   }
   const tc::Frame back = tc::encode_heartbeat(id, *hb);
-  FUZZ_CHECK(back.id == f.id && back.dlc == f.dlc);
+  FUZZ_CHECK(back.id == f.id);
+  if (id == tc::kHostHeartbeatId && f.dlc == 2) {
+    // A version-1 host heartbeat (no session): this host encodes only version 2, so the
+    // round trip keeps counter and state and the decoded session is "not known".
+    FUZZ_CHECK(hb->session == tc::kNoSession);
+    FUZZ_CHECK(back.dlc == 6 && back.data[0] == f.data[0] && back.data[1] == f.data[1]);
+    return;
+  }
+  if (id == tc::kHostHeartbeatId) FUZZ_CHECK(hb->session != tc::kNoSession);
+  FUZZ_CHECK(back.dlc == f.dlc);
   for (std::size_t i = 0; i < f.dlc && i < 8; ++i) FUZZ_CHECK(back.data[i] == f.data[i]);
 }
 

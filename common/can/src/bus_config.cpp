@@ -9,8 +9,10 @@ namespace teleop::can {
 
 std::vector<IdRange> accepted_ids(BusEnd end) {
   if (end == BusEnd::kHost) {
+    // The host heartbeat too: another host's on the same bus is a fault (docs/can-protocol.md).
     return {{kStateBaseId, kStateBaseId + kMaxSegments - 1},
-            {kHandHeartbeatId, kHandHeartbeatId}};
+            {kHandHeartbeatId, kHandHeartbeatId},
+            {kHostHeartbeatId, kHostHeartbeatId}};
   }
   return {{kCommandBaseId, kCommandBaseId + kMaxSegments - 1},
           {kHostHeartbeatId, kHostHeartbeatId}};

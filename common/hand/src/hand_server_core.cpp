@@ -64,9 +64,18 @@ CommandResult HandServerCore::command(const HandCommandInput& cmd, std::int64_t 
     setpoint[j] = std::clamp(cmd.joints[j], lim.min, lim.max);
     if (setpoint[j] != cmd.joints[j]) ++counters_.saturated;
   }
+  // Commands (re)start: OK again only once the hand confirms a setpoint sent from now on.
+  if (!have_command_ || now_ns - last_command_ns_ > ns(config_.command_timeout_ms)) {
+    resume_index_ = setpoints_sent_;
+  }
   have_command_ = true;
   last_command_ns_ = now_ns;
   last_command_seq_ = cmd.seq;
+  ramping_ = false;
+  if (other_host_present(now_ns)) {
+    ++counters_.held_back_other_host;
+    return CommandResult::kHeldBackOtherHost;
+  }
   if (!send_setpoint(setpoint, {cmd.seq, cmd.origin_stamp_ns, 0, 0, true, false}, now_ns)) {
     return CommandResult::kHeldBackBusOff;
   }
@@ -93,10 +102,10 @@ bool HandServerCore::send_setpoint(const SahJoints& setpoint, const InFlight& wh
   entry.sent_ns = now_ns;
   entry.sent_index = ++setpoints_sent_;
   entry.valid = true;
-  entry.ambiguous = last_reported_seq8_ == seq8;
+  // Not knowing the hand's current number yet, a match proves nothing either.
+  entry.ambiguous = !last_reported_seq8_ || *last_reported_seq8_ == seq8;
   if (!unconfirmed_since_ns_) unconfirmed_since_ns_ = now_ns;
   for (const can::Frame& f : frames_) sink_.send(f);
-  last_setpoint_ = setpoint;
   return true;
 }
 
@@ -113,6 +122,17 @@ void HandServerCore::on_frame(const can::Frame& frame, std::int64_t now_ns) {
   if (const auto hb = can::decode_heartbeat(can::kHandHeartbeatId, frame)) {
     last_hand_heartbeat_ns_ = now_ns;
     hand_condition_ = static_cast<can::HandCondition>(hb->state);
+    hand_error_ = static_cast<can::HandError>(hb->error);
+    return;
+  }
+  if (const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
+    // This core's own heartbeats are not received back (SocketCAN does not loop a socket's
+    // frames to itself); any other session is another host commanding the same hand.
+    if (hb->session != session_) {
+      other_host_session_ = hb->session;
+      other_host_ns_ = now_ns;
+      ++counters_.other_host_heartbeats;
+    }
     return;
   }
   const can::FeedStatus st = state_assembler_.feed(frame);
@@ -125,6 +145,7 @@ void HandServerCore::on_frame(const can::Frame& frame, std::int64_t now_ns) {
 
 void HandServerCore::on_state_vector(std::uint8_t can_seq, std::int64_t now_ns) {
   std::copy_n(state_assembler_.vector().begin(), measured_.size(), measured_.begin());
+  have_measured_ = true;
   last_reported_seq8_ = can_seq;
   const InFlight& entry = in_flight_[can_seq];
   if (!entry.valid || entry.ambiguous) {
@@ -145,10 +166,18 @@ void HandServerCore::on_state_vector(std::uint8_t can_seq, std::int64_t now_ns) 
   publish(entry, true, can_seq, now_ns);
 }
 
+bool HandServerCore::other_host_present(std::int64_t now_ns) const {
+  return other_host_session_ &&
+         now_ns - other_host_ns_ <= ns(config_.hand_heartbeat_timeout_ms);
+}
+
 HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
   if (bus_off_) return HandServerStatus::kBusOff;
+  // The hand holding for want of a host heartbeat, or frozen, applies nothing of ours.
   if (now_ns - last_hand_heartbeat_ns_ > ns(config_.hand_heartbeat_timeout_ms) ||
-      hand_condition_ == can::HandCondition::kFault) {
+      hand_condition_ == can::HandCondition::kFault ||
+      hand_error_ == can::HandError::kHostHeartbeatLost ||
+      hand_error_ == can::HandError::kFrozen || other_host_present(now_ns)) {
     return HandServerStatus::kFault;
   }
   if (!have_command_) return HandServerStatus::kNoCommand;
@@ -157,7 +186,7 @@ HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
     return HandServerStatus::kSafePose;
   }
   if (silent > ns(config_.command_timeout_ms)) return HandServerStatus::kStaleCommand;
-  if (confirmed_index_ == 0 ||
+  if (confirmed_index_ <= resume_index_ ||
       (unconfirmed_since_ns_ && now_ns - *unconfirmed_since_ns_ > ns(config_.apply_timeout_ms))) {
     return HandServerStatus::kUnconfirmed;
   }
@@ -173,18 +202,40 @@ void HandServerCore::tick(std::int64_t now_ns) {
       now_ns - bus_off_since_ns_ > ns(config_.bus_off_retry_ms)) {
     bus_off_ = false;
   }
-  if (status(now_ns) == HandServerStatus::kSafePose && last_setpoint_ != config_.safe_pose_rad) {
-    SahJoints next = last_setpoint_;
-    const double step = config_.safe_pose_speed_rad_s * dt_s;
-    for (std::size_t j = 0; j < next.size(); ++j) {
-      next[j] += std::clamp(config_.safe_pose_rad[j] - next[j], -step, step);
-    }
-    (void)send_setpoint(next, {last_command_seq_, 0, 0, 0, true, false}, now_ns);
-  }
+  if (status(now_ns) == HandServerStatus::kSafePose) safe_pose_step(dt_s, now_ns);
   if (now_ns >= next_heartbeat_ns_) send_heartbeat(now_ns);
   if (now_ns - last_state_published_ns_ > ns(config_.state_period_ms)) {
     publish({confirmed_command_seq_}, false, 0, now_ns);  // the hand is quiet
   }
+}
+
+void HandServerCore::safe_pose_step(double dt_s, std::int64_t now_ns) {
+  if (!ramping_) {
+    // From where the hand is (not from the last setpoint, which it may never have applied).
+    // A hand that never reported its joints is left holding: no guess is sent.
+    if (!have_measured_) return;
+    ramping_ = true;
+    for (std::size_t j = 0; j < ramp_.size(); ++j) {
+      ramp_[j] = std::clamp(measured_[j], config_.joint_limits[j].min, config_.joint_limits[j].max);
+    }
+    next_safe_resend_ns_ = now_ns;
+  }
+  const InFlight what{confirmed_command_seq_, 0, 0, 0, true, false};
+  if (ramp_ != config_.safe_pose_rad) {
+    // Each step stays within the joint limits: both ends are inside them.
+    const double step = config_.safe_pose_speed_rad_s * dt_s;
+    for (std::size_t j = 0; j < ramp_.size(); ++j) {
+      ramp_[j] += std::clamp(config_.safe_pose_rad[j] - ramp_[j], -step, step);
+    }
+  } else if (now_ns < next_safe_resend_ns_) {
+    return;  // there: sent again every heartbeat period, for a hand that missed it
+  }
+  next_safe_resend_ns_ = now_ns + ns(config_.heartbeat_period_ms);
+  if (other_host_present(now_ns)) {
+    ++counters_.held_back_other_host;
+    return;
+  }
+  (void)send_setpoint(ramp_, what, now_ns);
 }
 
 void HandServerCore::send_heartbeat(std::int64_t now_ns) {

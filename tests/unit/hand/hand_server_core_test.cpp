@@ -66,9 +66,11 @@ class ModelHand {
               can::EncodeStatus::kOk);
     out.insert(out.end(), frames.begin(), frames.end());
   }
-  can::Frame heartbeat(can::HandCondition condition = can::HandCondition::kOk) {
+  can::Frame heartbeat(can::HandCondition condition = can::HandCondition::kOk,
+                       can::HandError error = can::HandError::kNone) {
     return can::encode_heartbeat(can::kHandHeartbeatId,
-                                 {counter_++, static_cast<std::uint8_t>(condition), 0});
+                                 {counter_++, static_cast<std::uint8_t>(condition),
+                                  static_cast<std::uint8_t>(error)});
   }
 
   /// false: the setpoints still arrive but none is applied (a hand that stopped listening).
@@ -115,10 +117,27 @@ class Recorder : public HandServerSink {
 /// moves only when the test says so.
 class HandServerCoreTest : public ::testing::Test {
  protected:
-  void start(const HandServerCoreConfig& config = {}, ModelHand hand = ModelHand()) {
+  /// `idle_state`: the hand reports its joints once at the start, as a hand does every
+  /// state period when no command arrives (false: the core has heard no state yet).
+  void start(const HandServerCoreConfig& config = {}, ModelHand hand = ModelHand(),
+             bool idle_state = true) {
     config_ = config;
     hand_ = hand;
     core_ = std::make_unique<HandServerCore>(config_, kSession, now_, out_);
+    if (idle_state) hand_reports_state();
+  }
+  /// The hand's state frames (its current joints and number), delivered to the core now.
+  void hand_reports_state() {
+    std::vector<can::Frame> idle;
+    hand_.state(idle);
+    for (const can::Frame& f : idle) core_->on_frame(f, now_);
+  }
+  /// A heartbeat of another host session, as a second server on the same bus sends it.
+  void other_host_heartbeat(std::uint32_t session = 0x0BAD0BAD) {
+    core_->on_frame(can::encode_heartbeat(can::kHostHeartbeatId,
+                                          {0, static_cast<std::uint8_t>(can::HostState::kCommanding),
+                                           0, session}),
+                    now_);
   }
   /// Lets `ms` pass in 10 ms ticks; the hand heartbeats every 100 ms unless told not to.
   void run_for_ms(std::int64_t ms) {
@@ -129,7 +148,7 @@ class HandServerCoreTest : public ::testing::Test {
     out_.now_ns = now_;
     if (hand_heartbeats_ && now_ - last_hand_heartbeat_ >= 100 * kMs) {
       last_hand_heartbeat_ = now_;
-      core_->on_frame(hand_.heartbeat(hand_condition_), now_);
+      core_->on_frame(hand_.heartbeat(hand_condition_, hand_error_), now_);
     }
     core_->tick(now_);
     pump();
@@ -198,6 +217,7 @@ class HandServerCoreTest : public ::testing::Test {
   bool hand_heartbeats_ = true;
   bool bus_delivers_ = true;
   can::HandCondition hand_condition_ = can::HandCondition::kOk;
+  can::HandError hand_error_ = can::HandError::kNone;
   std::uint64_t next_seq_ = 1;
   std::size_t delivered_ = 0;
 };
@@ -298,12 +318,16 @@ TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
     EXPECT_NEAR(previous[j], target, 1e-4) << "joint " << j;
     EXPECT_NEAR(hand_.joints()[j], target, 1e-4) << "joint " << j;
   }
-  // At the safe pose the setpoints stop: the hand holds it.
+  // At the safe pose it is sent again once per heartbeat period (100 ms), unchanged.
   const std::size_t frames_before = out_.frames.size();
   run_for_ms(500);
-  EXPECT_EQ(setpoints_sent_since(frames_before), 0u);
+  EXPECT_GE(setpoints_sent_since(frames_before), 4u);
+  EXPECT_LE(setpoints_sent_since(frames_before), 6u);
+  for (std::size_t j = 0; j < kSahJointCount; ++j) {
+    EXPECT_NEAR(last_setpoint()[j], std::clamp(0.0, ranges[j].min, ranges[j].max), 1e-4);
+  }
   EXPECT_EQ(status(), HandServerStatus::kSafePose);
-  // The hand's answers to the ramp carry the command the ramp started from, no origin.
+  // The hand's answers to the ramp carry the last command it applied, no origin.
   EXPECT_EQ(last_state().applied_command_seq, next_seq_ - 1);
   EXPECT_EQ(last_state().origin_stamp_ns, 0);
   EXPECT_GT(now_, last_command);
@@ -532,6 +556,123 @@ TEST_F(HandServerCoreTest, IsConfirmedAtOnceByAHandThatResetsItsNumbersForTheNew
   EXPECT_EQ(hand_.last_seq(), 0u);
   EXPECT_EQ(status(), HandServerStatus::kOk);
   EXPECT_EQ(last_state().applied_command_seq, 1u);
+}
+
+// Two servers on one bus (a left-over process on can0): the hand cannot tell their
+// setpoints apart, so neither may command it.
+TEST_F(HandServerCoreTest, SendsNoSetpointAndReportsAFaultWhileAnotherHostIsOnTheBus) {
+  HandServerCoreConfig c;
+  c.hand_heartbeat_timeout_ms = 500.0;
+  start(c);
+  stream_for_ms(100);
+  ASSERT_EQ(status(), HandServerStatus::kOk);
+  other_host_heartbeat();
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  EXPECT_EQ(core_->other_host_session(), 0x0BAD0BADu);
+  const std::size_t frames_before = out_.frames.size();
+  for (int i = 0; i < 40; ++i) {  // 400 ms, its heartbeat every 100 ms
+    if (i % 10 == 0) other_host_heartbeat();
+    EXPECT_EQ(command(next_seq_++, kGood), CommandResult::kHeldBackOtherHost);
+    step();
+    EXPECT_EQ(status(), HandServerStatus::kFault);
+  }
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u) << "a setpoint while another host commands";
+  EXPECT_EQ(core_->counters().held_back_other_host, 40u);
+  EXPECT_EQ(last_state().status, HandServerStatus::kFault);
+  // Gone (its last heartbeat 100 ms ago): 500 ms after it, this host commands again.
+  stream_for_ms(390);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  stream_for_ms(30);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_GT(setpoints_sent_since(frames_before), 0u);
+}
+
+TEST_F(HandServerCoreTest, IgnoresAHeartbeatOfItsOwnSession) {
+  start();
+  stream_for_ms(100);
+  other_host_heartbeat(kSession);  // its own, looped back by a transport
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_FALSE(core_->other_host_session().has_value());
+}
+
+TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandSaysItLostTheHostHeartbeatOrIsFrozen) {
+  start();
+  stream_for_ms(200);
+  ASSERT_EQ(status(), HandServerStatus::kOk);
+  hand_error_ = can::HandError::kHostHeartbeatLost;  // it holds: our setpoints do nothing
+  stream_for_ms(110);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  EXPECT_EQ(last_state().status, HandServerStatus::kFault);
+  hand_error_ = can::HandError::kFrozen;
+  stream_for_ms(110);
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  hand_error_ = can::HandError::kStaleSequence;  // a refusal of one vector: not a fault
+  stream_for_ms(110);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+// The ramp starts where the hand is, not at a setpoint it never applied.
+TEST_F(HandServerCoreTest, RampsToTheSafePoseFromTheMeasuredJointsNotTheLastSetpoint) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 300.0;
+  c.safe_pose_rad.fill(0.3);
+  start(c);  // the hand reports its start pose: every joint at its minimum
+  bus_delivers_ = false;  // the setpoints below never reach it
+  stream_for_ms(100, 1.2);
+  run_for_ms(510);
+  ASSERT_EQ(status(), HandServerStatus::kSafePose);
+  const std::vector<double> first = last_setpoint();
+  const auto ranges = sah_joint_ranges();
+  for (std::size_t j = 0; j < kSahJointCount; ++j) {
+    // At most a few 10 ms steps at 0.5 rad/s from the joint's minimum, toward 0.3.
+    EXPECT_NEAR(first[j], ranges[j].min, 0.02) << "joint " << j << " jumped";
+  }
+}
+
+TEST_F(HandServerCoreTest, SendsNothingInTheSafePoseToAHandThatNeverReportedItsJoints) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 300.0;
+  start(c, ModelHand(), /*idle_state=*/false);
+  bus_delivers_ = false;
+  stream_for_ms(50);
+  const std::size_t frames_before = out_.frames.size();
+  run_for_ms(1500);
+  EXPECT_EQ(status(), HandServerStatus::kSafePose);
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u) << "a guess of where the hand is was sent";
+}
+
+TEST_F(HandServerCoreTest, ResumesThroughUnconfirmedAfterAStaleSpellUntilTheHandConfirms) {
+  HandServerCoreConfig c;
+  c.command_timeout_ms = 200.0;
+  start(c);
+  stream_for_ms(200);
+  ASSERT_EQ(status(), HandServerStatus::kOk);
+  run_for_ms(300);
+  ASSERT_EQ(status(), HandServerStatus::kStaleCommand);
+  hand_.set_applying(false);  // the hand no longer applies anything
+  ASSERT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed)
+      << "OK on the strength of a confirmation from before the stale spell";
+  hand_.set_applying(true);
+  ASSERT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+// A state the hand sent before the core heard any (queued while the server started) carries
+// the number the hand applied for the previous host: it may equal one this core just sent.
+TEST_F(HandServerCoreTest, AStateHeardBeforeAnyOtherConfirmsNoSetpointSentBeforeIt) {
+  start({}, ModelHand(/*honours_sessions=*/false, /*left_over_seq=*/0), /*idle_state=*/false);
+  ASSERT_EQ(command(1, kGood), CommandResult::kSent);  // CAN number 0: stale for this hand
+  EXPECT_EQ(hand_.applied(), 0u);
+  hand_reports_state();  // its left-over 0
+  EXPECT_EQ(last_state().applied_command_seq, 0u);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed);
+  ASSERT_EQ(command(2, kGood), CommandResult::kSent);  // number 1: newer, applied
+  EXPECT_EQ(hand_.applied(), 1u);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  EXPECT_EQ(last_state().applied_command_seq, 2u);
 }
 
 }  // namespace

@@ -7,19 +7,28 @@
 // Status of every published state (the state table of docs/can-protocol.md), first match:
 //   kBusOff       a bus-off error frame, until a controller restart frame or, with
 //                 BusOffRecovery::kAuto, bus_off_retry_ms later; nothing is sent meanwhile
-//   kFault        no hand heartbeat for hand_heartbeat_timeout_ms, or the hand reports a fault
+//   kFault        no hand heartbeat for hand_heartbeat_timeout_ms; the hand reports a fault, or
+//                 that it lost the host heartbeat (it holds) or its joints are frozen; or a
+//                 heartbeat of another host session was on the bus within
+//                 hand_heartbeat_timeout_ms (two hosts on one bus: this core sends no
+//                 setpoint meanwhile, since the hand cannot tell their setpoints apart)
 //   kNoCommand    no valid command yet
 //   kSafePose     no valid command for command_timeout_ms + safe_pose_after_ms: the setpoint
-//                 ramps to safe_pose_rad at safe_pose_speed_rad_s, then holds
+//                 ramps from the hand's measured joints to safe_pose_rad at
+//                 safe_pose_speed_rad_s, then the safe pose is sent again every
+//                 heartbeat_period_ms (a hand that rebooted meanwhile gets it too)
 //   kStaleCommand no valid command for command_timeout_ms: nothing new is sent, the hand holds
 //   kUnconfirmed  setpoints are sent, but the hand has not yet confirmed applying one of this
-//                 core's setpoints, or the oldest setpoint sent after the last confirmed one is
-//                 older than apply_timeout_ms
+//                 core's setpoints since commands (re)started (the first command, or the
+//                 first after a stale, safe-pose or no-command spell), or the oldest setpoint
+//                 sent after the last confirmed one is older than apply_timeout_ms
 //   kOk           otherwise
 // The hand confirms a setpoint by answering with state frames that carry its 8-bit sequence
 // number. A state frame whose number this core has not sent, or had not sent when the hand was
-// already reporting that same number (the hand's left-over from an earlier host), confirms
-// nothing: only the hand's answers to this core's setpoints map back to a command.
+// already reporting that same number (the hand's left-over from an earlier host), or sent
+// before this core had heard any state vector (so it did not know which number the hand was
+// reporting), confirms nothing: only the hand's answers to this core's setpoints map back to
+// a command.
 // A new core is a new host session: its heartbeats carry `session`, and it sends one before
 // its first setpoint, so that a hand of protocol version 2 resets its sequence expectation.
 
@@ -71,7 +80,7 @@ struct HandServerCoreConfig {
 struct HandStateReport {
   HandServerStatus status = HandServerStatus::kNoCommand;
   /// The DDS seq of the command the hand last confirmed applying (0: none yet). The hand's
-  /// answers to the safe-pose ramp carry the command the ramp started from.
+  /// answers to the safe-pose ramp carry that same command (the last one it applied).
   std::uint64_t applied_command_seq = 0;
   /// That command's origin_stamp_ns when this report answers the hand's state frames for an
   /// operator command; 0 otherwise (periodic reports, the hand's answers to the ramp).
@@ -106,6 +115,7 @@ enum class CommandResult {
   kSent,            // saturated if needed, encoded and handed to the sink
   kRefused,         // not kSahJointCount finite values: nothing sent, the hand holds
   kHeldBackBusOff,  // valid, but the bus is off: nothing sent
+  kHeldBackOtherHost,  // valid, but another host is on the bus: nothing sent
 };
 
 struct HandServerCounters {
@@ -113,6 +123,8 @@ struct HandServerCounters {
   std::uint64_t refused = 0;    // commands that were not kSahJointCount finite values
   std::uint64_t saturated = 0;  // setpoint values cut at a joint limit
   std::uint64_t held_back = 0;  // setpoints not sent because the bus was off
+  std::uint64_t held_back_other_host = 0;  // setpoints not sent: another host on the bus
+  std::uint64_t other_host_heartbeats = 0;  // heartbeats of another host session seen
   std::uint64_t states_published = 0;
   std::uint64_t bad_frames = 0;     // state segments of a wrong length or out of order
   std::uint64_t error_passive = 0;  // error-passive reports of the controller
@@ -140,6 +152,10 @@ class HandServerCore {
 
   [[nodiscard]] HandServerStatus status(std::int64_t now_ns) const;
   bool bus_off() const { return bus_off_; }
+  /// The session of the last heartbeat of another host seen on the bus (nullopt: none yet;
+  /// can::kNoSession: a version-1 host), and whether it was within hand_heartbeat_timeout_ms.
+  std::optional<std::uint32_t> other_host_session() const { return other_host_session_; }
+  bool other_host_present(std::int64_t now_ns) const;
   std::uint32_t session() const { return session_; }
   const HandServerCounters& counters() const { return counters_; }
   const HandServerCoreConfig& config() const { return config_; }
@@ -156,6 +172,7 @@ class HandServerCore {
   static std::int64_t ns(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
   bool send_setpoint(const SahJoints& setpoint, const InFlight& what, std::int64_t now_ns);
   void send_heartbeat(std::int64_t now_ns);
+  void safe_pose_step(double dt_s, std::int64_t now_ns);
   void on_state_vector(std::uint8_t can_seq, std::int64_t now_ns);
   void publish(const InFlight& applied, bool from_hand, std::uint8_t can_seq, std::int64_t now_ns);
 
@@ -166,18 +183,27 @@ class HandServerCore {
   std::vector<can::Frame> frames_;
   std::array<InFlight, 256> in_flight_{};  // by 8-bit CAN sequence number
   unsigned next_seq8_ = 0;
-  SahJoints last_setpoint_{};
   SahJoints measured_{};
   bool have_command_ = false;
   std::int64_t last_command_ns_ = 0;
   std::uint64_t last_command_seq_ = 0;
   std::int64_t last_hand_heartbeat_ns_;
   can::HandCondition hand_condition_ = can::HandCondition::kOk;
+  can::HandError hand_error_ = can::HandError::kNone;
   std::optional<std::uint8_t> last_reported_seq8_;  // of the hand's latest state vector
+  bool have_measured_ = false;  // a state vector arrived: measured_ is the hand's
+  std::optional<std::uint32_t> other_host_session_;
+  std::int64_t other_host_ns_ = 0;  // when its last heartbeat was seen
+  // The safe-pose ramp: where its setpoint is (from the measured joints at entry).
+  bool ramping_ = false;
+  SahJoints ramp_{};
+  std::int64_t next_safe_resend_ns_ = 0;
   // Confirmation: the newest confirmed setpoint, and when the oldest one sent after it was.
   std::uint64_t setpoints_sent_ = 0;
   std::uint64_t confirmed_index_ = 0;  // sent_index of the newest confirmed setpoint; 0: none
   std::uint64_t confirmed_command_seq_ = 0;
+  // sent_index of the last setpoint before commands (re)started: OK needs a newer confirmed.
+  std::uint64_t resume_index_ = 0;
   std::optional<std::int64_t> unconfirmed_since_ns_;  // nullopt: all sent ones confirmed
   bool bus_off_ = false;
   std::int64_t bus_off_since_ns_ = 0;
