@@ -107,12 +107,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   for (const auto& entry : raw) {
     if (!entry.second.IsScalar()) continue;
     // yaml-cpp's emitter rewrites invalid UTF-8 and control bytes (not ours): printable ASCII
-    // scalars only.
+    // keys and scalars only.
+    const auto printable = [](const std::string& text) {
+      return std::none_of(text.begin(), text.end(), [](char ch) { return ch < 0x20 || ch > 0x7e; });
+    };
     const std::string& scalar = entry.second.Scalar();
-    if (std::any_of(scalar.begin(), scalar.end(), [](char ch) { return ch < 0x20 || ch > 0x7e; })) {
-      continue;
-    }
     const std::string key = entry.first.Scalar();
+    if (!printable(scalar) || !printable(key)) continue;
     std::string a = "unset", b = "unset";
     root->get<std::string>(key, a);
     again->get<std::string>(key, b);
