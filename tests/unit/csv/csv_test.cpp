@@ -209,8 +209,8 @@ TEST(Reader, HeaderMessagesNameTheActualDifference) {
 }
 
 TEST(Reader, ReportsAFileThatCannotBeOpened) {
-  EXPECT_THROW(Reader("/nonexistent/x.csv"), Error);
-  EXPECT_THROW(Reader(::testing::TempDir()), Error);
+  EXPECT_THROW(Reader{"/nonexistent/x.csv"}, Error);
+  EXPECT_THROW(Reader{::testing::TempDir()}, Error);  // braces: not a declaration
 }
 
 }  // namespace
