@@ -2,6 +2,7 @@
 // and a malformed line fails the run with its line number and leaves no output behind.
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -122,6 +123,25 @@ TEST(TeleopMap, WrongHeaderIsRefused) {
   ASSERT_EQ(p.wait(10s), 1);
   EXPECT_NE(p.stderr_text().find(in + ":1:"), std::string::npos) << p.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(TeleopMap, RefusesAFifoOrADeviceAtOnce) {
+  // A FIFO would block the open and a device such as /dev/zero never ends (teleop-map grew
+  // until it ran out of memory): both are refused before they are opened.
+  const std::string fifo = temp_path("glove.fifo");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  // The FIFO first: a build without the check blocks on it and fails here, rather than filling
+  // the memory with /dev/zero.
+  for (const std::string& in : {fifo, std::string("/dev/zero")}) {
+    const std::string out = temp_path("never.csv");
+    Process p("teleop-map", {"--in", in, "--out", out});
+    ASSERT_EQ(p.wait(10s), 1) << in << ": " << p.stderr_text();
+    EXPECT_NE(p.stderr_text().find(in + ": not a regular file"), std::string::npos)
+        << p.stderr_text();
+    EXPECT_FALSE(std::filesystem::exists(out));
+  }
+  std::filesystem::remove(fifo);
 }
 
 std::string read_all(const std::string& path) {

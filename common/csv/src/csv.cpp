@@ -152,9 +152,15 @@ void Row::bad_number(std::size_t col, ParseStatus s, int) const {
 // ---- Reader ----
 
 Reader::Reader(const std::string& path) : path_(path) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw Error(path + ": is a folder, expected a CSV file");
+  const fs::file_status st = fs::status(path, ec);  // a symbolic link: what it points to
+  if (fs::is_directory(st)) throw Error(path + ": is a folder, expected a CSV file");
+  // Checked before the open: opening a FIFO blocks until a writer comes, and a device such
+  // as /dev/zero or /dev/urandom never ends (the line limit below also stops that one).
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    throw Error(path + ": not a regular file (a device, FIFO or socket), expected a CSV file");
+  }
   file_.open(path, std::ios::binary);
   if (!file_) throw Error(path + ": cannot open the file");
   in_ = &file_;
@@ -167,11 +173,45 @@ Reader::Reader(std::istream& in, std::string name) : in_(&in), path_(std::move(n
   read_header();
 }
 
+Reader::LineEnd Reader::read_line(std::size_t number) {
+  const auto too_long = [&] {
+    throw InputError(path_, number,
+                     "line longer than " + std::to_string(kMaxLineBytes) +
+                         " bytes, the longest a CSV line may be (is this a CSV file?)");
+  };
+  // In chunks, checking the length after each: std::getline would read a line of any length
+  // (a file of no line break, a device) into memory whole.
+  line_text_.clear();
+  char chunk[4096];
+  LineEnd end = LineEnd::kBreak;
+  while (true) {
+    in_->getline(chunk, sizeof chunk);
+    const auto got = static_cast<std::size_t>(in_->gcount());
+    if (in_->bad()) throw Error(path_ + ": reading the file failed");
+    if (in_->eof()) {  // the file ended before a line break
+      line_text_.append(chunk, got);
+      end = line_text_.empty() ? LineEnd::kNone : LineEnd::kEndOfFile;
+      break;
+    }
+    if (!in_->fail()) {  // a line break: extracted and counted in gcount, not stored
+      line_text_.append(chunk, got - 1);
+      break;
+    }
+    // The chunk is full and the line goes on ("\r" of a "\r\n" may still come).
+    line_text_.append(chunk, got);
+    in_->clear();
+    if (line_text_.size() > kMaxLineBytes + 1) too_long();
+  }
+  if (!line_text_.empty() && line_text_.back() == '\r') line_text_.pop_back();
+  if (line_text_.size() > kMaxLineBytes) too_long();
+  return end;
+}
+
 void Reader::read_header() {
-  if (!std::getline(*in_, line_text_))
-    throw InputError(path_, 1, "empty file, expected a header line");
+  const LineEnd end = read_line(1);
+  if (end == LineEnd::kNone) throw InputError(path_, 1, "empty file, expected a header line");
   line_no_ = 1;
-  const bool cut = in_->eof();
+  const bool cut = end == LineEnd::kEndOfFile;
   if (line_text_.rfind(kUtf8Bom, 0) == 0) {
     bom_ = true;
     line_text_.erase(0, kUtf8Bom.size());
@@ -180,7 +220,6 @@ void Reader::read_header() {
                      "the file is UTF-16 (it starts with a UTF-16 byte order mark); expected "
                      "UTF-8 or ASCII text");
   }
-  if (!line_text_.empty() && line_text_.back() == '\r') line_text_.pop_back();
   if (cut) throw InputError(path_, 1, "the header line is incomplete (the file ends inside it)");
   if (line_text_.empty()) throw InputError(path_, 1, "empty first line, expected the header");
   std::string error;
@@ -190,13 +229,14 @@ void Reader::read_header() {
 }
 
 const Row* Reader::next() {
-  while (std::getline(*in_, line_text_)) {
+  while (true) {
+    const LineEnd end = read_line(line_no_ + 1);
+    if (end == LineEnd::kNone) return nullptr;
     ++line_no_;
-    if (in_->eof()) {  // no line break after it: the line was cut mid-write
-      if (!line_text_.empty()) cut_line_ = line_no_;
+    if (end == LineEnd::kEndOfFile) {  // no line break after it: the line was cut mid-write
+      cut_line_ = line_no_;
       return nullptr;
     }
-    if (!line_text_.empty() && line_text_.back() == '\r') line_text_.pop_back();
     if (line_text_.empty()) continue;
     std::string error;
     auto fields = split_line(line_text_, error);
@@ -210,8 +250,6 @@ const Row* Reader::next() {
     row_.line_ = line_no_;
     return &row_;
   }
-  if (in_->bad()) throw Error(path_ + ": reading the file failed");
-  return nullptr;
 }
 
 std::string Reader::cut_message() const {

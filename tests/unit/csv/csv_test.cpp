@@ -4,13 +4,17 @@
 #include "teleop/csv/csv.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <random>
 #include <sstream>
+#include <streambuf>
 
 #include "teleop/core/error.hpp"
 
@@ -211,6 +215,91 @@ TEST(Reader, HeaderMessagesNameTheActualDifference) {
 TEST(Reader, ReportsAFileThatCannotBeOpened) {
   EXPECT_THROW(Reader("/nonexistent/x.csv"), Error);
   EXPECT_THROW(Reader(::testing::TempDir()), Error);
+}
+
+TEST(Reader, RefusesADeviceOrAFifoBeforeOpeningIt) {
+  // A device such as /dev/zero would never end (not tried here: before the check it fills the
+  // memory; StopsReadingAnOverlongLineAtTheLimit stands for it); opening a FIFO would wait
+  // for a writer that never comes.
+  const auto error = [](const std::string& path) -> std::string {
+    try {
+      Reader r(path);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(error("/dev/null"),
+            "/dev/null: not a regular file (a device, FIFO or socket), expected a CSV file");
+  const std::string fifo = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_fifo.csv";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(error(fifo),
+            fifo + ": not a regular file (a device, FIFO or socket), expected a CSV file");
+  std::filesystem::remove(fifo);
+  // A symbolic link is what it points to.
+  const std::string link = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_link.csv";
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink(write_file("target.csv", "a\n1\n"), link);
+  EXPECT_EQ(error(link), "(no error)");
+  std::filesystem::remove(link);
+  std::filesystem::create_symlink("/dev/null", link);
+  EXPECT_EQ(error(link),
+            link + ": not a regular file (a device, FIFO or socket), expected a CSV file");
+  std::filesystem::remove(link);
+}
+
+TEST(Reader, TakesLinesUpTo1MiBAndRefusesALongerOneNamingItsLine) {
+  const std::string longest(kMaxLineBytes, 'x');
+  EXPECT_EQ(rows_of("a\n" + longest + "\n"), (std::vector<std::vector<std::string>>{{longest}}));
+  // The line break is not counted, "\r\n" neither.
+  EXPECT_EQ(rows_of("a\r\n" + longest + "\r\n1\r\n").size(), 2u);
+  const std::string message =
+      ": line longer than 1048576 bytes, the longest a CSV line may be (is this a CSV file?)";
+  EXPECT_EQ(error_of("a\n1\n" + longest + "x\n"), "t.csv:3" + message);
+  EXPECT_EQ(error_of("a\n" + longest + "x"), "t.csv:2" + message);  // also a cut one
+  EXPECT_EQ(error_of(longest + "x\n1\n"), "t.csv:1" + message);     // the header
+  EXPECT_EQ(error_of(longest + "\r\r\n1\n"), "t.csv:1" + message);
+}
+
+/// "a\n" and then `limit` bytes without a line break, as a device such as /dev/zero gives
+/// them; counts what was read of it.
+class EndlessLine : public std::streambuf {
+ public:
+  explicit EndlessLine(std::size_t limit) : limit_(limit) {
+    std::fill(std::begin(chunk_), std::end(chunk_), 'x');
+    setg(header_, header_, header_ + 2);
+  }
+  std::size_t served() const { return served_; }
+
+ protected:
+  int_type underflow() override {
+    if (served_ >= limit_) return traits_type::eof();
+    served_ += sizeof chunk_;
+    setg(chunk_, chunk_, chunk_ + sizeof chunk_);
+    return traits_type::to_int_type(chunk_[0]);
+  }
+
+ private:
+  char header_[2] = {'a', '\n'};
+  char chunk_[4096];
+  std::size_t limit_;
+  std::size_t served_ = 0;
+};
+
+TEST(Reader, StopsReadingAnOverlongLineAtTheLimit) {
+  EndlessLine source(std::size_t{64} << 20);
+  std::istream in(&source);
+  Reader r(in, "zero");
+  try {
+    (void)r.next();
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.line(), 2u);
+    EXPECT_NE(std::string(e.what()).find("line longer than 1048576 bytes"), std::string::npos);
+  }
+  // Read up to the limit and a chunk more, not the 64 MiB of the line.
+  EXPECT_LE(source.served(), kMaxLineBytes + 16384);
 }
 
 }  // namespace

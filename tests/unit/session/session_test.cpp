@@ -412,6 +412,27 @@ TEST(SessionReader, ReadsAGloveFileWithAByteOrderMark) {
   EXPECT_EQ(load_glove(dir).samples.size(), 5u);
 }
 
+TEST(SessionReader, RefusesATopicFileThatIsNotARegularFile) {
+  // A device (/dev/zero: endless) or a FIFO (the open would block) is refused before it is
+  // opened; /dev/null stands for them.
+  const std::string dir = edited_session("device", 3, [](auto&) {});
+  fs::remove(dir + "/glove.csv");
+  fs::create_symlink("/dev/null", dir + "/glove.csv");
+  const std::string expected =
+      dir + "/glove.csv: not a regular file (a device, FIFO or socket), expected a CSV file";
+  const auto error_of = [](const std::function<void()>& read) -> std::string {
+    try {
+      read();
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  EXPECT_EQ(error_of([&] { (void)read_glove(dir); }), expected);
+  EXPECT_EQ(error_of([&] { (void)inspect(dir); }), expected);
+  EXPECT_FALSE(is_session(dir + "/glove.csv"));
+}
+
 TEST(Topics, AreFoundByTopicNameAndShortName) {
   EXPECT_EQ(topic_from_name("teleop/hand/state"), TopicId::kHandState);
   EXPECT_EQ(topic_from_name("arm_command"), TopicId::kArmCommand);

@@ -93,6 +93,14 @@ TEST(WristReplay, ReportsAFileThatCannotBeOpened) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/wrist.csv: cannot open the file");
   }
+  // A device or a FIFO is refused before it is opened (it could be endless, or block).
+  try {
+    (void)load_wrist_csv("/dev/null");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "/dev/null: not a regular file (a device, FIFO or socket), expected a CSV file");
+  }
 }
 
 }  // namespace

@@ -2,9 +2,16 @@
 // The project's one CSV reader (every file it reads: recorded sessions, teleop-map's input,
 // the tracker's wrist replay) and the writing helpers of the session files.
 //
-// The format is RFC 4180: comma-separated, one record a line ("\n" or "\r\n"), a field
-// holding a comma or a quote is quoted with quotes doubled. The first line is the header.
-// Reading rules, the same for every file:
+// The format is the part of RFC 4180 that keeps one record on one line: comma-separated,
+// one record a line ("\n" or "\r\n"), a field holding a comma or a quote is quoted with
+// its quotes doubled. Unlike RFC 4180, a quoted field cannot hold a line break (the writer
+// turns control characters into spaces; the reader refuses such a record as an unterminated
+// quoted field), so that line numbers are record numbers and a file cut mid-write loses one
+// record. The first line is the header. Reading rules, the same for every file:
+//   - the path must be a regular file: a device or a FIFO is refused before it is opened
+//     (`--in /dev/zero` would never end, a FIFO would block the open);
+//   - a line is at most kMaxLineBytes long (its line break not counted), so that a file that
+//     is not CSV fails at its first long line without being read into memory;
 //   - a UTF-8 byte order mark before the header is skipped (spreadsheets write one); a
 //     UTF-16 file is refused, saying so;
 //   - blank lines are skipped;
@@ -28,6 +35,11 @@
 #include <vector>
 
 namespace teleop::csv {
+
+/// The longest line a Reader takes, its line break not counted: 1 MiB, about a thousand times
+/// the longest row the project writes (32 doubles and a 64-character source, about 1 kB), so
+/// that only a file that is not CSV reaches it.
+inline constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
 
 // ---- Writing ----
 
@@ -102,8 +114,9 @@ class Row {
 class Reader {
  public:
   /// Opens `path` and reads its header line.
-  /// @throws teleop::Error when the file cannot be opened (or is a folder);
-  /// teleop::InputError "PATH:1: ..." when it is empty, UTF-16, or its header is cut.
+  /// @throws teleop::Error when the file cannot be opened, is a folder or is not a regular
+  /// file ("PATH: not a regular file ..."); teleop::InputError "PATH:1: ..." when it is
+  /// empty, UTF-16, its header is cut or longer than kMaxLineBytes.
   explicit Reader(const std::string& path);
   /// The same on a stream; `name` stands for the file in messages.
   Reader(std::istream& in, std::string name);
@@ -116,8 +129,9 @@ class Reader {
   bool had_bom() const { return bom_; }
 
   /// The next whole row, nullptr at the end of the file. The row is valid until the next
-  /// call. @throws teleop::InputError on a malformed line or a field count that differs
-  /// from the header's.
+  /// call. @throws teleop::InputError on a malformed line, a line longer than kMaxLineBytes
+  /// ("PATH:LINE: line longer than 1048576 bytes ...", read no further than that) or a field
+  /// count that differs from the header's.
   const Row* next();
   /// After next() returned nullptr: the number of the last line when the file ended inside
   /// it (that line was not read), 0 when the file ended at a line break.
@@ -133,7 +147,14 @@ class Reader {
   void expect_numbered(std::size_t first, std::string_view prefix) const;
 
  private:
+  /// How read_line() found its line.
+  enum class LineEnd { kNone, kBreak, kEndOfFile };
   void read_header();
+  /// Reads line `number` into line_text_ without its line break ("\n", "\r\n"): kBreak when
+  /// it ended with one, kEndOfFile when the file ended inside it, kNone when the file had
+  /// ended before it. @throws teleop::InputError once it is longer than kMaxLineBytes, having
+  /// read at most a few kB more; teleop::Error on a read error.
+  LineEnd read_line(std::size_t number);
 
   std::ifstream file_;
   std::istream* in_ = nullptr;
