@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 
@@ -132,9 +133,14 @@ void Row::bad(std::size_t col, std::string_view expected) const {
 void Row::fail(const std::string& what) const { throw InputError(reader_->path(), line_, what); }
 
 void Row::bad_number(std::size_t col, ParseStatus s, double) const {
-  bad(col, s == ParseStatus::kOutOfRange
+  if (s != ParseStatus::kOutOfRange) bad(col, "a number");
+  // std::from_chars says out of range both for a magnitude too large for a double and for one
+  // too close to 0 to be told from it (1e-400); strtod, which rounds instead, tells them apart.
+  const double rounded = std::strtod(fields_[col].c_str(), nullptr);
+  bad(col, std::abs(rounded) > 1.0
                ? "a number within the range of a double (magnitude below 1.8e308)"
-               : "a number");
+               : "a number within the range of a double (0, or a magnitude that does not "
+                 "round to 0: above 2.47e-324)");
 }
 void Row::bad_number(std::size_t col, ParseStatus s, std::int64_t) const {
   bad(col, s == ParseStatus::kOutOfRange ? "an integer in " + range_of<std::int64_t>()

@@ -183,6 +183,9 @@ TEST(Reader, NamesFileLineColumnValueAndExpectation) {
   EXPECT_EQ(error_of("d\n1e400\n"),
             "t.csv:2: column 'd': got '1e400', expected a number within the range of a double "
             "(magnitude below 1.8e308)");
+  EXPECT_EQ(error_of("d\n-1e400\n"),
+            "t.csv:2: column 'd': got '-1e400', expected a number within the range of a double "
+            "(magnitude below 1.8e308)");
   EXPECT_EQ(error_of("f\nnan\n"), "t.csv:2: column 'f': got 'nan', expected a finite number");
   EXPECT_EQ(error_of("d\n" + std::string(100, '7') + "x\n"),
             "t.csv:2: column 'd': got '7777777777777777777777777777777777777777...' (101 "
@@ -215,6 +218,23 @@ TEST(Reader, HeaderMessagesNameTheActualDifference) {
 TEST(Reader, ReportsAFileThatCannotBeOpened) {
   EXPECT_THROW(Reader("/nonexistent/x.csv"), Error);
   EXPECT_THROW(Reader(::testing::TempDir()), Error);
+}
+
+TEST(Reader, AnUnderflowingNumberIsNotCalledTooLarge) {
+  // std::from_chars says out of range for 1e-400 as for 1e400; the message tells them apart.
+  double d = 0.0;
+  EXPECT_EQ(parse_number("1e-400", d), ParseStatus::kOutOfRange);
+  EXPECT_EQ(error_of("d\n1e-400\n"),
+            "t.csv:2: column 'd': got '1e-400', expected a number within the range of a double "
+            "(0, or a magnitude that does not round to 0: above 2.47e-324)");
+  EXPECT_EQ(error_of("d\n-0." + std::string(400, '0') + "1\n"),
+            "t.csv:2: column 'd': got '-0.0000000000000000000000000000000000000...' (404 "
+            "characters), expected a number within the range of a double (0, or a magnitude "
+            "that does not round to 0: above 2.47e-324)");
+  // A subnormal number is a double: read, rounded as any other.
+  EXPECT_EQ(parse_number("3e-324", d), ParseStatus::kOk);
+  EXPECT_EQ(d, std::numeric_limits<double>::denorm_min());
+  EXPECT_EQ(parse_number("2e-324", d), ParseStatus::kOutOfRange);
 }
 
 TEST(Reader, RefusesADeviceOrAFifoBeforeOpeningIt) {

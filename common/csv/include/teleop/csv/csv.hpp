@@ -20,8 +20,9 @@
 //     a truncated copy): it is not read, and cut_line() names it so that the caller
 //     reports it; the rows before it are read;
 //   - numbers are whole fields (no spaces, no trailing text) parsed with std::from_chars;
-//     an integer must fit its type, a double must be within the range of a double ("nan"
-//     and "inf" parse, as std::to_chars writes them; Row::finite refuses them).
+//     an integer must fit its type, a double must be within the range of a double (a
+//     magnitude below 1.8e308, and 0 or one that does not round to 0, above 2.47e-324;
+//     "nan" and "inf" parse, as std::to_chars writes them; Row::finite refuses them).
 // Every error is a teleop::InputError "FILE:LINE: what" naming the column, the value found
 // and what was expected.
 
