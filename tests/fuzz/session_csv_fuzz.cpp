@@ -5,8 +5,9 @@
 // Invariants: only teleop::Error (InputError naming the file and a line) leaves a reader;
 // every row the reader returns has the header's width and a line number after the previous
 // one; a cut last line comes after every row read; glove rows carry one value per v column,
-// wrist rows a 0/1 dead-man; and a line split into fields, written back with append_text and
-// split again gives the same fields.
+// wrist rows a finite position, a quaternion of norm 1 within 1e-3 (csv::Row::pose, the
+// tracker's wrist CSV check) and a 0/1 dead-man; and a line split into fields, written back
+// with append_text and split again gives the same fields.
 
 #include <cmath>
 #include <string>
@@ -93,6 +94,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   expect_input_errors_only(path, [&] {
     for (const auto& w : teleop::session::read_wrist(path)) {
       FUZZ_CHECK(w.header.line >= 2);
+      for (const double p : w.position) FUZZ_CHECK(std::isfinite(p));
+      for (const double q : w.orientation) FUZZ_CHECK(std::isfinite(q));
+      const auto& q = w.orientation;
+      const double norm = std::hypot(std::hypot(q[0], q[1]), std::hypot(q[2], q[3]));
+      FUZZ_CHECK(std::abs(norm - 1.0) <= teleop::csv::kUnitQuaternionTolerance);
       (void)w.deadman;
     }
   });

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -131,6 +132,28 @@ void Row::bad(std::size_t col, std::string_view expected) const {
 }
 
 void Row::fail(const std::string& what) const { throw InputError(reader_->path(), line_, what); }
+
+PoseFields Row::pose(std::size_t first) const {
+  PoseFields p;
+  for (std::size_t i = 0; i < 3; ++i) p.position[i] = finite(first + i);
+  for (std::size_t i = 0; i < 4; ++i) p.orientation[i] = finite(first + 3 + i);
+  const auto& q = p.orientation;
+  // hypot: no overflow to inf for finite components (1e200).
+  const double norm = std::hypot(std::hypot(q[0], q[1]), std::hypot(q[2], q[3]));
+  if (std::abs(norm - 1.0) > kUnitQuaternionTolerance) {
+    char text[64];
+    if (norm < 1e6) {
+      std::snprintf(text, sizeof text, "norm %.6f", norm);
+    } else {
+      std::snprintf(text, sizeof text, "norm %.6g", norm);
+    }
+    const auto& c = reader_->columns();
+    fail("the quaternion (" + c[first + 3] + "," + c[first + 4] + "," + c[first + 5] + "," +
+         c[first + 6] + ") is not unit: " + text + ", expected 1 within " +
+         format_double(kUnitQuaternionTolerance));
+  }
+  return p;
+}
 
 void Row::bad_number(std::size_t col, ParseStatus s, double) const {
   if (s != ParseStatus::kOutOfRange) bad(col, "a number");

@@ -247,8 +247,10 @@ Recording<RecordedWrist> load_wrist(const std::string& path) {
   while (const csv::Row* row = in.next()) {
     RecordedWrist w;
     w.header = header_of(*row);
-    for (std::size_t i = 0; i < 3; ++i) w.position[i] = row->number<double>(5 + i);
-    for (std::size_t i = 0; i < 4; ++i) w.orientation[i] = row->number<double>(8 + i);
+    // The tracker's wrist CSV check (finite, a unit quaternion), values as recorded.
+    const csv::PoseFields pose = row->pose(5);
+    w.position = pose.position;
+    w.orientation = pose.orientation;
     const int deadman = row->number<int>(12);
     if (deadman != 0 && deadman != 1) row->bad(12, "0 or 1");
     w.deadman = deadman == 1;

@@ -1,8 +1,5 @@
 #include "teleop/synthetic/wrist_replay.hpp"
 
-#include <cmath>
-#include <cstdio>
-
 #include "teleop/core/error.hpp"
 #include "teleop/csv/csv.hpp"
 
@@ -16,16 +13,12 @@ WristCsv parse(csv::Reader& in) {
   while (const csv::Row* row = in.next()) {
     ReplaySample s;
     s.stamp_ns = row->number<std::int64_t>(0);
-    double v[7];
-    for (std::size_t i = 0; i < 7; ++i) v[i] = row->finite(i + 1);
-    s.position = Eigen::Vector3d(v[0], v[1], v[2]);
-    s.orientation = Eigen::Quaterniond(v[3], v[4], v[5], v[6]);
-    if (std::abs(s.orientation.norm() - 1.0) > 1e-3) {
-      char norm[32];
-      std::snprintf(norm, sizeof norm, "%.6f", s.orientation.norm());
-      row->fail("the quaternion (qw,qx,qy,qz) is not unit: norm " + std::string(norm) +
-                ", expected 1 within 0.001");
-    }
+    // The check of a session's wrist.csv too (finite, a unit quaternion within 1e-3); a
+    // hand-written file's rounding is then normalised away.
+    const csv::PoseFields pose = row->pose(1);
+    s.position = Eigen::Vector3d(pose.position[0], pose.position[1], pose.position[2]);
+    s.orientation = Eigen::Quaterniond(pose.orientation[0], pose.orientation[1],
+                                       pose.orientation[2], pose.orientation[3]);
     s.orientation.normalize();
     if (row->text(8) != "0" && row->text(8) != "1") row->bad(8, "0 or 1");
     s.deadman = row->text(8) == "1";

@@ -322,5 +322,35 @@ TEST(Reader, StopsReadingAnOverlongLineAtTheLimit) {
   EXPECT_LE(source.served(), kMaxLineBytes + 16384);
 }
 
+TEST(Row, APoseIsFiniteWithAUnitQuaternionAndReadAsWritten) {
+  const auto pose_error = [](const std::string& row) -> std::string {
+    std::istringstream in("stamp,x,y,z,qw,qx,qy,qz\n" + row + "\n");
+    Reader r(in, "w.csv");
+    try {
+      (void)r.next()->pose(1);
+    } catch (const Error& e) {
+      return e.what();
+    }
+    return "(no error)";
+  };
+  std::istringstream in("stamp,x,y,z,qw,qx,qy,qz\n1,0.1,0.2,0.3,0.7071,0,0,0.7071\n");
+  Reader r(in, "w.csv");
+  const PoseFields p = r.next()->pose(1);
+  EXPECT_EQ(p.position, (std::array<double, 3>{0.1, 0.2, 0.3}));
+  // Within 1e-3 of unit (norm 0.99999), and not normalised.
+  EXPECT_EQ(p.orientation, (std::array<double, 4>{0.7071, 0.0, 0.0, 0.7071}));
+  EXPECT_EQ(pose_error("1,0,inf,0,1,0,0,0"),
+            "w.csv:2: column 'y': got 'inf', expected a finite number");
+  EXPECT_EQ(pose_error("1,0,0,0,nan,0,0,0"),
+            "w.csv:2: column 'qw': got 'nan', expected a finite number");
+  EXPECT_EQ(pose_error("1,0,0,0,1,0,0,1e200"),
+            "w.csv:2: the quaternion (qw,qx,qy,qz) is not unit: norm 1e+200, expected 1 within "
+            "0.001");
+  EXPECT_EQ(pose_error("1,0,0,0,0.998,0,0,0"),
+            "w.csv:2: the quaternion (qw,qx,qy,qz) is not unit: norm 0.998000, expected 1 "
+            "within 0.001");
+  EXPECT_EQ(pose_error("1,0,0,0,0.9991,0,0,0"), "(no error)");
+}
+
 }  // namespace
 }  // namespace teleop::csv

@@ -412,6 +412,57 @@ TEST(SessionReader, ReadsAGloveFileWithAByteOrderMark) {
   EXPECT_EQ(load_glove(dir).samples.size(), 5u);
 }
 
+/// A complete session of 5 wrist samples (unit quaternions), then `edit` applied to the lines
+/// of wrist.csv.
+std::string edited_wrist_session(const std::string& name,
+                                 const std::function<void(std::vector<std::string>&)>& edit) {
+  const std::string dir = fresh_dir(name);
+  {
+    SessionWriter w(dir, info_for({TopicId::kWrist}));
+    const std::int64_t t0 = realtime_ns();
+    for (std::uint64_t i = 0; i < 5; ++i) {
+      WristPose p;
+      p.header().seq(i);
+      p.header().stamp_ns(t0 + static_cast<std::int64_t>(i) * 10'000'000LL);
+      p.header().source("tracker");
+      p.pose().orientation().w(1.0);
+      w.add(p, t0 + static_cast<std::int64_t>(i) * 10'000'000LL);
+    }
+  }
+  std::vector<std::string> lines;
+  std::istringstream in(read_text(dir + "/wrist.csv"));
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  edit(lines);
+  std::ofstream out(dir + "/wrist.csv", std::ios::trunc);
+  for (const std::string& l : lines) out << l << "\n";
+  return dir;
+}
+
+TEST(SessionReader, ChecksAWristPoseAsTheTrackersWristCsvIsChecked) {
+  // One check for both (csv::Row::pose): finite numbers, a quaternion of norm 1 within 1e-3.
+  const auto error_of = [](const std::string& name, std::size_t col, const std::string& value) {
+    const std::string dir =
+        edited_wrist_session(name, [&](auto& lines) { set_field(lines, 3, col, value); });
+    const std::string error = input_error([&] { (void)load_wrist(dir); });
+    EXPECT_EQ(input_error([&] { (void)inspect(dir); }), error);  // every reader
+    return error.substr(dir.size());
+  };
+  EXPECT_EQ(error_of("wrist_nan", 8, "nan"),
+            "/wrist.csv:3: column 'qw': got 'nan', expected a finite number");
+  EXPECT_EQ(error_of("wrist_inf", 5, "-inf"),
+            "/wrist.csv:3: column 'px': got '-inf', expected a finite number");
+  EXPECT_EQ(error_of("wrist_norm", 8, "2"),
+            "/wrist.csv:3: the quaternion (qw,qx,qy,qz) is not unit: norm 2.000000, expected 1 "
+            "within 0.001");
+  EXPECT_EQ(error_of("wrist_zero", 8, "0"),
+            "/wrist.csv:3: the quaternion (qw,qx,qy,qz) is not unit: norm 0.000000, expected 1 "
+            "within 0.001");
+  // Within the tolerance the values are kept as recorded (a replay publishes what was read).
+  const std::string dir =
+      edited_wrist_session("wrist_near", [](auto& lines) { set_field(lines, 3, 8, "0.9995"); });
+  EXPECT_EQ(load_wrist(dir).samples[1].orientation[0], 0.9995);
+}
+
 TEST(SessionReader, RefusesATopicFileThatIsNotARegularFile) {
   // A device (/dev/zero: endless) or a FIFO (the open would block) is refused before it is
   // opened; /dev/null stands for them.

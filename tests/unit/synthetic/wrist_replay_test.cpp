@@ -103,5 +103,17 @@ TEST(WristReplay, ReportsAFileThatCannotBeOpened) {
   }
 }
 
+TEST(WristReplay, NormalisesAQuaternionWithinTheToleranceAndRefusesOneOutsideIt) {
+  // The check of a session's wrist.csv too (csv::Row::pose); the replay then normalises.
+  const auto s = parse(kHeader + "1,0,0,0,0.9995,0,0,0,1\n");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s[0].orientation.w(), 1.0);
+  EXPECT_EQ(error_of(kHeader + "1,0,0,0,0.998,0,0,0,1\n"),
+            "wrist.csv:2: the quaternion (qw,qx,qy,qz) is not unit: norm 0.998000, expected 1 "
+            "within 0.001");
+  EXPECT_EQ(error_of(kHeader + "1,inf,0,0,1,0,0,0,1\n"),
+            "wrist.csv:2: column 'x': got 'inf', expected a finite number");
+}
+
 }  // namespace
 }  // namespace teleop::synthetic

@@ -26,6 +26,7 @@
 // Every error is a teleop::InputError "FILE:LINE: what" naming the column, the value found
 // and what was expected.
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <fstream>
@@ -75,6 +76,16 @@ template <typename T>
 
 class Reader;
 
+/// How far from 1 the norm of a recorded unit quaternion may be: 1e-3, as the wrist mapping
+/// accepts one (teleop/mapping/wrist.hpp); a file rounding its numbers stays well within it.
+inline constexpr double kUnitQuaternionTolerance = 1e-3;
+
+/// A position and an orientation as a row holds them (x,y,z then qw,qx,qy,qz), as read.
+struct PoseFields {
+  std::array<double, 3> position{};
+  std::array<double, 4> orientation{};  // w, x, y, z
+};
+
 /// One row of a Reader: its fields and line, and typed access that names file, line and
 /// column on a bad field. Valid until the reader's next call to next().
 class Row {
@@ -93,6 +104,14 @@ class Row {
   }
   /// A number that must be finite (not nan, not inf).
   double finite(std::size_t col) const;
+  /// Columns first..first+6 as a pose: three finite numbers (the position), then four finite
+  /// numbers w, x, y, z whose norm is 1 within kUnitQuaternionTolerance, returned as read
+  /// (not normalised: a replay publishes what was recorded). The one check of every file
+  /// that holds a wrist pose, the tracker's wrist CSV and a session's wrist.csv.
+  /// @throws teleop::InputError "FILE:LINE: column 'NAME': got 'VALUE', expected a finite
+  /// number", or "FILE:LINE: the quaternion (qw,qx,qy,qz) is not unit: norm N, expected 1
+  /// within 0.001" (the columns' own names).
+  PoseFields pose(std::size_t first) const;
   /// @throws teleop::InputError "FILE:LINE: column 'NAME': got 'VALUE', expected EXPECTED"
   [[noreturn]] void bad(std::size_t col, std::string_view expected) const;
   /// @throws teleop::InputError "FILE:LINE: WHAT"
