@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 
 #include "teleop/core/error.hpp"
@@ -33,14 +32,22 @@ std::int64_t sat_sub(std::int64_t a, std::int64_t b) {
   return r;
 }
 
-std::string seconds(std::int64_t ns) {
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.3f s", static_cast<double>(ns) * 1e-9);
+/// a - b in ns, for a message: exact while it fits an int64, and no overflow (undefined
+/// behaviour) when it does not: two corrupt times 9e18 and -9e18 are 1.8e19 ns apart.
+double difference(std::int64_t a, std::int64_t b) {
+  std::int64_t r = 0;
+  if (!__builtin_sub_overflow(a, b, &r)) return static_cast<double>(r);
+  return static_cast<double>(a) - static_cast<double>(b);
+}
+
+std::string seconds(double ns) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3f s", ns * 1e-9);
   return buffer;
 }
-std::string millis(std::int64_t ns) {
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.3f ms", static_cast<double>(ns) * 1e-6);
+std::string millis(double ns) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.3f ms", ns * 1e-6);
   return buffer;
 }
 
@@ -113,9 +120,9 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
   const std::string span_text =
       manifest
           ? "the span of " + manifest->path + " (start_ns " + std::to_string(manifest->start_ns) +
-                (manifest->end_ns ? ", duration " + seconds(end - start) + ")"
+                (manifest->end_ns ? ", duration " + seconds(difference(end, start)) + ")"
                                   : ", still recording: up to the last row)")
-          : "the span of the file's recv_ns (" + seconds(end - start) + ")";
+          : "the span of the file's recv_ns (" + seconds(difference(end, start)) + ")";
   const std::int64_t lo = sat_sub(start, kToleranceNs);
   const std::int64_t hi = sat_add(end, kToleranceNs);
 
@@ -137,8 +144,9 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
     }
     if (h->recv_ns < prev_recv) {
       anomalies.note("receive times going back", h->line,
-                     "recv_ns goes back by " + millis(prev_recv - h->recv_ns) + " from line " +
-                         std::to_string(prev_line) + " (the recorder's clock was stepped?)");
+                     "recv_ns goes back by " + millis(difference(prev_recv, h->recv_ns)) +
+                         " from line " + std::to_string(prev_line) +
+                         " (the recorder's clock was stepped?)");
     }
     prev_recv = h->recv_ns;
     prev_line = h->line;
@@ -173,18 +181,21 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
     if (at < lo || at > hi) {
       throw InputError(path, h->line,
                        "column 'stamp_ns': got '" + std::to_string(h->stamp_ns) + "', " +
-                           seconds(from_first) + " from the first stamp of source '" + h->source +
-                           "' (line " + std::to_string(s.first_line) +
-                           "): expected a stamp within " + span_text);
+                           seconds(difference(h->stamp_ns, s.first_stamp)) +
+                           " from the first stamp of source '" + h->source + "' (line " +
+                           std::to_string(s.first_line) + "): expected a stamp within " +
+                           span_text);
     }
+    // Saturated, the offset keeps its sign (std::abs of the int64 minimum would overflow).
+    const std::int64_t off = sat_sub(at, h->recv_ns);
     if (h->stamp_ns < s.prev_stamp) {
       anomalies.note("stamps going back", h->line,
-                     "stamp_ns goes back by " + millis(s.prev_stamp - h->stamp_ns) + " from line " +
-                         std::to_string(s.prev_line) + " (source '" + h->source +
+                     "stamp_ns goes back by " + millis(difference(s.prev_stamp, h->stamp_ns)) +
+                         " from line " + std::to_string(s.prev_line) + " (source '" + h->source +
                          "'); a replay publishes it right after that line");
-    } else if (std::abs(sat_sub(at, h->recv_ns)) > kToleranceNs) {
+    } else if (off > kToleranceNs || off < -kToleranceNs) {
       anomalies.note("stamps off their receive time", h->line,
-                     "stamp_ns is " + seconds(sat_sub(at, h->recv_ns)) +
+                     "stamp_ns is " + seconds(difference(at, h->recv_ns)) +
                          " off its receive time, counted from its source's first sample (line " +
                          std::to_string(s.first_line) + "): a clock step or a bad stamp");
     }

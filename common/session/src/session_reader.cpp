@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "check.hpp"
@@ -199,7 +200,17 @@ Manifest read_manifest(const std::string& dir) {
         d < 0.0 || d > 1e9) {
       bad_key(m.path, duration, "duration_s", expected);
     }
-    m.end_ns = m.start_ns + static_cast<std::int64_t>(std::llround(d * 1e9));
+    // d <= 1e9 s keeps d * 1e9 within an int64; the sum may still pass its end (a start_ns
+    // near 2^63): such a span is no recorder's, and wrapping it would be undefined behaviour.
+    std::int64_t end = 0;
+    if (__builtin_add_overflow(m.start_ns, static_cast<std::int64_t>(std::llround(d * 1e9)),
+                               &end)) {
+      bad_key(m.path, duration, "duration_s",
+              expected + ", that ends the session within the range of an int64 of ns (start_ns " +
+                  std::to_string(m.start_ns) + " + duration_s * 1e9 is more than " +
+                  std::to_string(std::numeric_limits<std::int64_t>::max()) + ")");
+    }
+    m.end_ns = end;
   }
   return m;
 }

@@ -176,8 +176,10 @@ struct SessionWriter::TopicFile {
 
 double TopicSummary::rate_hz() const {
   if (samples < 2 || last_recv_ns <= first_recv_ns) return 0.0;
+  // Unsigned: exact, and no overflow for receive times read back from a corrupt file.
   return static_cast<double>(samples - 1) * 1e9 /
-         static_cast<double>(last_recv_ns - first_recv_ns);
+         static_cast<double>(static_cast<std::uint64_t>(last_recv_ns) -
+                             static_cast<std::uint64_t>(first_recv_ns));
 }
 
 SessionWriter::SessionWriter(std::string dir, RecordingInfo recording)

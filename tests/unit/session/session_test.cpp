@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -482,6 +483,75 @@ TEST(SessionReader, RefusesATopicFileThatIsNotARegularFile) {
   EXPECT_EQ(error_of([&] { (void)read_glove(dir); }), expected);
   EXPECT_EQ(error_of([&] { (void)inspect(dir); }), expected);
   EXPECT_FALSE(is_session(dir + "/glove.csv"));
+}
+
+TEST(SessionReader, RefusesAManifestWhoseSpanEndsPastTheLargestInt64) {
+  const std::string dir = edited_session("farspan", 3, [](auto&) {});
+  std::string manifest = read_text(dir + "/manifest.yaml");
+  const auto set_key = [&](const std::string& key, const std::string& value) {
+    const std::size_t at = manifest.find(key + ": ");
+    ASSERT_NE(at, std::string::npos) << key;
+    const std::size_t from = at + key.size() + 2;
+    manifest.replace(from, manifest.find('\n', from) - from, value);
+  };
+  set_key("start_ns", "9000000000000000000");
+  set_key("duration_s", "1e9");  // the longest accepted; 9e18 + 1e18 ns is past 2^63
+  std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << manifest;
+  const std::size_t line =
+      1 + static_cast<std::size_t>(std::count(
+              manifest.begin(),
+              manifest.begin() + static_cast<std::ptrdiff_t>(manifest.find("duration_s")), '\n'));
+  EXPECT_EQ(input_error([&] { (void)read_manifest(dir); }),
+            dir + "/manifest.yaml:" + std::to_string(line) +
+                ": duration_s: got '1e9', expected a duration in s, at least 0, that ends the "
+                "session within the range of an int64 of ns (start_ns 9000000000000000000 + "
+                "duration_s * 1e9 is more than 9223372036854775807)");
+  EXPECT_NE(input_error([&] { (void)load_glove(dir); }).find("manifest.yaml"), std::string::npos);
+  // A span that fits is read.
+  set_key("duration_s", "1");
+  std::ofstream(dir + "/manifest.yaml", std::ios::trunc) << manifest;
+  EXPECT_EQ(read_manifest(dir).end_ns.value_or(0), 9'000'000'001'000'000'000);
+}
+
+/// A glove.csv with no manifest next to it: `rows` are recv_ns,seq,stamp_ns,origin_stamp_ns.
+std::string lone_glove_file(const std::string& name, const std::vector<std::string>& rows) {
+  const std::string dir = fresh_dir(name);
+  fs::create_directories(dir);
+  std::ofstream out(dir + "/glove.csv");
+  out << "recv_ns,seq,stamp_ns,origin_stamp_ns,source,model,performed,v0\n";
+  for (const std::string& r : rows) out << r << ",g,cyberglove_raw22,0,1\n";
+  return dir + "/glove.csv";
+}
+
+TEST(SessionReader, MeasuresTimesFurtherApartThanAnInt64HoldsWithoutOverflow) {
+  // Without a manifest the span is the file's own recv_ns: 9e18 to -9e18 is 1.8e19 ns, more
+  // than an int64 holds; the differences are reported as they are, not wrapped.
+  const std::string back = lone_glove_file(
+      "far_back", {"9000000000000000000,0,100,100", "-9000000000000000000,1,101,101"});
+  const auto rec = load_glove(back);
+  EXPECT_TRUE(has_warning(rec.warnings,
+                          back + ":3: recv_ns goes back by 18000000000000.000 ms from line 2"))
+      << ::testing::PrintToString(rec.warnings);
+  EXPECT_TRUE(has_warning(rec.warnings, back + ":3: stamp_ns is 18000000000.000 s off its "
+                                               "receive time"))
+      << ::testing::PrintToString(rec.warnings);
+  const std::string forward = lone_glove_file(
+      "far_forward", {"-9000000000000000000,0,100,100", "9000000000000000000,1,101,101"});
+  const auto fwd = load_glove(forward);
+  EXPECT_TRUE(has_warning(fwd.warnings, forward + ":3: stamp_ns is -18000000000.000 s off its "
+                                                  "receive time"))
+      << ::testing::PrintToString(fwd.warnings);
+  EXPECT_GT(fwd.summary.rate_hz(), 0.0);
+  const std::string far =
+      lone_glove_file("far_span", {"9000000000000000000,0,100,100",
+                                   "-9000000000000000000,1,101,101", "0,2,9223372036854775807,0"});
+  const std::string error = input_error([&] { (void)load_glove(far); });
+  EXPECT_NE(error.find(far + ":4: column 'stamp_ns': got '9223372036854775807'"), std::string::npos)
+      << error;
+  EXPECT_NE(error.find("expected a stamp within the span of the file's recv_ns "
+                       "(18000000000.000 s)"),
+            std::string::npos)
+      << error;
 }
 
 TEST(Topics, AreFoundByTopicNameAndShortName) {
