@@ -16,6 +16,7 @@
 #include "teleop/calibration/calibration.hpp"
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/core/error.hpp"
+#include "teleop/core/format.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
@@ -42,13 +43,12 @@ class LiveCalibration {
     std::fprintf(stderr, "calibration: %zu steps, %.0f s. Put the glove on; the protocol "
                          "starts with the first glove sample.\n",
                  calibration::kProtocol.size(), calibration::protocol_duration_s());
-    const std::int64_t wait_end = monotonic_ns() + static_cast<std::int64_t>(wait_s_ * 1e9);
+    const std::int64_t wait_end = monotonic_ns() + duration_ns(wait_s_);  // clamped: --wait 1e300
     while (started_ns() == 0) {
       if (wait_for_shutdown(50 * kNsPerMs)) return {};
       if (monotonic_ns() > wait_end) {
         throw Error("no sample on " + std::string(dds::kGlove.name) + " within " +
-                    std::to_string(static_cast<int>(wait_s_)) +
-                    " s (is teleop-glove running on this domain?)");
+                    format_double(wait_s_) + " s (is teleop-glove running on this domain?)");
       }
     }
     const double total = calibration::protocol_duration_s();

@@ -123,7 +123,7 @@ class GloveComponent {
               " (QoS: ", participant_.qos_source(), ")");
     if (config_.wait_readers > 0) {
       (void)dds::wait_for_readers(writer_, config_.wait_readers,
-                                  static_cast<std::int64_t>(config_.wait_timeout_s * 1e9));
+                                  duration_ns(config_.wait_timeout_s));
     }
     if (replay) {
       run_replay();
@@ -138,7 +138,7 @@ class GloveComponent {
   void run_synthetic() {
     RateTimer timer(config_.rate_hz);
     const std::int64_t start = monotonic_ns();
-    const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
+    const std::int64_t end = duration_ns(config_.duration_s);  // --duration 1e300: clamped
     while (!shutdown_requested()) {
       const std::int64_t elapsed = monotonic_ns() - start;
       if (end > 0 && elapsed >= end) break;
@@ -165,10 +165,11 @@ class GloveComponent {
   /// replay times never go back, so no wait is longer than the session.
   void run_replay() {
     const std::int64_t start = monotonic_ns();
-    const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
+    const std::int64_t end = duration_ns(config_.duration_s);
     for (session::RecordedGlove& g : replay_) {
-      const auto offset =
-          static_cast<std::int64_t>(static_cast<double>(g.header.replay_ns) / config_.replay_speed);
+      // Clamped: a replay time may be as long as the session's span, and slowed down further.
+      const std::int64_t offset =
+          duration_ns(static_cast<double>(g.header.replay_ns) * 1e-9 / config_.replay_speed);
       if (end > 0 && offset >= end) break;
       const std::int64_t due = start + std::max<std::int64_t>(offset, 0);
       const std::int64_t wait = due - monotonic_ns();

@@ -358,9 +358,10 @@ class MonitorComponent {
   nlohmann::json run(double duration_s, double interval_s = 0,
                      const std::function<void(const nlohmann::json&)>& on_interval = {}) {
     const std::int64_t start = monotonic_ns();
-    const std::int64_t end = duration_s > 0 ? start + static_cast<std::int64_t>(duration_s * 1e9)
-                                            : std::numeric_limits<std::int64_t>::max();
-    const auto interval_ns = static_cast<std::int64_t>(interval_s * 1e9);
+    // duration_ns clamps (--duration 1e300): start + it cannot overflow.
+    const std::int64_t end =
+        duration_s > 0 ? start + duration_ns(duration_s) : std::numeric_limits<std::int64_t>::max();
+    const std::int64_t interval_ns = duration_ns(interval_s);
     std::int64_t interval_start = start;
     std::int64_t next_interval = interval_ns > 0 && on_interval
                                      ? start + interval_ns

@@ -120,10 +120,10 @@ class RecordComponent {
     log::info("recording ", topic_list(), " into ", session_.dir(),
               " (QoS: ", participant_.qos_source(), ")");
     const std::int64_t start = monotonic_ns();
-    const auto flush_ns = static_cast<std::int64_t>(config_.flush_interval_s * 1e9);
-    const std::int64_t end =
-        config_.duration_s > 0 ? start + static_cast<std::int64_t>(config_.duration_s * 1e9)
-                               : std::numeric_limits<std::int64_t>::max();
+    const std::int64_t flush_ns = duration_ns(config_.flush_interval_s);
+    // duration_ns clamps (--duration 1e300): start + it cannot overflow.
+    const std::int64_t end = config_.duration_s > 0 ? start + duration_ns(config_.duration_s)
+                                                    : std::numeric_limits<std::int64_t>::max();
     std::int64_t next_progress = start + 5 * kNsPerS;
     while (monotonic_ns() < end) {
       if (wait_for_shutdown(std::min(flush_ns, std::max<std::int64_t>(end - monotonic_ns(), 0)))) {

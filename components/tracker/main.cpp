@@ -94,12 +94,12 @@ class TrackerComponent {
     }
     if (config_.wait_readers > 0) {
       (void)dds::wait_for_readers(writer_, config_.wait_readers,
-                                  static_cast<std::int64_t>(config_.wait_timeout_s * 1e9));
+                                  duration_ns(config_.wait_timeout_s));
     }
     if (!replay_.empty()) return run_replay();
     RateTimer timer(config_.rate_hz);
     const std::int64_t start = monotonic_ns();
-    const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
+    const std::int64_t end = duration_ns(config_.duration_s);  // --duration 1e300: clamped
     while (!shutdown_requested()) {
       const std::int64_t elapsed = monotonic_ns() - start;
       if (end > 0 && elapsed >= end) break;
@@ -116,10 +116,11 @@ class TrackerComponent {
   /// after the previous line of a plain CSV), so every wait is bounded.
   void run_replay() {
     const std::int64_t start = monotonic_ns();
-    const auto end = static_cast<std::int64_t>(config_.duration_s * 1e9);
+    const std::int64_t end = duration_ns(config_.duration_s);
     for (const synthetic::ReplaySample& r : replay_) {
-      const std::int64_t due = start + static_cast<std::int64_t>(static_cast<double>(r.offset_ns) /
-                                                                 config_.replay_speed);
+      // Clamped: a session's replay time may be as long as its span, and slowed down further.
+      const std::int64_t due =
+          start + duration_ns(static_cast<double>(r.offset_ns) * 1e-9 / config_.replay_speed);
       if (end > 0 && due - start >= end) break;
       const std::int64_t wait = due - monotonic_ns();
       if (wait > 0 && wait_for_shutdown(wait)) break;

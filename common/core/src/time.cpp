@@ -13,6 +13,16 @@ std::int64_t read_clock(clockid_t id) {
 }
 }  // namespace
 
+std::int64_t duration_ns(double s) {
+  if (std::isnan(s)) return 0;
+  // Compared as doubles, before any conversion: 1e18 is exact in a double.
+  constexpr auto kMax = static_cast<double>(kMaxDurationNs);
+  const double ns = s * 1e9;
+  if (ns >= kMax) return kMaxDurationNs;
+  if (ns <= -kMax) return -kMaxDurationNs;
+  return static_cast<std::int64_t>(std::llround(ns));
+}
+
 std::int64_t realtime_ns() { return read_clock(CLOCK_REALTIME); }
 std::int64_t monotonic_ns() { return read_clock(CLOCK_MONOTONIC); }
 

@@ -5,9 +5,29 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <limits>
 
 namespace teleop {
 namespace {
+
+TEST(DurationNs, RoundsSecondsToNanoseconds) {
+  EXPECT_EQ(duration_ns(1.5), 1'500'000'000);
+  EXPECT_EQ(duration_ns(0.3), 300'000'000);  // 0.3 * 1e9 is 299999999.99999994
+  EXPECT_EQ(duration_ns(0.0), 0);
+  EXPECT_EQ(duration_ns(-2.0), -2 * kNsPerS);
+}
+
+TEST(DurationNs, ClampsWhatNoInt64HoldsSoThatNowPlusItIsDefined) {
+  // --duration 1e300: a cast to int64 would be undefined behaviour.
+  EXPECT_EQ(duration_ns(1e300), kMaxDurationNs);
+  EXPECT_EQ(duration_ns(std::numeric_limits<double>::infinity()), kMaxDurationNs);
+  EXPECT_EQ(duration_ns(-1e300), -kMaxDurationNs);
+  EXPECT_EQ(duration_ns(std::numeric_limits<double>::quiet_NaN()), 0);
+  EXPECT_EQ(duration_ns(1e9), kMaxDurationNs);
+  EXPECT_EQ(duration_ns(999'999'999.0), 999'999'999 * kNsPerS);
+  EXPECT_LT(monotonic_ns(), std::numeric_limits<std::int64_t>::max() - kMaxDurationNs);
+  EXPECT_LT(realtime_ns(), std::numeric_limits<std::int64_t>::max() - kMaxDurationNs);
+}
 
 TEST(RateTimer, TurnsTheRateIntoAPeriodInNanoseconds) {
   EXPECT_EQ(RateTimer(100.0).period_ns(), 10'000'000);
