@@ -93,6 +93,26 @@ TEST(WristReplay, ReportsAFileThatCannotBeOpened) {
   } catch (const Error& e) {
     EXPECT_STREQ(e.what(), "/nonexistent/wrist.csv: cannot open the file");
   }
+  // A device or a FIFO is refused before it is opened (it could be endless, or block).
+  try {
+    (void)load_wrist_csv("/dev/null");
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "/dev/null: not a regular file (a device, FIFO or socket), expected a CSV file");
+  }
+}
+
+TEST(WristReplay, NormalisesAQuaternionWithinTheToleranceAndRefusesOneOutsideIt) {
+  // The check of a session's wrist.csv too (csv::Row::pose); the replay then normalises.
+  const auto s = parse(kHeader + "1,0,0,0,0.9995,0,0,0,1\n");
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_DOUBLE_EQ(s[0].orientation.w(), 1.0);
+  EXPECT_EQ(error_of(kHeader + "1,0,0,0,0.998,0,0,0,1\n"),
+            "wrist.csv:2: the quaternion (qw,qx,qy,qz) is not unit: norm 0.998000, expected 1 "
+            "within 0.001");
+  EXPECT_EQ(error_of(kHeader + "1,inf,0,0,1,0,0,0,1\n"),
+            "wrist.csv:2: column 'x': got 'inf', expected a finite number");
 }
 
 }  // namespace
