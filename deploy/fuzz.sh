@@ -2,10 +2,12 @@
 # Builds the libFuzzer targets of tests/fuzz/ in build-fuzz/ (clang++-14, AddressSanitizer +
 # UndefinedBehaviorSanitizer, only the libraries they need) and runs each for a bounded time,
 # starting from its seed corpus tests/fuzz/corpus/<target>/.
-#   deploy/fuzz.sh [--seconds N] [--build-only] [TARGET...]
+#   deploy/fuzz.sh [--seconds N] [--seed N] [--build-dir DIR] [--build-only] [TARGET...]
 #     --seconds N    run each target N seconds (default 25)
 #     --seed N       libFuzzer's -seed (default 0: a random one); deploy/test.sh fixes it so that
 #                    a CI run is repeatable
+#     --build-dir DIR  a tree configured with -DTELEOP_FUZZ=ON already (deploy/test.sh passes
+#                    build-asan/, whose sanitized tests and fuzz targets share one build)
 #     --build-only   build, do not run
 #     TARGET...      only these targets (default: every *_fuzz target)
 # Fails (exit 1) naming each target that found an input breaking it and the path of that
@@ -19,13 +21,16 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 seconds=25
 seed=0
 build_only=0
+build="$TELEOP_ROOT/build-fuzz"
+own_build=1
 targets=()
 while [ $# -gt 0 ]; do
   case "$1" in
     --seconds) seconds="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
+    --build-dir) build="$(realpath -m "${2:?--build-dir needs a folder}")"; own_build=0; shift 2 ;;
     --build-only) build_only=1; shift ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "fuzz.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -36,11 +41,13 @@ case "$seed" in ''|*[!0-9]*) echo "fuzz.sh: --seed needs a whole number, got '$s
 "$TELEOP_ROOT/deploy/setup.sh"
 command -v clang++-14 >/dev/null || { echo "fuzz.sh: clang++-14 not found (deploy/setup.sh installs clang-14)" >&2; exit 1; }
 
-build="$TELEOP_ROOT/build-fuzz"
 launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 start=$(date +%s)
-if [ ! -f "$build/build.ninja" ]; then
+if [ "$own_build" = 0 ]; then
+  grep -q '^TELEOP_FUZZ:BOOL=ON' "$build/CMakeCache.txt" 2>/dev/null ||
+    { echo "fuzz.sh: --build-dir $build: not a tree configured with -DTELEOP_FUZZ=ON" >&2; exit 2; }
+elif [ ! -f "$build/build.ninja" ]; then
   # -O1 -g1 (line tables): the usual sanitizer build. No tests, no components: only the fuzz targets' libraries.
   cmake -S "$TELEOP_ROOT" -B "$build" -G Ninja -DTELEOP_FUZZ=ON -DTELEOP_BUILD_TESTS=OFF \
     -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every test: once in a normal build with
-# warnings as errors, then again with AddressSanitizer and UndefinedBehaviorSanitizer.
-# Then ThreadSanitizer over the threaded unit tests (deploy/tsan.sh --unit-only; deploy/tsan.sh
+# warnings as errors (g++), then again with AddressSanitizer and UndefinedBehaviorSanitizer
+# (clang++-14, whose sanitizer build costs half of g++'s), in which tree the libFuzzer targets
+# then run 10 s each from their seed corpus with a fixed seed (deploy/fuzz.sh). Then
+# ThreadSanitizer over the threaded unit tests (deploy/tsan.sh --unit-only; deploy/tsan.sh
 # alone also runs the servers' integration tests under TSan, a build as long as the whole
-# project's). The libFuzzer targets run apart: deploy/fuzz.sh.
+# project's).
 #   deploy/test.sh [--no-sanitize] [ctest args...]
 #     --no-sanitize   the normal build and its tests only
 # Prints how long each phase took, and the total, at the end.
@@ -47,12 +49,14 @@ echo "=== tests ==="
 phase_done tests
 
 if [ "$sanitize" = 1 ]; then
-  echo "=== build: $TELEOP_ROOT/build-asan (AddressSanitizer + UndefinedBehaviorSanitizer) ==="
+  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer, fuzz targets) ==="
   # -O1 with assertions on (no NDEBUG): the usual sanitizer build; at -O0 the Eigen-heavy
   # kinematics and MLP-training tests ran tens of times slower for no extra checking.
   # -g1 (line tables): the sanitizers' reports name file and line; full -g nearly doubled
-  # the compile time of this build.
-  teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON \
+  # the compile time of this build. clang++-14: the hand server's main.cpp took 47 s of CPU
+  # with g++'s UBSan, 23 s with clang's (the same checks); and libFuzzer needs clang.
+  teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON -DTELEOP_FUZZ=ON \
+    -DCMAKE_CXX_COMPILER=clang++-14 \
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
   phase_done "build (sanitizers)"
   echo "=== tests under sanitizers ==="
@@ -66,9 +70,9 @@ if [ "$sanitize" = 1 ]; then
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
       ctest --output-on-failure -j "$jobs" "$@")
   phase_done "tests (sanitizers)"
-  # Fuzzing (deploy/fuzz.sh) is not in this run yet: two targets' invariants break on the
-  # current code (can_codec_fuzz's heartbeat round trip predates protocol v2's two heartbeat
-  # lengths; config_node_fuzz's re-emit check), so a run here would fail for the harness.
+  echo "=== fuzzing: deploy/fuzz.sh --build-dir build-asan --seconds 10 --seed 1 ==="
+  "$TELEOP_ROOT/deploy/fuzz.sh" --build-dir "$TELEOP_ROOT/build-asan" --seconds 10 --seed 1
+  phase_done "fuzzing (10 s a target)"
   echo "=== ThreadSanitizer: deploy/tsan.sh --unit-only ==="
   "$TELEOP_ROOT/deploy/tsan.sh" --unit-only
   phase_done "ThreadSanitizer (unit)"

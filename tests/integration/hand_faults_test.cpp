@@ -243,5 +243,59 @@ TEST_F(HandFaults, GarbageCommandsNeverReachTheHand) {
   EXPECT_EQ(sim.stop(2s), 0);
 }
 
+// A second hand server left running on the same SocketCAN bus: the hand cannot tell the two
+// hosts' setpoints apart, so neither may command it (docs/can-protocol.md, "One host per
+// bus"). Only on a real CAN stack (tests/vcan runs it on vcan0 in a VM): on the simulated
+// UDP bus a second server cannot even bind its port.
+TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
+  if (std::getenv("TELEOP_TEST_CAN_DEVICE") == nullptr) {
+    GTEST_SKIP() << "needs SocketCAN (TELEOP_TEST_CAN_DEVICE; ctest -L vcan runs it in a VM)";
+  }
+  Process sim("teleop-hand-sim", sim_args({}));
+  Process first("teleop-hand-server", with({"--config", server_config("")}));
+  wait_for_server();
+  dds::Writer<HandCommandPubSubType> writer(participant_, dds::kHandCommand);
+  ASSERT_TRUE(eventually([&] { return writer.matched() >= 1; }, 10s));
+  std::uint64_t seq = 0;
+  const auto stream_for = [&](std::chrono::milliseconds d) {
+    const auto end = std::chrono::steady_clock::now() + d;
+    while (std::chrono::steady_clock::now() < end) {
+      HandCommand c;
+      c.header().seq(seq++);
+      c.header().stamp_ns(realtime_ns());
+      c.header().origin_stamp_ns(realtime_ns());
+      c.joints(std::vector<double>(13, 0.3));
+      ASSERT_TRUE(writer.write(c));
+      std::this_thread::sleep_for(20ms);
+    }
+  };
+  stream_for(scaled(2s));
+  ASSERT_TRUE(saw(HAND_OK)) << first.stderr_text();
+  Process second("teleop-hand-server", with({"--config", server_config(""), "--name", "second"}));
+  ASSERT_TRUE(eventually([&] { return writer.matched() >= 2; }, 10s));
+  const std::int64_t both = monotonic_ns();
+  stream_for(scaled(3s));
+  // Once each has heard the other's heartbeat (100 ms), no state of either says OK.
+  const std::int64_t settled = both + scaled(1s).count() * 1'000'000;
+  std::size_t faults = 0;
+  for (const auto& s : states()) {
+    if (s.t_ns < settled) continue;
+    EXPECT_NE(s.status, HAND_OK) << "a server said OK while another host was on the bus";
+    faults += s.status == HAND_FAULT ? 1 : 0;
+  }
+  EXPECT_GT(faults, 0u);
+  EXPECT_EQ(second.stop(scaled(2s)), 0);
+  EXPECT_NE(second.stderr_text().find("another host (session"), std::string::npos)
+      << second.stderr_text();
+  // The first resumes once the other's heartbeats are gone (500 ms).
+  const std::int64_t alone = monotonic_ns();
+  stream_for(scaled(2s));
+  EXPECT_TRUE(saw(HAND_OK, alone + scaled(1s).count() * 1'000'000)) << first.stderr_text();
+  EXPECT_EQ(first.stop(scaled(2s)), 0);
+  EXPECT_NE(first.stderr_text().find("another host (session"), std::string::npos)
+      << first.stderr_text();
+  EXPECT_EQ(sim.stop(scaled(2s)), 0);
+}
+
 }  // namespace
 }  // namespace teleop::testing

@@ -69,11 +69,12 @@ target_link_libraries(vcan_socketcan_bus PRIVATE teleop::can GTest::gtest GTest:
 teleop_vcan_test(vcan_socketcan_bus COMMAND vcan_socketcan_bus TIMEOUT 300)
 
 # ... and the hand server driving the simulated hand over vcan0 through the real kernel CAN
-# stack: commands that must never reach the hand, and a lost heartbeat. The rate-dependent
+# stack: commands that must never reach the hand, a lost heartbeat, and two servers on one
+# bus (neither may command the hand). The rate-dependent
 # fault tests (safe-pose ramp, frame drops at 100 Hz) stay on the simulated bus: under
 # software emulation this VM runs the pipeline several times slower than real time, and a
 # vcan has no controller to go bus-off.
 teleop_vcan_test(vcan_hand_server_loop
-  COMMAND integration_hand_faults --gtest_filter=*GarbageCommands*:*LostHandHeartbeat*
+  COMMAND integration_hand_faults --gtest_filter=*GarbageCommands*:*LostHandHeartbeat*:*TwoServersOnOneCanBus*
   ENVIRONMENT TELEOP_TEST_CAN_DEVICE=vcan0 TELEOP_TEST_TIMEOUT_SCALE=6
   TIMEOUT 400)
