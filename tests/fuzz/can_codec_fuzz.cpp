@@ -1,16 +1,19 @@
 // Fuzzes the hand protocol's codec (teleop::can): decode_heartbeat and SegmentAssembler::feed
 // on arbitrary frame sequences, as the hand server and the simulated hand receive them.
 //
-// Input: byte 0 picks the assembler's joint count (1..16) and byte 1 its id range (commands
-// or states); then one frame per 11 bytes: id (2 bytes, little-endian, 11 bits), dlc (0..15:
-// a DLC above 8 is what a broken transport could hand over), 8 data bytes. The top bit of the
+// Input: byte 0 picks the assembler's joint count (1..16), byte 1 its id range (bit 0:
+// commands or states) and its unit (bit 1: 0.1 mrad, the SAH's and the ADAPT's 1e-4 per
+// count, or 1e-3 per count, a coarser profile's); then one frame per 11 bytes: id (2 bytes,
+// little-endian, 11 bits), dlc (0..15: a DLC above 8 is what a broken transport could hand
+// over), 8 data bytes. The top bit of the
 // id bytes marks an error frame.
 //
 // Invariants: a decoded heartbeat has its fields in range and encodes back to the frame (a
-// version-1 host heartbeat, DLC 2, back to its counter and state in a version-2 frame); a
-// complete vector has the configured length, finite values within the int16 range of 0.1 mrad
-// and, encoded again with its sequence number, gives exactly the segments that were fed;
-// encode_joints of a vector the assembler produced is accepted and round-trips.
+// version-1 host heartbeat, DLC 2, back to its counter and state in a version-2 frame; a hand
+// heartbeat of DLC 3 without a profile, one of DLC 5 with its profile id and joint count); a
+// complete vector has the configured length, finite values within the int16 range of the unit
+// and, encoded again with its sequence number and unit, gives exactly the segments that were
+// fed; encode_joints of a vector the assembler produced is accepted and round-trips.
 
 #include <cmath>
 #include <deque>
@@ -33,6 +36,15 @@ void check_heartbeat(std::uint32_t id, const tc::Frame& f) {
   } else {
     FUZZ_CHECK(hb->state <= static_cast<std::uint8_t>(tc::HandCondition::kFault));
     FUZZ_CHECK(hb->error <= static_cast<std::uint8_t>(tc::HandError::kFrozen));
+    FUZZ_CHECK(hb->session == tc::kNoSession);
+    // DLC 3: a hand that announces no profile; DLC 5: its profile id and joint count.
+    FUZZ_CHECK(f.dlc == 3 || f.dlc == 5);
+    if (f.dlc == 3) {
+      FUZZ_CHECK(hb->profile_id == tc::kNoProfile && hb->joint_count == 0);
+    } else {
+      FUZZ_CHECK(hb->profile_id != tc::kNoProfile);
+      FUZZ_CHECK(hb->joint_count >= 1 && hb->joint_count <= tc::kMaxJoints);
+    }
   }
   const tc::Frame back = tc::encode_heartbeat(id, *hb);
   FUZZ_CHECK(back.id == f.id);
@@ -62,8 +74,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size < 2) return 0;
   const std::size_t joints = 1 + data[0] % tc::kMaxJoints;
   const std::uint32_t base = data[1] & 1 ? tc::kStateBaseId : tc::kCommandBaseId;
+  const double unit = data[1] & 2 ? 1e-3 : tc::kJointUnitRad;
   const std::size_t segments = tc::segment_count(joints);
-  tc::SegmentAssembler assembler(base, joints);
+  tc::SegmentAssembler assembler(base, joints, unit);
   std::deque<tc::Frame> accepted;  // the last segments fed that were accepted, in order
 
   for (std::size_t at = 2; at + 11 <= size; at += 11) {
@@ -100,18 +113,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     bool encodable = true;
     for (const double q : v) {
       FUZZ_CHECK(std::isfinite(q));
-      FUZZ_CHECK(q >= -32768 * tc::kJointUnitRad && q <= tc::kJointLimitRad);
-      encodable = encodable && std::abs(q) <= tc::kJointLimitRad;
+      FUZZ_CHECK(q >= -32768 * unit && q <= tc::kMaxCount * unit);
+      encodable = encodable && std::abs(q) <= tc::kMaxCount * unit;
     }
     FUZZ_CHECK(assembler.seq() == f.data[0]);
     std::vector<tc::Frame> again;
-    const tc::EncodeStatus es = tc::encode_joints(base, assembler.seq(), v, again);
+    const tc::EncodeStatus es = tc::encode_joints(base, assembler.seq(), v, again, unit);
     if (encodable) {
       FUZZ_CHECK(es == tc::EncodeStatus::kOk);
       FUZZ_CHECK(again.size() == segments);
       for (std::size_t k = 0; k < segments; ++k) FUZZ_CHECK(same_segment(again[k], accepted[k]));
     } else {
-      // -32768 counts: on the wire, but below -kJointLimitRad, so never encoded.
+      // -32768 counts: on the wire, but below -kMaxCount units, so never encoded.
       FUZZ_CHECK(es == tc::EncodeStatus::kOutOfRange && again.empty());
     }
     accepted.clear();

@@ -6,15 +6,18 @@
 namespace teleop::can {
 
 EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq, std::span<const double> joints,
-                           std::vector<Frame>& frames) {
+                           std::vector<Frame>& frames, double unit) {
   frames.clear();  // a refused vector leaves nothing to send
   if (joints.size() > kMaxJoints) return EncodeStatus::kTooManyJoints;
+  if (!(unit > 0.0) || !std::isfinite(unit)) return EncodeStatus::kOutOfRange;
   std::uint8_t stream[2 * kMaxJoints] = {};
   for (std::size_t i = 0; i < joints.size(); ++i) {
-    if (!std::isfinite(joints[i]) || std::abs(joints[i]) > kJointLimitRad) {
+    if (!std::isfinite(joints[i]) || std::abs(joints[i]) > kMaxCount * unit) {
       return EncodeStatus::kOutOfRange;
     }
-    const auto counts = static_cast<std::int16_t>(std::lround(joints[i] / kJointUnitRad));
+    // |joints[i] / unit| <= kMaxCount (+ a rounding ulp): lround stays within int16.
+    const long rounded = std::clamp<long>(std::lround(joints[i] / unit), -kMaxCount, kMaxCount);
+    const auto counts = static_cast<std::int16_t>(rounded);
     const auto bits = static_cast<std::uint16_t>(counts);
     stream[2 * i] = static_cast<std::uint8_t>(bits & 0xFF);
     stream[2 * i + 1] = static_cast<std::uint8_t>(bits >> 8);
@@ -40,8 +43,12 @@ Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb) {
   f.data[0] = hb.counter;
   f.data[1] = hb.state;
   if (id == kHandHeartbeatId) {
-    f.dlc = 3;
+    f.dlc = hb.profile_id == kNoProfile ? 3 : 5;
     f.data[2] = hb.error;
+    if (hb.profile_id != kNoProfile) {
+      f.data[3] = hb.profile_id;
+      f.data[4] = hb.joint_count;
+    }
   } else {
     f.dlc = 6;
     for (std::size_t i = 0; i < 4; ++i) {
@@ -67,18 +74,25 @@ std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame) 
     return Heartbeat{frame.data[0], frame.data[1], 0, session};
   }
   if (id == kHandHeartbeatId) {
-    if (frame.dlc != 3 || frame.data[1] > static_cast<std::uint8_t>(HandCondition::kFault) ||
+    if ((frame.dlc != 3 && frame.dlc != 5) ||
+        frame.data[1] > static_cast<std::uint8_t>(HandCondition::kFault) ||
         frame.data[2] > static_cast<std::uint8_t>(HandError::kFrozen)) {
       return std::nullopt;
     }
-    return Heartbeat{frame.data[0], frame.data[1], frame.data[2], kNoSession};
+    if (frame.dlc == 3) return Heartbeat{frame.data[0], frame.data[1], frame.data[2], kNoSession};
+    if (frame.data[3] == kNoProfile || frame.data[4] == 0 || frame.data[4] > kMaxJoints) {
+      return std::nullopt;
+    }
+    return Heartbeat{frame.data[0], frame.data[1], frame.data[2], kNoSession, frame.data[3],
+                     frame.data[4]};
   }
   return std::nullopt;
 }
 
-SegmentAssembler::SegmentAssembler(std::uint32_t base_id, std::size_t joint_count)
+SegmentAssembler::SegmentAssembler(std::uint32_t base_id, std::size_t joint_count, double unit)
     : base_id_(base_id),
       joint_count_(joint_count),
+      unit_(unit),
       segments_(segment_count(joint_count)),
       stream_(2 * joint_count),
       joints_(joint_count) {}
@@ -105,7 +119,7 @@ FeedStatus SegmentAssembler::feed(const Frame& frame) {
   next_ = 0;
   for (std::size_t i = 0; i < joint_count_; ++i) {
     const auto bits = static_cast<std::uint16_t>(stream_[2 * i] | stream_[2 * i + 1] << 8);
-    joints_[i] = static_cast<std::int16_t>(bits) * kJointUnitRad;
+    joints_[i] = static_cast<std::int16_t>(bits) * unit_;
   }
   return FeedStatus::kComplete;
 }

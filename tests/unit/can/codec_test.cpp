@@ -351,6 +351,84 @@ TEST(Heartbeat, RejectsWrongIdDlcAndFieldsOutOfRange) {
   EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, err).has_value());  // an error frame
 }
 
+TEST(Heartbeat, AnnouncesTheHandProfileInBytesThreeAndFourWithDlcFive) {
+  const Frame hand = encode_heartbeat(kHandHeartbeatId, {9, 0, 0, kNoSession, 2, 12});
+  EXPECT_EQ(hand.dlc, 5);
+  EXPECT_EQ(hand.data[3], 2);
+  EXPECT_EQ(hand.data[4], 12);
+  const auto d = decode_heartbeat(kHandHeartbeatId, hand);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->counter, 9);
+  EXPECT_EQ(d->profile_id, 2);
+  EXPECT_EQ(d->joint_count, 12);
+}
+
+TEST(Heartbeat, ReadsAHandHeartbeatOfDlcThreeAsOneWithoutAProfile) {
+  const Frame old = encode_heartbeat(kHandHeartbeatId, {4, 0, 2});
+  ASSERT_EQ(old.dlc, 3);
+  const auto d = decode_heartbeat(kHandHeartbeatId, old);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(d->error, 2);
+  EXPECT_EQ(d->profile_id, kNoProfile);
+  EXPECT_EQ(d->joint_count, 0);
+}
+
+TEST(Heartbeat, RejectsAProfileAnnouncementWithoutAnIdOrWithAJointCountOutOfRange) {
+  Frame f = encode_heartbeat(kHandHeartbeatId, {1, 0, 0, kNoSession, 1, 13});
+  f.data[3] = kNoProfile;
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value()) << "profile id 0";
+  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 0, kNoSession, 1, 0});
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value()) << "0 joints";
+  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 0, kNoSession, 1, kMaxJoints + 1});
+  EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value()) << "17 joints";
+  f = encode_heartbeat(kHandHeartbeatId, {1, 0, 0, kNoSession, 1, 13});
+  for (int dlc : {4, 6, 8}) {
+    f.dlc = static_cast<std::uint8_t>(dlc);
+    EXPECT_FALSE(decode_heartbeat(kHandHeartbeatId, f).has_value()) << "DLC " << dlc;
+  }
+}
+
+// The ADAPT's motor commands (0..1) in counts of 1e-4: 0..10000, a resolution of 0.01 %.
+TEST(EncodeJoints, CarriesMotorUnitsInCountsOfTheProfilesScale) {
+  const std::vector<double> motors = {0.0, 0.1, 0.125, 0.5, 0.77, 1.0,
+                                      0.33333, 0.00004, 0.99996, 0.25, 0.75, 0.5};
+  std::vector<Frame> frames;
+  ASSERT_EQ(encode_joints(kCommandBaseId, 3, motors, frames, 1e-4), EncodeStatus::kOk);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(frames[3].dlc, 4);  // 24 bytes: 7 + 7 + 7 + 3
+  // Motor 5 (1.0) is 10000 counts, little-endian in stream bytes 10, 11.
+  EXPECT_EQ(frames[1].data[1 + 3], 10000 & 0xFF);
+  EXPECT_EQ(frames[1].data[1 + 4], 10000 >> 8);
+  SegmentAssembler assembler(kCommandBaseId, motors.size(), 1e-4);
+  ASSERT_EQ(feed_all(assembler, frames), FeedStatus::kComplete);
+  for (std::size_t i = 0; i < motors.size(); ++i) {
+    EXPECT_NEAR(assembler.vector()[i], motors[i], 0.5e-4 + 1e-12) << "motor " << i;
+  }
+  // A coarser scale: 1e-3 per count, +-32.767 units.
+  ASSERT_EQ(encode_joints(kStateBaseId, 0, std::vector<double>{30.0, -30.0}, frames, 1e-3),
+            EncodeStatus::kOk);
+  SegmentAssembler coarse(kStateBaseId, 2, 1e-3);
+  ASSERT_EQ(feed_all(coarse, frames), FeedStatus::kComplete);
+  EXPECT_NEAR(coarse.vector()[0], 30.0, 0.5e-3);
+  EXPECT_NEAR(coarse.vector()[1], -30.0, 0.5e-3);
+}
+
+TEST(EncodeJoints, RefusesValuesBeyondTheInt16RangeOfTheScaleOrABrokenScale) {
+  std::vector<Frame> frames;
+  EXPECT_EQ(encode_joints(kCommandBaseId, 0, std::vector<double>{3.3}, frames, 1e-4),
+            EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode_joints(kCommandBaseId, 0, std::vector<double>{3.3}, frames, 1e-3),
+            EncodeStatus::kOk);
+  EXPECT_EQ(encode_joints(kCommandBaseId, 0, std::vector<double>{0.0}, frames, 0.0),
+            EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode_joints(kCommandBaseId, 0, std::vector<double>{0.0}, frames, -1e-4),
+            EncodeStatus::kOutOfRange);
+  EXPECT_EQ(encode_joints(kCommandBaseId, 0, std::vector<double>{0.0}, frames,
+                          std::numeric_limits<double>::quiet_NaN()),
+            EncodeStatus::kOutOfRange);
+  EXPECT_TRUE(frames.empty());
+}
+
 TEST(SegmentAssembler, IgnoresErrorFrames) {
   SegmentAssembler a(kStateBaseId, 13);
   Frame err;

@@ -2,11 +2,13 @@
 // The hand protocol's codec, version 2 (docs/can-protocol.md): joint vectors and heartbeats.
 // Pure code.
 //
-// A vector of N joints travels as int16 little-endian in units of 0.1 mrad, packed as a byte
-// stream of 2N bytes over ceil(2N / 7) segment frames with ids base+0, base+1, ...; byte 0 of
-// every segment is the vector's 8-bit sequence counter, bytes 1..7 carry the stream. The last
-// segment is the commit: the receiver applies the vector only when every segment of one
-// sequence number arrived in order. 13 SAH joints -> 4 frames, 12 ADAPT motors -> 4 frames.
+// A vector of N joints travels as int16 little-endian counts of a unit the hand profile fixes
+// (its can_scale: 0.1 mrad for the SAH's joints in rad, 1e-4 for the ADAPT's motor commands
+// 0..1), packed as a byte stream of 2N bytes over ceil(2N / 7) segment frames with ids
+// base+0, base+1, ...; byte 0 of every segment is the vector's 8-bit sequence counter, bytes
+// 1..7 carry the stream. The last segment is the commit: the receiver applies the vector only
+// when every segment of one sequence number arrived in order. 13 SAH joints -> 4 frames,
+// 12 ADAPT motors -> 4 frames.
 
 #include <cstddef>
 #include <cstdint>
@@ -22,8 +24,9 @@ constexpr std::uint32_t kCommandBaseId = 0x100;    // host -> hand: joint setpoi
 constexpr std::uint32_t kStateBaseId = 0x180;      // hand -> host: measured joints
 constexpr std::uint32_t kHostHeartbeatId = 0x700;  // host -> hand
 constexpr std::uint32_t kHandHeartbeatId = 0x701;  // hand -> host
-constexpr double kJointUnitRad = 1e-4;             // one count = 0.1 mrad
-constexpr double kJointLimitRad = 32767 * kJointUnitRad;
+constexpr std::int32_t kMaxCount = 32767;           // the int16 range, symmetric
+constexpr double kJointUnitRad = 1e-4;              // the default unit: one count = 0.1 mrad
+constexpr double kJointLimitRad = kMaxCount * kJointUnitRad;
 constexpr std::size_t kMaxJoints = 16;
 
 /// Number of segment frames a vector of `joint_count` joints needs.
@@ -56,6 +59,10 @@ constexpr std::uint8_t kProtocolVersion = 2;
 /// A host session number of 0: not known (a version-1 host heartbeat carries none).
 constexpr std::uint32_t kNoSession = 0;
 
+/// A hand profile id of 0: not announced (a hand heartbeat of DLC 3, from a hand that
+/// predates profiles: an SAH hand).
+constexpr std::uint8_t kNoProfile = 0;
+
 struct Heartbeat {
   std::uint8_t counter = 0;  // +1 per heartbeat
   std::uint8_t state = 0;    // HostState (host) or HandCondition (hand)
@@ -64,23 +71,33 @@ struct Heartbeat {
   /// its previous run's). A hand resets its sequence expectation when it changes.
   /// kNoSession from a version-1 host, and in hand heartbeats.
   std::uint32_t session = kNoSession;
+  /// Hand only: the id of the hand profile it runs (docs/hands.md; 1 SAH, 2 ADAPT) and its
+  /// joint count, 1..kMaxJoints. kNoProfile (and joint_count 0) from a hand that does not
+  /// announce one, and in host heartbeats.
+  std::uint8_t profile_id = kNoProfile;
+  std::uint8_t joint_count = 0;
 };
 
 /// Host heartbeat: id 0x700, DLC 6 (counter, HostState, session as u32 little-endian).
-/// Hand heartbeat: id 0x701, DLC 3 (counter, HandCondition, HandError).
+/// Hand heartbeat: id 0x701, DLC 5 (counter, HandCondition, HandError, profile id, joint
+/// count) when profile_id is set, else DLC 3 (the first three only).
 Frame encode_heartbeat(std::uint32_t id, const Heartbeat& hb);
 /// nullopt when the frame is not a heartbeat of that id with the right DLC, or a field is out
 /// of range. A version-1 host heartbeat (DLC 2: counter, HostState) decodes with session
-/// kNoSession; a version-2 one with session 0 is malformed.
+/// kNoSession; a version-2 one with session 0 is malformed. A hand heartbeat of DLC 3 decodes
+/// with kNoProfile; one of DLC 5 with profile id 0 or a joint count outside 1..kMaxJoints is
+/// malformed.
 [[nodiscard]] std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame);
 
 enum class EncodeStatus { kOk, kOutOfRange, kTooManyJoints };
 
-/// Encodes `joints` (rad) into segment frames starting at `base_id`. Values must be finite and
-/// within +-kJointLimitRad; the caller saturates to the joint limits first.
+/// Encodes `joints` into segment frames starting at `base_id`, as counts of `unit` (rad per
+/// count by default; a hand profile's can_scale, > 0). Values must be finite and within
+/// +-kMaxCount * unit; the caller saturates to the joint limits first. Allocation-free once
+/// `frames` has the capacity of a vector's segments.
 [[nodiscard]] EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
                                          std::span<const double> joints,
-                                         std::vector<Frame>& frames);
+                                         std::vector<Frame>& frames, double unit = kJointUnitRad);
 
 enum class FeedStatus {
   kIncomplete,  // segment accepted, more to come
@@ -90,18 +107,20 @@ enum class FeedStatus {
   kOutOfOrder,  // a segment arrived without its predecessors, or with another seq
 };
 
-/// Reassembles one joint vector from its segments. Not thread-safe.
+/// Reassembles one joint vector from its segments. Not thread-safe; feed() allocates nothing.
 class SegmentAssembler {
  public:
-  SegmentAssembler(std::uint32_t base_id, std::size_t joint_count);
+  /// `unit`: what one count is (rad by default; a hand profile's can_scale, > 0).
+  SegmentAssembler(std::uint32_t base_id, std::size_t joint_count, double unit = kJointUnitRad);
   [[nodiscard]] FeedStatus feed(const Frame& frame);
   std::uint8_t seq() const { return seq_; }
-  /// The last complete vector in rad; valid after feed() returned kComplete.
+  /// The last complete vector, counts times the unit; valid after feed() returned kComplete.
   const std::vector<double>& vector() const { return joints_; }
 
  private:
   std::uint32_t base_id_;
   std::size_t joint_count_;
+  double unit_;
   std::size_t segments_;
   std::size_t next_ = 0;  // index of the segment expected next
   std::uint8_t seq_ = 0;
