@@ -25,6 +25,8 @@ target_compile_definitions(unit_config_mapping_config PRIVATE
 teleop_test(unit_config_bus_config SOURCES config/bus_config_test.cpp LIBS teleop::config)
 teleop_test(unit_config_arm_config SOURCES config/arm_config_test.cpp LIBS teleop::config)
 target_compile_definitions(unit_config_arm_config PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+teleop_test(unit_config_hand_profile SOURCES config/hand_profile_test.cpp LIBS teleop::config)
+target_compile_definitions(unit_config_hand_profile PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # mapping
 teleop_test(unit_mapping_joint_space SOURCES mapping/joint_space_test.cpp LIBS teleop::mapping)
