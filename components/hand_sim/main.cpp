@@ -1,12 +1,14 @@
-// teleop-hand-sim: the SIMULATED hand at the far end of the CAN bus (docs/can-protocol.md).
-// It applies complete setpoint vectors whose sequence number is newer than the last (any
-// number, for the first vector of a new host session: a host heartbeat with another session)
-// and whose values lie in the joint ranges, moves each joint toward its setpoint at a bounded
-// speed (the distal joints follow the medium ones in the hardware, so they are not
-// modelled), answers each applied command with its state (at most one state per
-// min_state_period_ms), sends its state every state_period_ms when idle, and a heartbeat.
-// Without host heartbeats for host_timeout_ms it holds where it is. No DDS: it talks CAN
-// only, as the real hand does.
+// teleop-hand-sim: the SIMULATED hand at the far end of the CAN bus (docs/can-protocol.md),
+// of a hand profile (--hand sah|adapt|FILE, docs/hands.md; the SAH by default): an SAH's 13
+// joints (the distal joints follow the medium ones in the hardware, so they are not
+// modelled), or an ADAPT's 12 servo motors. It applies complete setpoint vectors whose
+// sequence number is newer than the last (any number, for the first vector of a new host
+// session: a host heartbeat with another session) and whose values lie in the joint ranges,
+// moves each joint toward its setpoint through the profile's first-order lag and speed limit
+// (teleop::hand::SimulatedJoints), answers each applied command with its measured joints (at
+// most one state per min_state_period_ms), sends its state every state_period_ms when idle,
+// and a heartbeat announcing its profile. Without host heartbeats for host_timeout_ms it
+// holds where it is. No DDS: it talks CAN only, as the real hand does.
 //
 // Fault injection (flags), for the tests of the host's fail-safe behaviour:
 //   --stop-heartbeat-after S   stop sending heartbeats S s after start
@@ -14,6 +16,7 @@
 //   --bus-off-at S --bus-off-for D   (udp bus only) send a simulated bus-off error frame at
 //                              S s, and "controller restarted" D s later
 //   --freeze-after S           from S s on the joints stop following (the hand reports kFrozen)
+//   --no-profile-announce      the 3-byte heartbeat of a hand that predates profiles
 
 #include <algorithm>
 #include <array>
@@ -25,18 +28,21 @@
 #include "teleop/can/codec.hpp"
 #include "teleop/config/bus_config.hpp"
 #include "teleop/config/config_node.hpp"
+#include "teleop/config/hand_profile.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
-#include "teleop/hand/sah.hpp"
+#include "teleop/hand/profile.hpp"
+#include "teleop/hand/simulated_joints.hpp"
 
 namespace teleop::hand_sim {
 namespace {
 
 struct HandSimConfig {
-  std::array<hand::Range, hand::kSahJointCount> joint_ranges = hand::sah_joint_ranges();  // rad
-  double range_tolerance_rad = 0.01;   // setpoints this far beyond a range are still clamped
-  double max_speed_rad_s = 6.0;        // joint speed limit, rad/s
+  hand::HandProfile profile = hand::sah_profile();  // joints, ranges, speeds, lag, CAN scale
+  double range_tolerance = 0.01;  // profile units: setpoints this far beyond a range are clamped
+  std::optional<double> max_speed;         // units/s, every joint; default: the profile's
+  std::optional<double> time_constant_ms;  // the joints' lag, ms; default: the profile's
   double state_period_ms = 10.0;       // state frames when no command arrives, ms
   double min_state_period_ms = 0.0;    // at most one state per this, ms; 0: one per command
                                        // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
@@ -52,14 +58,35 @@ struct Faults {
   std::optional<double> bus_off_at_s;
   double bus_off_for_s = 0.5;
   std::optional<double> freeze_after_s;
+  bool announce_profile = true;
 };
 
-HandSimConfig load_config(const std::string& path) {
+HandSimConfig load_config(const std::string& path, const hand::HandProfile& profile) {
   HandSimConfig c;
+  c.profile = profile;
   if (path.empty()) return c;
   config::ConfigNode root = config::ConfigNode::load_file(path);
-  root.get<double>("range_tolerance_rad", c.range_tolerance_rad, config::in_range(0.0, 0.5));
-  root.get<double>("max_speed_rad_s", c.max_speed_rad_s, config::in_range(0.01, 100.0));
+  if (profile.units == hand::JointUnits::kRad) {
+    root.get<double>("range_tolerance_rad", c.range_tolerance, config::in_range(0.0, 0.5));
+    double speed = 0.0;
+    if (root.has("max_speed_rad_s")) {
+      root.get<double>("max_speed_rad_s", speed, config::in_range(0.01, 100.0));
+      c.max_speed = speed;
+    }
+  } else {
+    for (const char* key : {"range_tolerance_rad", "max_speed_rad_s"}) {
+      if (root.has(key)) {
+        root.fail(key, "a value in rad",
+                  "no rad key for hand profile '" + profile.name +
+                      "' (motor units): its speed limits are in its profile (--hand FILE)");
+      }
+    }
+  }
+  if (root.has("time_constant_ms")) {
+    double tau = 0.0;
+    root.get<double>("time_constant_ms", tau, config::in_range(0.0, 10000.0));
+    c.time_constant_ms = tau;
+  }
   root.get<double>("state_period_ms", c.state_period_ms, config::in_range(1.0, 10000.0));
   root.get<double>("min_state_period_ms", c.min_state_period_ms, config::in_range(0.0, 1000.0));
   root.get<double>("heartbeat_period_ms", c.heartbeat_period_ms, config::in_range(1.0, 10000.0));
@@ -75,15 +102,15 @@ class HandSimComponent {
       : config_(config),
         faults_(faults),
         bus_(can::open_bus(config.can, can::BusEnd::kHand, domain)),
-        assembler_(can::kCommandBaseId, hand::kSahJointCount) {
-    for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j] = config.joint_ranges[j].min;
-    setpoint_ = joints_;
-  }
+        assembler_(can::kCommandBaseId, config.profile.joint_count(), config.profile.can_scale),
+        joints_(config.profile, config.time_constant_ms, config.max_speed) {}
   HandSimComponent(const HandSimComponent&) = delete;
   HandSimComponent& operator=(const HandSimComponent&) = delete;
 
   void run() {
-    log::info("SIMULATED hand on ", bus_->describe());
+    log::info("SIMULATED hand, profile ", config_.profile.describe(), ", lag ",
+              joints_.time_constant_s() * 1e3, " ms, on ", bus_->describe(),
+              faults_.announce_profile ? "" : "; heartbeats without the profile");
     start_ns_ = monotonic_ns();
     last_update_ns_ = start_ns_;
     last_host_heartbeat_ns_ = start_ns_;
@@ -100,7 +127,7 @@ class HandSimComponent {
       if (now - last_host_heartbeat_ns_ > period(config_.host_timeout_ms) && !host_lost_) {
         host_lost_ = true;  // hold where we are until the host speaks again
         integrate();
-        setpoint_ = joints_;
+        joints_.hold();
         error_ = can::HandError::kHostHeartbeatLost;
         log::warn("no host heartbeat for ", config_.host_timeout_ms, " ms: holding");
       }
@@ -114,9 +141,13 @@ class HandSimComponent {
           const can::HandCondition condition = error_ == can::HandError::kFrozen
                                                    ? can::HandCondition::kFault
                                                    : can::HandCondition::kOk;
-          (void)bus_->send(can::encode_heartbeat(
-              can::kHandHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(condition),
-                                      static_cast<std::uint8_t>(error_)}));
+          can::Heartbeat hb{heartbeat_counter_++, static_cast<std::uint8_t>(condition),
+                            static_cast<std::uint8_t>(error_)};
+          if (faults_.announce_profile) {
+            hb.profile_id = config_.profile.id;
+            hb.joint_count = static_cast<std::uint8_t>(config_.profile.joint_count());
+          }
+          (void)bus_->send(can::encode_heartbeat(can::kHandHeartbeatId, hb));
         }
         next_heartbeat = now + period(config_.heartbeat_period_ms);
       }
@@ -134,7 +165,7 @@ class HandSimComponent {
     const std::int64_t now = monotonic_ns();
     const bool setpoint_frame =
         !frame.is_error() && frame.id >= can::kCommandBaseId &&
-        frame.id < can::kCommandBaseId + can::segment_count(hand::kSahJointCount);
+        frame.id < can::kCommandBaseId + can::segment_count(config_.profile.joint_count());
     if (setpoint_frame && dropped_ < static_cast<std::uint64_t>(faults_.drop_frames) &&
         applied_ >= static_cast<std::uint64_t>(faults_.drop_after_commands)) {
       ++dropped_;
@@ -168,18 +199,15 @@ class HandSimComponent {
     }
     const auto& v = assembler_.vector();
     for (std::size_t j = 0; j < v.size(); ++j) {
-      const auto& r = config_.joint_ranges[j];
-      if (v[j] < r.min - config_.range_tolerance_rad ||
-          v[j] > r.max + config_.range_tolerance_rad) {
+      const auto& r = config_.profile.joints[j].range;
+      if (v[j] < r.min - config_.range_tolerance || v[j] > r.max + config_.range_tolerance) {
         ++refused_range_;
         error_ = can::HandError::kSetpointOutOfRange;
         return;
       }
     }
     integrate();
-    for (std::size_t j = 0; j < setpoint_.size(); ++j) {
-      setpoint_[j] = std::clamp(v[j], config_.joint_ranges[j].min, config_.joint_ranges[j].max);
-    }
+    joints_.set_setpoint(v);  // clamped into the ranges
     last_seq_ = assembler_.seq();
     have_applied_ = true;
     host_lost_ = false;
@@ -188,7 +216,7 @@ class HandSimComponent {
     state_pending_ = true;  // sent below, as soon as min_state_period_ms allows
   }
 
-  /// Moves every joint toward its setpoint at most max_speed since the last update.
+  /// Moves every joint toward its setpoint for the time since the last update.
   void integrate() {
     const std::int64_t now = monotonic_ns();
     if (faults_.freeze_after_s && elapsed_s(now) >= *faults_.freeze_after_s) {
@@ -196,17 +224,15 @@ class HandSimComponent {
       last_update_ns_ = now;
       return;
     }
-    const double step = config_.max_speed_rad_s * static_cast<double>(now - last_update_ns_) * 1e-9;
+    joints_.advance(static_cast<double>(now - last_update_ns_) * 1e-9);
     last_update_ns_ = now;
-    for (std::size_t j = 0; j < joints_.size(); ++j) {
-      joints_[j] += std::clamp(setpoint_[j] - joints_[j], -step, step);
-    }
   }
 
   void send_state(std::uint8_t seq) {
     last_state_ns_ = monotonic_ns();
     state_pending_ = false;
-    if (can::encode_joints(can::kStateBaseId, seq, joints_, frames_) != can::EncodeStatus::kOk) {
+    if (can::encode_joints(can::kStateBaseId, seq, joints_.position().span(), frames_,
+                           config_.profile.can_scale) != can::EncodeStatus::kOk) {
       return;
     }
     for (const can::Frame& f : frames_) (void)bus_->send(f);
@@ -238,8 +264,7 @@ class HandSimComponent {
   Faults faults_;
   std::unique_ptr<can::Bus> bus_;
   can::SegmentAssembler assembler_;
-  std::array<double, hand::kSahJointCount> joints_{};    // measured, rad
-  std::array<double, hand::kSahJointCount> setpoint_{};  // rad
+  hand::SimulatedJoints joints_;  // measured and setpoint, in the profile's units
   std::vector<can::Frame> frames_;
   std::int64_t start_ns_ = 0, last_update_ns_ = 0, last_state_ns_ = 0;
   std::int64_t last_host_heartbeat_ns_ = 0;
@@ -261,7 +286,7 @@ class HandSimComponent {
 int main(int argc, char** argv) {
   using namespace teleop;
   using namespace teleop::hand_sim;
-  CLI::App cli{"teleop-hand-sim: a SIMULATED SAH hand at the far end of the CAN bus"};
+  CLI::App cli{"teleop-hand-sim: a SIMULATED hand (SAH, ADAPT, ...) at the far end of the CAN bus"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
   Faults faults;
@@ -282,8 +307,15 @@ int main(int argc, char** argv) {
   cli.add_option("--freeze-after", faults.freeze_after_s,
                  "fault: joints stop following S s after start")
       ->check(CLI::NonNegativeNumber);
+  cli.add_flag("!--no-profile-announce", faults.announce_profile,
+               "send the 3-byte heartbeat of a hand that predates profiles (taken for an SAH)");
+  std::string hand_profile;
+  cli.add_option("--hand", hand_profile,
+                 "the hand to simulate: a built-in profile (sah, the default; adapt) or a "
+                 "profile file (config/hands/*.yaml, docs/hands.md)");
   return app::run(cli, argc, argv, "hand-sim", common, [&] {
-    const HandSimConfig config = load_config(common.config);
+    const HandSimConfig config =
+        load_config(common.config, config::resolve_hand_profile(hand_profile));
     HandSimComponent sim(config, faults, common.domain);
     sim.run();
     return app::kExitOk;

@@ -44,6 +44,7 @@ teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can
 # hand
 teleop_test(unit_hand_sah SOURCES hand/sah_test.cpp LIBS teleop::hand)
 teleop_test(unit_hand_server_core SOURCES hand/hand_server_core_test.cpp LIBS teleop::hand)
+teleop_test(unit_hand_simulated_joints SOURCES hand/simulated_joints_test.cpp LIBS teleop::hand)
 
 # synthetic
 teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)

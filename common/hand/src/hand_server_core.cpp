@@ -31,36 +31,41 @@ HandServerCore::HandServerCore(const HandServerCoreConfig& config, std::uint32_t
     : config_(config),
       session_(session),
       sink_(sink),
-      state_assembler_(can::kStateBaseId, kSahJointCount),
+      state_assembler_(can::kStateBaseId, config.profile.joint_count(), config.profile.can_scale),
+      measured_(config.profile.joint_count()),
       last_hand_heartbeat_ns_(now_ns),
+      ramp_(config.profile.joint_count()),
+      safe_pose_(config.profile.joint_count()),
       last_tick_ns_(now_ns),
       last_state_published_ns_(now_ns) {
   // Preconditions of the caller's validated configuration; broken ones are bugs, in every
   // build type.
-  if (session == can::kNoSession || !(config.safe_pose_speed_rad_s > 0.0) ||
+  if (session == can::kNoSession || check_hand_profile(config.profile) ||
       !(config.heartbeat_period_ms > 0.0) || !(config.state_period_ms > 0.0)) {
     std::abort();
   }
-  for (std::size_t j = 0; j < kSahJointCount; ++j) {
-    const Range& lim = config_.joint_limits[j];
-    if (!(lim.min < lim.max) || lim.min < -can::kJointLimitRad || lim.max > can::kJointLimitRad) {
-      std::abort();
-    }
-    measured_[j] = lim.min;
-    config_.safe_pose_rad[j] = std::clamp(config_.safe_pose_rad[j], lim.min, lim.max);
+  for (std::size_t j = 0; j < measured_.size(); ++j) {
+    measured_[j] = config_.profile.joints[j].range.min;
+    safe_pose_[j] = config_.profile.joints[j].safe;
   }
+  frames_.reserve(can::kMaxSegments);
 }
 
 CommandResult HandServerCore::command(const HandCommandInput& cmd, std::int64_t now_ns) {
-  bool finite = cmd.joints.size() == kSahJointCount;
+  const HandProfile& profile = config_.profile;
+  bool finite = cmd.joints.size() == profile.joint_count();
   for (double v : cmd.joints) finite = finite && std::isfinite(v);
   if (!finite) {
     ++counters_.refused;
     return CommandResult::kRefused;
   }
-  SahJoints setpoint{};
+  if (!profile.accepts(cmd.mode)) {
+    ++counters_.refused;
+    return CommandResult::kRefusedMode;
+  }
+  JointVector setpoint(profile.joint_count());
   for (std::size_t j = 0; j < setpoint.size(); ++j) {
-    const Range& lim = config_.joint_limits[j];
+    const Range& lim = profile.joints[j].range;
     setpoint[j] = std::clamp(cmd.joints[j], lim.min, lim.max);
     if (setpoint[j] != cmd.joints[j]) ++counters_.saturated;
   }
@@ -76,6 +81,10 @@ CommandResult HandServerCore::command(const HandCommandInput& cmd, std::int64_t 
     ++counters_.held_back_other_host;
     return CommandResult::kHeldBackOtherHost;
   }
+  if (!hand_matches_) {
+    ++counters_.held_back_hand;
+    return CommandResult::kHeldBackHand;
+  }
   if (!send_setpoint(setpoint, {cmd.seq, cmd.origin_stamp_ns, 0, 0, true, false}, now_ns)) {
     return CommandResult::kHeldBackBusOff;
   }
@@ -83,7 +92,7 @@ CommandResult HandServerCore::command(const HandCommandInput& cmd, std::int64_t 
   return CommandResult::kSent;
 }
 
-bool HandServerCore::send_setpoint(const SahJoints& setpoint, const InFlight& what,
+bool HandServerCore::send_setpoint(const JointVector& setpoint, const InFlight& what,
                                    std::int64_t now_ns) {
   if (bus_off_) {
     ++counters_.held_back;
@@ -94,7 +103,8 @@ bool HandServerCore::send_setpoint(const SahJoints& setpoint, const InFlight& wh
   const auto seq8 = static_cast<std::uint8_t>(next_seq8_++);
   // Saturated values are within the joint limits, which the loader keeps within the codec's
   // range: a refusal here is a broken invariant, not an input error.
-  if (can::encode_joints(can::kCommandBaseId, seq8, setpoint, frames_) != can::EncodeStatus::kOk) {
+  if (can::encode_joints(can::kCommandBaseId, seq8, setpoint.span(), frames_,
+                         config_.profile.can_scale) != can::EncodeStatus::kOk) {
     std::abort();
   }
   InFlight& entry = in_flight_[seq8];
@@ -123,6 +133,12 @@ void HandServerCore::on_frame(const can::Frame& frame, std::int64_t now_ns) {
     last_hand_heartbeat_ns_ = now_ns;
     hand_condition_ = static_cast<can::HandCondition>(hb->state);
     hand_error_ = static_cast<can::HandError>(hb->error);
+    hand_announcement_ = HandAnnouncement{hb->profile_id, hb->joint_count};
+    // A hand that announces nothing predates profiles: an SAH (13 joints).
+    const std::uint8_t id = hb->profile_id == can::kNoProfile ? kSahProfileId : hb->profile_id;
+    const std::size_t count =
+        hb->profile_id == can::kNoProfile ? kSahJointCount : std::size_t{hb->joint_count};
+    hand_matches_ = id == config_.profile.id && count == config_.profile.joint_count();
     return;
   }
   if (const auto hb = can::decode_heartbeat(can::kHostHeartbeatId, frame)) {
@@ -177,7 +193,8 @@ HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
   if (now_ns - last_hand_heartbeat_ns_ > ns(config_.hand_heartbeat_timeout_ms) ||
       hand_condition_ == can::HandCondition::kFault ||
       hand_error_ == can::HandError::kHostHeartbeatLost ||
-      hand_error_ == can::HandError::kFrozen || other_host_present(now_ns)) {
+      hand_error_ == can::HandError::kFrozen || other_host_present(now_ns) ||
+      (hand_announcement_ && !hand_matches_)) {
     return HandServerStatus::kFault;
   }
   if (!have_command_) return HandServerStatus::kNoCommand;
@@ -216,16 +233,17 @@ void HandServerCore::safe_pose_step(double dt_s, std::int64_t now_ns) {
     if (!have_measured_) return;
     ramping_ = true;
     for (std::size_t j = 0; j < ramp_.size(); ++j) {
-      ramp_[j] = std::clamp(measured_[j], config_.joint_limits[j].min, config_.joint_limits[j].max);
+      const Range& lim = config_.profile.joints[j].range;
+      ramp_[j] = std::clamp(measured_[j], lim.min, lim.max);
     }
     next_safe_resend_ns_ = now_ns;
   }
   const InFlight what{confirmed_command_seq_, 0, 0, 0, true, false};
-  if (ramp_ != config_.safe_pose_rad) {
+  if (!(ramp_ == safe_pose_)) {
     // Each step stays within the joint limits: both ends are inside them.
-    const double step = config_.safe_pose_speed_rad_s * dt_s;
+    const double step = config_.profile.safe_pose_speed * dt_s;
     for (std::size_t j = 0; j < ramp_.size(); ++j) {
-      ramp_[j] += std::clamp(config_.safe_pose_rad[j] - ramp_[j], -step, step);
+      ramp_[j] += std::clamp(safe_pose_[j] - ramp_[j], -step, step);
     }
   } else if (now_ns < next_safe_resend_ns_) {
     return;  // there: sent again every heartbeat period, for a hand that missed it
@@ -233,6 +251,10 @@ void HandServerCore::safe_pose_step(double dt_s, std::int64_t now_ns) {
   next_safe_resend_ns_ = now_ns + ns(config_.heartbeat_period_ms);
   if (other_host_present(now_ns)) {
     ++counters_.held_back_other_host;
+    return;
+  }
+  if (!hand_matches_) {
+    ++counters_.held_back_hand;
     return;
   }
   (void)send_setpoint(ramp_, what, now_ns);
@@ -259,7 +281,7 @@ void HandServerCore::publish(const InFlight& applied, bool from_hand, std::uint8
   r.status = status(now_ns);
   r.applied_command_seq = applied.command_seq;
   r.origin_stamp_ns = applied.valid ? applied.origin_stamp_ns : 0;
-  r.joints_rad = measured_;
+  r.joints = measured_;
   r.from_hand = from_hand;
   r.can_seq = can_seq;
   ++counters_.states_published;

@@ -29,6 +29,8 @@ const char* command_mode_name(CommandMode mode) {
       return "gesture";
     case CommandMode::kDirect:
       return "direct";
+    case CommandMode::kUnknown:
+      break;
   }
   return "unknown";
 }

@@ -1,6 +1,7 @@
 // The hand server's control core, driven deterministically: time is an argument, the CAN
 // frames go to a small hand model in this file that answers with the real codec, and every
-// row of the state table of docs/can-protocol.md is checked. No sleeps, no processes.
+// row of the state table of docs/can-protocol.md is checked, for both built-in hand profiles
+// (the SAH's 13 joints in rad, the ADAPT's 12 motors 0..1: TEST_P). No sleeps, no processes.
 
 #include "teleop/hand/hand_server_core.hpp"
 
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "teleop/can/codec.hpp"
+#include "teleop/hand/profile.hpp"
 #include "teleop/hand/sah.hpp"
 
 namespace teleop::hand {
@@ -23,20 +25,25 @@ namespace {
 constexpr std::int64_t kMs = 1'000'000;  // ns
 constexpr std::uint32_t kSession = 0x5E551011;
 
-/// A hand at the far end of the bus: applies complete setpoint vectors whose sequence number
-/// is newer than the last one it applied (any number after a new host session, if it honours
-/// sessions, as protocol version 2 says), moves there at once, and answers each applied one
-/// with its state frames. Heartbeats on request.
+/// A hand at the far end of the bus, of a profile: applies complete setpoint vectors whose
+/// sequence number is newer than the last one it applied (any number after a new host
+/// session, if it honours sessions, as protocol version 2 says), moves there at once, and
+/// answers each applied one with its state frames. Heartbeats on request, announcing its
+/// profile (or not: a hand that predates profiles).
 class ModelHand {
  public:
   /// `left_over_seq`: the last number it applied for an earlier host, if any.
   explicit ModelHand(bool honours_sessions = true,
-                     std::optional<std::uint8_t> left_over_seq = std::nullopt)
+                     std::optional<std::uint8_t> left_over_seq = std::nullopt,
+                     const HandProfile& profile = sah_profile(), bool announces = true)
       : honours_sessions_(honours_sessions),
         last_seq_(left_over_seq.value_or(255)),
-        have_applied_(left_over_seq.has_value()) {
-    const auto ranges = sah_joint_ranges();
-    for (std::size_t j = 0; j < kSahJointCount; ++j) joints_[j] = ranges[j].min;
+        have_applied_(left_over_seq.has_value()),
+        profile_(profile),
+        announces_(announces),
+        assembler_(can::kCommandBaseId, profile.joint_count(), profile.can_scale),
+        joints_(profile.joint_count()) {
+    for (std::size_t j = 0; j < joints_.size(); ++j) joints_[j] = profile.joints[j].range.min;
   }
 
   /// A frame from the host; the hand's answer frames are appended to `out`.
@@ -55,27 +62,32 @@ class ModelHand {
     if (!applying_ || (have_applied_ && !can::seq_newer(assembler_.seq(), last_seq_))) return;
     last_seq_ = assembler_.seq();
     have_applied_ = true;
-    std::copy_n(assembler_.vector().begin(), kSahJointCount, joints_.begin());
+    std::copy_n(assembler_.vector().begin(), joints_.size(), joints_.begin());
     ++applied_;
     state(out);
   }
   /// Its state frames, carrying the number of the vector it applied last.
   void state(std::vector<can::Frame>& out) const {
     std::vector<can::Frame> frames;
-    EXPECT_EQ(can::encode_joints(can::kStateBaseId, last_seq_, joints_, frames),
+    EXPECT_EQ(can::encode_joints(can::kStateBaseId, last_seq_, joints_, frames,
+                                 profile_.can_scale),
               can::EncodeStatus::kOk);
     out.insert(out.end(), frames.begin(), frames.end());
   }
   can::Frame heartbeat(can::HandCondition condition = can::HandCondition::kOk,
                        can::HandError error = can::HandError::kNone) {
-    return can::encode_heartbeat(can::kHandHeartbeatId,
-                                 {counter_++, static_cast<std::uint8_t>(condition),
-                                  static_cast<std::uint8_t>(error)});
+    can::Heartbeat hb{counter_++, static_cast<std::uint8_t>(condition),
+                      static_cast<std::uint8_t>(error)};
+    if (announces_) {
+      hb.profile_id = profile_.id;
+      hb.joint_count = static_cast<std::uint8_t>(profile_.joint_count());
+    }
+    return can::encode_heartbeat(can::kHandHeartbeatId, hb);
   }
 
   /// false: the setpoints still arrive but none is applied (a hand that stopped listening).
   void set_applying(bool applying) { applying_ = applying; }
-  const SahJoints& joints() const { return joints_; }
+  const std::vector<double>& joints() const { return joints_; }
   std::uint64_t applied() const { return applied_; }
   std::uint64_t vectors_received() const { return vectors_received_; }
   std::uint64_t host_heartbeats() const { return host_heartbeats_; }
@@ -87,9 +99,11 @@ class ModelHand {
   std::uint8_t last_seq_;
   bool have_applied_;
   bool applying_ = true;
+  HandProfile profile_;
+  bool announces_;
   std::uint32_t session_ = can::kNoSession, last_host_session_ = can::kNoSession;
-  can::SegmentAssembler assembler_{can::kCommandBaseId, kSahJointCount};
-  SahJoints joints_{};
+  can::SegmentAssembler assembler_;
+  std::vector<double> joints_;
   std::uint8_t counter_ = 0;
   std::uint64_t applied_ = 0, vectors_received_ = 0, host_heartbeats_ = 0;
 };
@@ -114,18 +128,51 @@ class Recorder : public HandServerSink {
 };
 
 /// A core, a hand, a bus between them that delivers every frame at once, and a clock that
-/// moves only when the test says so.
-class HandServerCoreTest : public ::testing::Test {
+/// moves only when the test says so. The parameter is the built-in profile of both ends.
+class HandServerCoreTest : public ::testing::TestWithParam<std::string> {
  protected:
-  /// `idle_state`: the hand reports its joints once at the start, as a hand does every
-  /// state period when no command arrives (false: the core has heard no state yet).
-  void start(const HandServerCoreConfig& config = {}, ModelHand hand = ModelHand(),
-             bool idle_state = true) {
+  HandServerCoreTest()
+      : profile_(*builtin_hand_profile(GetParam())),
+        kGood(profile_.joint_count(), 0.2),
+        hand_(model()) {}
+
+  /// The default configuration, for this test's profile.
+  HandServerCoreConfig cfg() const {
+    HandServerCoreConfig c;
+    c.profile = profile_;
+    return c;
+  }
+  /// A hand of this test's profile.
+  ModelHand model(bool honours_sessions = true,
+                  std::optional<std::uint8_t> left_over_seq = std::nullopt) const {
+    return ModelHand(honours_sessions, left_over_seq, profile_);
+  }
+  std::size_t n() const { return profile_.joint_count(); }
+  std::vector<Range> ranges() const {
+    std::vector<Range> r;
+    for (const auto& j : profile_.joints) r.push_back(j.range);
+    return r;
+  }
+  /// Every joint's safe pose `value`, clamped into its range.
+  static void set_safe_pose(HandServerCoreConfig& c, double value) {
+    for (auto& j : c.profile.joints) j.safe = std::clamp(value, j.range.min, j.range.max);
+  }
+
+  /// The hand heartbeats at once (as it does every 100 ms) unless told not to, and with
+  /// `idle_state` reports its joints once, as a hand does every state period when no command
+  /// arrives (false: the core has heard no state yet).
+  void start(const HandServerCoreConfig& config, ModelHand hand, bool idle_state = true) {
     config_ = config;
     hand_ = hand;
     core_ = std::make_unique<HandServerCore>(config_, kSession, now_, out_);
+    if (hand_heartbeats_) {
+      last_hand_heartbeat_ = now_;
+      core_->on_frame(hand_.heartbeat(hand_condition_, hand_error_), now_);
+    }
     if (idle_state) hand_reports_state();
   }
+  void start(const HandServerCoreConfig& config) { start(config, model()); }
+  void start() { start(cfg(), model()); }
   /// The hand's state frames (its current joints and number), delivered to the core now.
   void hand_reports_state() {
     std::vector<can::Frame> idle;
@@ -153,20 +200,22 @@ class HandServerCoreTest : public ::testing::Test {
     core_->tick(now_);
     pump();
   }
-  /// A command at now_, and the hand's answer.
+  /// A command at now_ (in the profile's first mode unless `mode` says otherwise), and the
+  /// hand's answer.
   CommandResult command(std::uint64_t seq, const std::vector<double>& joints,
-                        std::int64_t origin = 0) {
+                        std::int64_t origin = 0, std::optional<CommandMode> mode = std::nullopt) {
     out_.now_ns = now_;
-    const CommandResult r = core_->command(
-        {seq, origin == 0 ? 1000 + static_cast<std::int64_t>(seq) : origin, joints}, now_);
+    const CommandResult r =
+        core_->command({seq, origin == 0 ? 1000 + static_cast<std::int64_t>(seq) : origin,
+                        mode.value_or(profile_.modes.front()), joints},
+                       now_);
     pump();
     return r;
   }
   /// Streams commands at 100 Hz for `ms` (one per 10 ms tick), joints all `value`.
   void stream_for_ms(std::int64_t ms, double value = 0.2) {
     for (std::int64_t t = 0; t < ms; t += 10) {
-      EXPECT_NE(command(next_seq_++, std::vector<double>(kSahJointCount, value)),
-                CommandResult::kRefused);
+      EXPECT_NE(command(next_seq_++, std::vector<double>(n(), value)), CommandResult::kRefused);
       step();
     }
   }
@@ -186,15 +235,16 @@ class HandServerCoreTest : public ::testing::Test {
   }
   /// Setpoint vectors the core sent since `from` (an index into out_.frames).
   std::size_t setpoints_sent_since(std::size_t from) const {
-    std::size_t n = 0;
+    std::size_t count = 0;
     for (std::size_t i = from; i < out_.frames.size(); ++i) {
-      n += out_.frames[i].frame.id == can::kCommandBaseId ? 1 : 0;
+      count += out_.frames[i].frame.id == can::kCommandBaseId ? 1 : 0;
     }
-    return n;
+    return count;
   }
   /// The last setpoint vector the core sent, decoded with the codec.
   std::vector<double> last_setpoint() const {
-    can::SegmentAssembler a(can::kCommandBaseId, kSahJointCount);
+    can::SegmentAssembler a(can::kCommandBaseId, config_.profile.joint_count(),
+                            config_.profile.can_scale);
     std::vector<double> v;
     for (const auto& s : out_.frames) {
       if (a.feed(s.frame) == can::FeedStatus::kComplete) v = a.vector();
@@ -208,6 +258,8 @@ class HandServerCoreTest : public ::testing::Test {
     return f;
   }
 
+  HandProfile profile_;
+  const std::vector<double> kGood;  // 0.2 (rad, or motor units), within every range
   HandServerCoreConfig config_;
   ModelHand hand_;
   Recorder out_;
@@ -222,9 +274,10 @@ class HandServerCoreTest : public ::testing::Test {
   std::size_t delivered_ = 0;
 };
 
-const std::vector<double> kGood(kSahJointCount, 0.2);  // rad, within every range
+INSTANTIATE_TEST_SUITE_P(BuiltInProfiles, HandServerCoreTest, ::testing::Values("sah", "adapt"),
+                         [](const auto& p) { return p.param; });
 
-TEST_F(HandServerCoreTest, ReportsNoCommandUntilTheFirstCommand) {
+TEST_P(HandServerCoreTest, ReportsNoCommandUntilTheFirstCommand) {
   start();
   run_for_ms(300);
   EXPECT_EQ(status(), HandServerStatus::kNoCommand);
@@ -233,7 +286,7 @@ TEST_F(HandServerCoreTest, ReportsNoCommandUntilTheFirstCommand) {
   EXPECT_EQ(setpoints_sent_since(0), 0u);
 }
 
-TEST_F(HandServerCoreTest, ReportsOkWithTheAppliedCommandOnceTheHandConfirmsIt) {
+TEST_P(HandServerCoreTest, ReportsOkWithTheAppliedCommandOnceTheHandConfirmsIt) {
   start();
   run_for_ms(100);
   ASSERT_EQ(command(7, kGood, 123456), CommandResult::kSent);
@@ -243,10 +296,10 @@ TEST_F(HandServerCoreTest, ReportsOkWithTheAppliedCommandOnceTheHandConfirmsIt) 
   EXPECT_EQ(s.status, HandServerStatus::kOk);
   EXPECT_EQ(s.applied_command_seq, 7u);
   EXPECT_EQ(s.origin_stamp_ns, 123456);
-  for (double v : s.joints_rad) EXPECT_NEAR(v, 0.2, 1e-4);
+  for (double v : s.joints) EXPECT_NEAR(v, 0.2, 1e-4);
 }
 
-TEST_F(HandServerCoreTest, SendsAHeartbeatWithItsSessionBeforeItsFirstSetpoint) {
+TEST_P(HandServerCoreTest, SendsAHeartbeatWithItsSessionBeforeItsFirstSetpoint) {
   start();
   ASSERT_EQ(command(1, kGood), CommandResult::kSent);  // before any tick
   ASSERT_GE(out_.frames.size(), 5u);
@@ -257,8 +310,8 @@ TEST_F(HandServerCoreTest, SendsAHeartbeatWithItsSessionBeforeItsFirstSetpoint) 
   EXPECT_EQ(out_.frames[1].frame.id, can::kCommandBaseId);
 }
 
-TEST_F(HandServerCoreTest, HeartbeatsEveryHeartbeatPeriodWithItsSession) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, HeartbeatsEveryHeartbeatPeriodWithItsSession) {
+  HandServerCoreConfig c = cfg();
   c.heartbeat_period_ms = 100.0;
   start(c);
   run_for_ms(1000);
@@ -267,8 +320,8 @@ TEST_F(HandServerCoreTest, HeartbeatsEveryHeartbeatPeriodWithItsSession) {
   EXPECT_EQ(hand_.last_host_session(), kSession);
 }
 
-TEST_F(HandServerCoreTest, GoesStaleAfterTheCommandTimeoutAndSendsNothingNew) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, GoesStaleAfterTheCommandTimeoutAndSendsNothingNew) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   c.safe_pose_after_ms = 1000.0;
   start(c);
@@ -285,12 +338,12 @@ TEST_F(HandServerCoreTest, GoesStaleAfterTheCommandTimeoutAndSendsNothingNew) {
   for (double v : hand_.joints()) EXPECT_NEAR(v, 0.2, 1e-4);
 }
 
-TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   c.safe_pose_after_ms = 300.0;
-  c.safe_pose_speed_rad_s = 0.5;
-  c.safe_pose_rad.fill(0.0);  // clamped into the ranges: the flexions' minimum is 0
+  c.profile.safe_pose_speed = 0.5;
+  set_safe_pose(c, 0.0);  // within every range: each minimum is 0 or below
   start(c);
   stream_for_ms(200, 1.0);
   const std::int64_t last_command = now_ - 10 * kMs;
@@ -304,17 +357,17 @@ TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
   for (int i = 0; i < 250; ++i) {
     step();
     const std::vector<double> now = last_setpoint();
-    ASSERT_EQ(now.size(), kSahJointCount);
-    for (std::size_t j = 0; j < kSahJointCount; ++j) {
+    ASSERT_EQ(now.size(), n());
+    for (std::size_t j = 0; j < n(); ++j) {
       EXPECT_LE(std::abs(now[j] - previous[j]), 0.5 * 0.010 + 1.5e-4) << "joint " << j;
     }
     steps += now != previous ? 1 : 0;
     previous = now;
   }
   EXPECT_GT(steps, 150u);
-  const auto ranges = sah_joint_ranges();
-  for (std::size_t j = 0; j < kSahJointCount; ++j) {
-    const double target = std::clamp(0.0, ranges[j].min, ranges[j].max);
+  const auto limits = ranges();
+  for (std::size_t j = 0; j < n(); ++j) {
+    const double target = std::clamp(0.0, limits[j].min, limits[j].max);
     EXPECT_NEAR(previous[j], target, 1e-4) << "joint " << j;
     EXPECT_NEAR(hand_.joints()[j], target, 1e-4) << "joint " << j;
   }
@@ -323,8 +376,8 @@ TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
   run_for_ms(500);
   EXPECT_GE(setpoints_sent_since(frames_before), 4u);
   EXPECT_LE(setpoints_sent_since(frames_before), 6u);
-  for (std::size_t j = 0; j < kSahJointCount; ++j) {
-    EXPECT_NEAR(last_setpoint()[j], std::clamp(0.0, ranges[j].min, ranges[j].max), 1e-4);
+  for (std::size_t j = 0; j < n(); ++j) {
+    EXPECT_NEAR(last_setpoint()[j], std::clamp(0.0, limits[j].min, limits[j].max), 1e-4);
   }
   EXPECT_EQ(status(), HandServerStatus::kSafePose);
   // The hand's answers to the ramp carry the last command it applied, no origin.
@@ -333,8 +386,8 @@ TEST_F(HandServerCoreTest, RampsToTheSafePoseAtTheConfiguredSpeedThenHolds) {
   EXPECT_GT(now_, last_command);
 }
 
-TEST_F(HandServerCoreTest, ANewCommandResumesOkFromTheSafePose) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, ANewCommandResumesOkFromTheSafePose) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   c.safe_pose_after_ms = 300.0;
   start(c);
@@ -346,8 +399,8 @@ TEST_F(HandServerCoreTest, ANewCommandResumesOkFromTheSafePose) {
   EXPECT_EQ(last_state().status, HandServerStatus::kOk);
 }
 
-TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandHeartbeatStopsAndRecoversWhenItReturns) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, ReportsAFaultWhenTheHandHeartbeatStopsAndRecoversWhenItReturns) {
+  HandServerCoreConfig c = cfg();
   c.hand_heartbeat_timeout_ms = 500.0;
   start(c);
   stream_for_ms(300);
@@ -362,7 +415,7 @@ TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandHeartbeatStopsAndRecoversWhen
   EXPECT_EQ(status(), HandServerStatus::kOk);
 }
 
-TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandReportsOne) {
+TEST_P(HandServerCoreTest, ReportsAFaultWhileTheHandReportsOne) {
   start();
   stream_for_ms(200);
   hand_condition_ = can::HandCondition::kFault;
@@ -373,7 +426,7 @@ TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandReportsOne) {
   EXPECT_EQ(status(), HandServerStatus::kOk);
 }
 
-TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandNeverShowsUp) {
+TEST_P(HandServerCoreTest, ReportsAFaultWhenTheHandNeverShowsUp) {
   hand_heartbeats_ = false;
   start();
   run_for_ms(490);
@@ -382,8 +435,8 @@ TEST_F(HandServerCoreTest, ReportsAFaultWhenTheHandNeverShowsUp) {
   EXPECT_EQ(status(), HandServerStatus::kFault);
 }
 
-TEST_F(HandServerCoreTest, SendsNothingWhileBusOffAndResumesAtAControllerRestart) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, SendsNothingWhileBusOffAndResumesAtAControllerRestart) {
+  HandServerCoreConfig c = cfg();
   c.bus_off_recovery = BusOffRecovery::kManual;
   start(c);
   stream_for_ms(200);
@@ -403,8 +456,8 @@ TEST_F(HandServerCoreTest, SendsNothingWhileBusOffAndResumesAtAControllerRestart
   EXPECT_GT(setpoints_sent_since(frames_before), 0u);
 }
 
-TEST_F(HandServerCoreTest, RetriesAfterTheRetryTimeWithAutomaticRecovery) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, RetriesAfterTheRetryTimeWithAutomaticRecovery) {
+  HandServerCoreConfig c = cfg();
   c.bus_off_recovery = BusOffRecovery::kAuto;
   c.bus_off_retry_ms = 1000.0;
   start(c);
@@ -417,7 +470,7 @@ TEST_F(HandServerCoreTest, RetriesAfterTheRetryTimeWithAutomaticRecovery) {
   EXPECT_EQ(status(), HandServerStatus::kOk);
 }
 
-TEST_F(HandServerCoreTest, RefusesCommandsOfTheWrongSizeOrNonFiniteAndCountsThemWhileTheHandHolds) {
+TEST_P(HandServerCoreTest, RefusesCommandsOfTheWrongSizeOrNonFiniteAndCountsThemWhileTheHandHolds) {
   start();
   ASSERT_EQ(command(1, kGood), CommandResult::kSent);
   const std::size_t frames_before = out_.frames.size();
@@ -427,8 +480,8 @@ TEST_F(HandServerCoreTest, RefusesCommandsOfTheWrongSizeOrNonFiniteAndCountsThem
   inf[0] = std::numeric_limits<double>::infinity();
   EXPECT_EQ(command(2, nan), CommandResult::kRefused);
   EXPECT_EQ(command(3, inf), CommandResult::kRefused);
-  EXPECT_EQ(command(4, std::vector<double>(12, 0.0)), CommandResult::kRefused);
-  EXPECT_EQ(command(5, std::vector<double>(14, 0.0)), CommandResult::kRefused);
+  EXPECT_EQ(command(4, std::vector<double>(n() - 1, 0.0)), CommandResult::kRefused);
+  EXPECT_EQ(command(5, std::vector<double>(n() + 1, 0.0)), CommandResult::kRefused);
   EXPECT_EQ(command(6, {}), CommandResult::kRefused);
   EXPECT_EQ(core_->counters().refused, 5u);
   EXPECT_EQ(out_.frames.size(), frames_before) << "a refused command sent something";
@@ -439,25 +492,26 @@ TEST_F(HandServerCoreTest, RefusesCommandsOfTheWrongSizeOrNonFiniteAndCountsThem
   EXPECT_EQ(status(), HandServerStatus::kStaleCommand);
 }
 
-TEST_F(HandServerCoreTest, SaturatesToTheJointLimitsAndCountsEveryValueItCut) {
+TEST_P(HandServerCoreTest, SaturatesToTheJointLimitsAndCountsEveryValueItCut) {
   start();
+  const auto limits = ranges();
+  const std::size_t last = n() - 1;
   std::vector<double> wild = kGood;
-  wild[kThumbBase] = 50.0;       // far beyond the range: saturated, never passed on
-  wild[kIndexAbduction] = -1.0;  // below -15 deg
-  wild[kRingMedium] = 1.6;       // just beyond 90 deg
+  wild[0] = 50.0;                      // far beyond the range: saturated, never passed on
+  wild[4] = limits[4].min - 0.5;       // below (SAH: index abduction; ADAPT: index PIP-DIP)
+  wild[last] = limits[last].max + 0.03;  // just beyond
   ASSERT_EQ(command(1, wild), CommandResult::kSent);
   EXPECT_EQ(core_->counters().saturated, 3u);
-  const auto ranges = sah_joint_ranges();
   const std::vector<double> sent = last_setpoint();
-  ASSERT_EQ(sent.size(), kSahJointCount);
-  EXPECT_NEAR(sent[kThumbBase], ranges[kThumbBase].max, 1e-4);
-  EXPECT_NEAR(sent[kIndexAbduction], ranges[kIndexAbduction].min, 1e-4);
-  EXPECT_NEAR(sent[kRingMedium], ranges[kRingMedium].max, 1e-4);
-  EXPECT_NEAR(sent[kMiddleProximal], 0.2, 1e-4);
+  ASSERT_EQ(sent.size(), n());
+  EXPECT_NEAR(sent[0], limits[0].max, 1e-4);
+  EXPECT_NEAR(sent[4], limits[4].min, 1e-4);
+  EXPECT_NEAR(sent[last], limits[last].max, 1e-4);
+  EXPECT_NEAR(sent[8], 0.2, 1e-4);
 }
 
-TEST_F(HandServerCoreTest, PublishesAStateAtLeastEveryStatePeriodWhenTheHandIsSilent) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, PublishesAStateAtLeastEveryStatePeriodWhenTheHandIsSilent) {
+  HandServerCoreConfig c = cfg();
   c.state_period_ms = 50.0;
   start(c);
   stream_for_ms(100);
@@ -472,7 +526,7 @@ TEST_F(HandServerCoreTest, PublishesAStateAtLeastEveryStatePeriodWhenTheHandIsSi
   }
 }
 
-TEST_F(HandServerCoreTest, MapsTheHandsSequenceNumberBackToTheCommandPastTheWrapAt256) {
+TEST_P(HandServerCoreTest, MapsTheHandsSequenceNumberBackToTheCommandPastTheWrapAt256) {
   start();
   for (std::uint64_t seq = 1000; seq < 1600; ++seq) {
     ASSERT_EQ(command(seq, kGood, 5'000'000 + static_cast<std::int64_t>(seq)),
@@ -487,7 +541,7 @@ TEST_F(HandServerCoreTest, MapsTheHandsSequenceNumberBackToTheCommandPastTheWrap
   }
 }
 
-TEST_F(HandServerCoreTest, ReportsUnconfirmedUntilTheHandConfirmsACommandOfThisSession) {
+TEST_P(HandServerCoreTest, ReportsUnconfirmedUntilTheHandConfirmsACommandOfThisSession) {
   start();
   bus_delivers_ = false;  // the frames get lost
   ASSERT_EQ(command(1, kGood), CommandResult::kSent);
@@ -501,8 +555,8 @@ TEST_F(HandServerCoreTest, ReportsUnconfirmedUntilTheHandConfirmsACommandOfThisS
   EXPECT_EQ(last_state().applied_command_seq, 2u);
 }
 
-TEST_F(HandServerCoreTest, ReportsUnconfirmedWhenTheHandStopsConfirmingWhileCommandsAreSent) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, ReportsUnconfirmedWhenTheHandStopsConfirmingWhileCommandsAreSent) {
+  HandServerCoreConfig c = cfg();
   c.apply_timeout_ms = 100.0;
   start(c);
   stream_for_ms(200);
@@ -528,8 +582,8 @@ TEST_F(HandServerCoreTest, ReportsUnconfirmedWhenTheHandStopsConfirmingWhileComm
 
 // The restart of the hand server: the hand still expects the numbers after the previous
 // host's last one (79), and the new core starts at 0.
-TEST_F(HandServerCoreTest, NeverReportsOkWhileAHandOfTheOldProtocolRefusesItsNumbersAsStale) {
-  start({}, ModelHand(/*honours_sessions=*/false, /*left_over_seq=*/79));
+TEST_P(HandServerCoreTest, NeverReportsOkWhileAHandOfTheOldProtocolRefusesItsNumbersAsStale) {
+  start(cfg(), model(/*honours_sessions=*/false, /*left_over_seq=*/79));
   for (int i = 0; i < 80; ++i) {
     std::vector<can::Frame> idle;
     hand_.state(idle);  // the hand keeps reporting its left-over 79 between commands
@@ -549,8 +603,8 @@ TEST_F(HandServerCoreTest, NeverReportsOkWhileAHandOfTheOldProtocolRefusesItsNum
   EXPECT_EQ(last_state().applied_command_seq, next_seq_ - 1);
 }
 
-TEST_F(HandServerCoreTest, IsConfirmedAtOnceByAHandThatResetsItsNumbersForTheNewSession) {
-  start({}, ModelHand(/*honours_sessions=*/true, /*left_over_seq=*/79));
+TEST_P(HandServerCoreTest, IsConfirmedAtOnceByAHandThatResetsItsNumbersForTheNewSession) {
+  start(cfg(), model(/*honours_sessions=*/true, /*left_over_seq=*/79));
   ASSERT_EQ(command(1, kGood), CommandResult::kSent);
   EXPECT_EQ(hand_.applied(), 1u);
   EXPECT_EQ(hand_.last_seq(), 0u);
@@ -560,8 +614,8 @@ TEST_F(HandServerCoreTest, IsConfirmedAtOnceByAHandThatResetsItsNumbersForTheNew
 
 // Two servers on one bus (a left-over process on can0): the hand cannot tell their
 // setpoints apart, so neither may command it.
-TEST_F(HandServerCoreTest, SendsNoSetpointAndReportsAFaultWhileAnotherHostIsOnTheBus) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, SendsNoSetpointAndReportsAFaultWhileAnotherHostIsOnTheBus) {
+  HandServerCoreConfig c = cfg();
   c.hand_heartbeat_timeout_ms = 500.0;
   start(c);
   stream_for_ms(100);
@@ -587,7 +641,7 @@ TEST_F(HandServerCoreTest, SendsNoSetpointAndReportsAFaultWhileAnotherHostIsOnTh
   EXPECT_GT(setpoints_sent_since(frames_before), 0u);
 }
 
-TEST_F(HandServerCoreTest, IgnoresAHeartbeatOfItsOwnSession) {
+TEST_P(HandServerCoreTest, IgnoresAHeartbeatOfItsOwnSession) {
   start();
   stream_for_ms(100);
   other_host_heartbeat(kSession);  // its own, looped back by a transport
@@ -595,7 +649,7 @@ TEST_F(HandServerCoreTest, IgnoresAHeartbeatOfItsOwnSession) {
   EXPECT_FALSE(core_->other_host_session().has_value());
 }
 
-TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandSaysItLostTheHostHeartbeatOrIsFrozen) {
+TEST_P(HandServerCoreTest, ReportsAFaultWhileTheHandSaysItLostTheHostHeartbeatOrIsFrozen) {
   start();
   stream_for_ms(200);
   ASSERT_EQ(status(), HandServerStatus::kOk);
@@ -612,29 +666,29 @@ TEST_F(HandServerCoreTest, ReportsAFaultWhileTheHandSaysItLostTheHostHeartbeatOr
 }
 
 // The ramp starts where the hand is, not at a setpoint it never applied.
-TEST_F(HandServerCoreTest, RampsToTheSafePoseFromTheMeasuredJointsNotTheLastSetpoint) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, RampsToTheSafePoseFromTheMeasuredJointsNotTheLastSetpoint) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   c.safe_pose_after_ms = 300.0;
-  c.safe_pose_rad.fill(0.3);
+  set_safe_pose(c, 0.3);
   start(c);  // the hand reports its start pose: every joint at its minimum
   bus_delivers_ = false;  // the setpoints below never reach it
   stream_for_ms(100, 1.2);
   run_for_ms(510);
   ASSERT_EQ(status(), HandServerStatus::kSafePose);
   const std::vector<double> first = last_setpoint();
-  const auto ranges = sah_joint_ranges();
-  for (std::size_t j = 0; j < kSahJointCount; ++j) {
+  const auto limits = ranges();
+  for (std::size_t j = 0; j < n(); ++j) {
     // At most a few 10 ms steps at 0.5 rad/s from the joint's minimum, toward 0.3.
-    EXPECT_NEAR(first[j], ranges[j].min, 0.02) << "joint " << j << " jumped";
+    EXPECT_NEAR(first[j], limits[j].min, 0.02) << "joint " << j << " jumped";
   }
 }
 
-TEST_F(HandServerCoreTest, SendsNothingInTheSafePoseToAHandThatNeverReportedItsJoints) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, SendsNothingInTheSafePoseToAHandThatNeverReportedItsJoints) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   c.safe_pose_after_ms = 300.0;
-  start(c, ModelHand(), /*idle_state=*/false);
+  start(c, model(), /*idle_state=*/false);
   bus_delivers_ = false;
   stream_for_ms(50);
   const std::size_t frames_before = out_.frames.size();
@@ -643,8 +697,8 @@ TEST_F(HandServerCoreTest, SendsNothingInTheSafePoseToAHandThatNeverReportedItsJ
   EXPECT_EQ(setpoints_sent_since(frames_before), 0u) << "a guess of where the hand is was sent";
 }
 
-TEST_F(HandServerCoreTest, ResumesThroughUnconfirmedAfterAStaleSpellUntilTheHandConfirms) {
-  HandServerCoreConfig c;
+TEST_P(HandServerCoreTest, ResumesThroughUnconfirmedAfterAStaleSpellUntilTheHandConfirms) {
+  HandServerCoreConfig c = cfg();
   c.command_timeout_ms = 200.0;
   start(c);
   stream_for_ms(200);
@@ -662,8 +716,8 @@ TEST_F(HandServerCoreTest, ResumesThroughUnconfirmedAfterAStaleSpellUntilTheHand
 
 // A state the hand sent before the core heard any (queued while the server started) carries
 // the number the hand applied for the previous host: it may equal one this core just sent.
-TEST_F(HandServerCoreTest, AStateHeardBeforeAnyOtherConfirmsNoSetpointSentBeforeIt) {
-  start({}, ModelHand(/*honours_sessions=*/false, /*left_over_seq=*/0), /*idle_state=*/false);
+TEST_P(HandServerCoreTest, AStateHeardBeforeAnyOtherConfirmsNoSetpointSentBeforeIt) {
+  start(cfg(), model(/*honours_sessions=*/false, /*left_over_seq=*/0), /*idle_state=*/false);
   ASSERT_EQ(command(1, kGood), CommandResult::kSent);  // CAN number 0: stale for this hand
   EXPECT_EQ(hand_.applied(), 0u);
   hand_reports_state();  // its left-over 0
@@ -673,6 +727,102 @@ TEST_F(HandServerCoreTest, AStateHeardBeforeAnyOtherConfirmsNoSetpointSentBefore
   EXPECT_EQ(hand_.applied(), 1u);
   EXPECT_EQ(status(), HandServerStatus::kOk);
   EXPECT_EQ(last_state().applied_command_seq, 2u);
+}
+
+
+/// The other built-in profile than this test's.
+HandProfile other_profile(const HandProfile& p) {
+  return p.id == kSahProfileId ? adapt_profile() : sah_profile();
+}
+
+TEST_P(HandServerCoreTest, RefusesTheOtherProfilesJointCountAndCountsIt) {
+  start();
+  const std::size_t frames_before = out_.frames.size();
+  const HandProfile other = other_profile(profile_);
+  EXPECT_EQ(command(1, std::vector<double>(other.joint_count(), 0.2), 0, other.modes.front()),
+            CommandResult::kRefused);
+  EXPECT_EQ(core_->counters().refused, 1u);
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u);
+  EXPECT_EQ(hand_.applied(), 0u);
+}
+
+TEST_P(HandServerCoreTest, RefusesACommandOfAModeTheProfileDoesNotTake) {
+  start();
+  const CommandMode wrong =
+      profile_.accepts(CommandMode::kJoint) ? CommandMode::kGesture : CommandMode::kJoint;
+  const std::size_t frames_before = out_.frames.size();
+  EXPECT_EQ(command(1, kGood, 0, wrong), CommandResult::kRefusedMode);
+  EXPECT_EQ(core_->counters().refused, 1u);
+  EXPECT_EQ(setpoints_sent_since(frames_before), 0u);
+  for (CommandMode ok : profile_.modes) {
+    EXPECT_EQ(command(next_seq_++, kGood, 0, ok), CommandResult::kSent) << command_mode_name(ok);
+  }
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+TEST_P(HandServerCoreTest, SendsNoSetpointBeforeTheHandHasAnnouncedItself) {
+  hand_heartbeats_ = false;
+  start();
+  EXPECT_FALSE(core_->hand_announcement().has_value());
+  EXPECT_EQ(command(1, kGood), CommandResult::kHeldBackHand);
+  EXPECT_EQ(setpoints_sent_since(0), 0u);
+  EXPECT_EQ(status(), HandServerStatus::kUnconfirmed);
+  EXPECT_EQ(core_->counters().held_back_hand, 1u);
+  hand_heartbeats_ = true;
+  step();  // its first heartbeat
+  ASSERT_TRUE(core_->hand_matches_profile());
+  EXPECT_EQ(core_->hand_announcement()->profile_id, profile_.id);
+  EXPECT_EQ(core_->hand_announcement()->joint_count, n());
+  EXPECT_EQ(command(next_seq_++, kGood), CommandResult::kSent);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+}
+
+// A server of one profile on the bus of a hand of another: it must not move that hand.
+TEST_P(HandServerCoreTest, SendsNoSetpointAndReportsAFaultWhenTheHandIsOfAnotherProfile) {
+  HandServerCoreConfig c = cfg();
+  c.command_timeout_ms = 200.0;
+  c.safe_pose_after_ms = 300.0;
+  const HandProfile other = other_profile(profile_);
+  start(c, ModelHand(true, std::nullopt, other));
+  EXPECT_FALSE(core_->hand_matches_profile());
+  ASSERT_TRUE(core_->hand_announcement().has_value());
+  EXPECT_EQ(core_->hand_announcement()->profile_id, other.id);
+  EXPECT_EQ(core_->hand_announcement()->joint_count, other.joint_count());
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  for (int i = 0; i < 50; ++i) {
+    EXPECT_EQ(command(next_seq_++, kGood), CommandResult::kHeldBackHand);
+    step();
+  }
+  EXPECT_EQ(core_->counters().held_back_hand, 50u);
+  run_for_ms(1500);  // stale, then the safe pose: not sent either
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+  EXPECT_EQ(last_state().status, HandServerStatus::kFault);
+  EXPECT_EQ(setpoints_sent_since(0), 0u) << "a setpoint to a hand of another profile";
+  EXPECT_EQ(hand_.vectors_received(), 0u);
+}
+
+// A hand whose heartbeat has no profile (DLC 3) predates profiles: it is an SAH.
+TEST_P(HandServerCoreTest, TakesAHandThatAnnouncesNoProfileForAnSah) {
+  start(cfg(), ModelHand(true, std::nullopt, profile_, /*announces=*/false));
+  ASSERT_TRUE(core_->hand_announcement().has_value());
+  EXPECT_EQ(core_->hand_announcement()->profile_id, can::kNoProfile);
+  const bool sah = profile_.id == kSahProfileId;
+  EXPECT_EQ(core_->hand_matches_profile(), sah);
+  EXPECT_EQ(command(1, kGood), sah ? CommandResult::kSent : CommandResult::kHeldBackHand);
+  EXPECT_EQ(status(), sah ? HandServerStatus::kOk : HandServerStatus::kFault);
+}
+
+TEST_P(HandServerCoreTest, EncodesSetpointsInCountsOfTheProfilesCanScale) {
+  HandServerCoreConfig c = cfg();
+  c.profile.can_scale = 1e-3;  // coarser than the built-in 1e-4: 0.2 is 200 counts
+  start(c, ModelHand(true, std::nullopt, c.profile));
+  ASSERT_EQ(command(1, std::vector<double>(n(), 0.2)), CommandResult::kSent);
+  const can::Frame& first = out_.frames[1].frame;  // after the host heartbeat
+  ASSERT_EQ(first.id, can::kCommandBaseId);
+  EXPECT_EQ(first.data[1] | first.data[2] << 8, 200);
+  EXPECT_EQ(status(), HandServerStatus::kOk);
+  for (double v : last_state().joints) EXPECT_NEAR(v, 0.2, 0.5e-3);
+  EXPECT_EQ(last_state().joints.size(), n());
 }
 
 }  // namespace

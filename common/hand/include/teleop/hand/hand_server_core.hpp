@@ -1,21 +1,25 @@
 #pragma once
 // The hand server's control core: the fail-safe state machine between teleop/hand/command
-// and the hand's CAN bus (docs/can-protocol.md). Pure code: time is an argument (any
-// monotonic ns), CAN frames go to a sink, states come out as plain structs. Not thread-safe:
-// the caller serialises every call (the component holds one mutex).
+// and the hand's CAN bus (docs/can-protocol.md), for the hand of its profile (docs/hands.md:
+// the SAH's 13 joints in rad, the ADAPT's 12 motors 0..1, ...). Pure code: time is an
+// argument (any monotonic ns), CAN frames go to a sink, states come out as plain structs.
+// Nothing on the command and frame paths allocates. Not thread-safe: the caller serialises
+// every call (the component holds one mutex).
 //
 // Status of every published state (the state table of docs/can-protocol.md), first match:
 //   kBusOff       a bus-off error frame, until a controller restart frame or, with
 //                 BusOffRecovery::kAuto, bus_off_retry_ms later; nothing is sent meanwhile
 //   kFault        no hand heartbeat for hand_heartbeat_timeout_ms; the hand reports a fault, or
-//                 that it lost the host heartbeat (it holds) or its joints are frozen; or a
+//                 that it lost the host heartbeat (it holds) or its joints are frozen; the
+//                 hand's heartbeat announces another profile than this core's (or none, which
+//                 is an SAH, to a core of another profile): no setpoint is sent; or a
 //                 heartbeat of another host session was on the bus within
 //                 hand_heartbeat_timeout_ms (two hosts on one bus: this core sends no
 //                 setpoint meanwhile, since the hand cannot tell their setpoints apart)
 //   kNoCommand    no valid command yet
 //   kSafePose     no valid command for command_timeout_ms + safe_pose_after_ms: the setpoint
-//                 ramps from the hand's measured joints to safe_pose_rad at
-//                 safe_pose_speed_rad_s, then the safe pose is sent again every
+//                 ramps from the hand's measured joints to the profile's safe pose at its
+//                 safe_pose_speed, then the safe pose is sent again every
 //                 heartbeat_period_ms (a hand that rebooted meanwhile gets it too)
 //   kStaleCommand no valid command for command_timeout_ms: nothing new is sent, the hand holds
 //   kUnconfirmed  setpoints are sent, but the hand has not yet confirmed applying one of this
@@ -31,6 +35,8 @@
 // a command.
 // A new core is a new host session: its heartbeats carry `session`, and it sends one before
 // its first setpoint, so that a hand of protocol version 2 resets its sequence expectation.
+// No setpoint goes out before a hand heartbeat said that the hand is of this core's profile
+// (same id and joint count; a heartbeat without a profile is taken as an SAH's).
 
 #include <array>
 #include <cstdint>
@@ -40,7 +46,7 @@
 
 #include "teleop/can/codec.hpp"
 #include "teleop/can/frame.hpp"
-#include "teleop/hand/sah.hpp"
+#include "teleop/hand/profile.hpp"
 
 namespace teleop::hand {
 
@@ -62,12 +68,11 @@ enum class BusOffRecovery {
 };
 
 struct HandServerCoreConfig {
-  /// Saturation limits per joint, rad: the SAH ranges by default.
-  std::array<Range, kSahJointCount> joint_limits = sah_joint_ranges();
+  /// The hand: joint count, saturation limits, safe pose and its ramp speed, CAN scale and
+  /// command modes, in the profile's units (the SAH's by default). Valid (check_hand_profile).
+  HandProfile profile = sah_profile();
   double command_timeout_ms = 200.0;         // no command for this long: kStaleCommand
   double safe_pose_after_ms = 1000.0;        // stale for this long more: kSafePose
-  SahJoints safe_pose_rad = {};              // rad; clamped into joint_limits by the core
-  double safe_pose_speed_rad_s = 0.5;        // ramp speed to the safe pose, rad/s, > 0
   double hand_heartbeat_timeout_ms = 500.0;  // no hand heartbeat for this long: kFault
   double heartbeat_period_ms = 100.0;        // host heartbeat period, > 0
   double state_period_ms = 50.0;             // publish at least this often, > 0
@@ -85,8 +90,9 @@ struct HandStateReport {
   /// That command's origin_stamp_ns when this report answers the hand's state frames for an
   /// operator command; 0 otherwise (periodic reports, the hand's answers to the ramp).
   std::int64_t origin_stamp_ns = 0;
-  /// The hand's last measured joints, rad; each joint's lower limit until the hand reports.
-  SahJoints joints_rad{};
+  /// The hand's last measured joints in the profile's units (rad for the SAH, motor
+  /// commands for the ADAPT); each joint's lower limit until the hand reports.
+  JointVector joints;
   /// True when the hand's state frames caused this report (false: the periodic one).
   bool from_hand = false;
   /// The state frames' 8-bit sequence number, when from_hand.
@@ -108,22 +114,26 @@ class HandServerSink {
 struct HandCommandInput {
   std::uint64_t seq = 0;             // Header.seq
   std::int64_t origin_stamp_ns = 0;  // Header.origin_stamp_ns
-  std::span<const double> joints;    // rad, SAH order
+  CommandMode mode = CommandMode::kJoint;  // the mapping that made it
+  std::span<const double> joints;    // in the profile's units and joint order
 };
 
 enum class CommandResult {
   kSent,            // saturated if needed, encoded and handed to the sink
-  kRefused,         // not kSahJointCount finite values: nothing sent, the hand holds
+  kRefused,         // not the profile's joint count of finite values: nothing sent, the hand holds
+  kRefusedMode,     // a mode the profile does not take (a gesture command for an SAH): ditto
   kHeldBackBusOff,  // valid, but the bus is off: nothing sent
   kHeldBackOtherHost,  // valid, but another host is on the bus: nothing sent
+  kHeldBackHand,    // valid, but no hand of this profile announced itself (yet): nothing sent
 };
 
 struct HandServerCounters {
   std::uint64_t commands_sent = 0;
-  std::uint64_t refused = 0;    // commands that were not kSahJointCount finite values
+  std::uint64_t refused = 0;    // commands refused: kRefused and kRefusedMode
   std::uint64_t saturated = 0;  // setpoint values cut at a joint limit
   std::uint64_t held_back = 0;  // setpoints not sent because the bus was off
   std::uint64_t held_back_other_host = 0;  // setpoints not sent: another host on the bus
+  std::uint64_t held_back_hand = 0;  // setpoints not sent: no hand of this profile heard
   std::uint64_t other_host_heartbeats = 0;  // heartbeats of another host session seen
   std::uint64_t states_published = 0;
   std::uint64_t bad_frames = 0;     // state segments of a wrong length or out of order
@@ -134,8 +144,8 @@ class HandServerCore {
  public:
   /// `session`: this host session's number, nonzero, different from the previous session's
   /// (a random one). `now_ns`: the start; the hand gets one heartbeat timeout to show up.
-  /// @pre session != 0, the config's periods and speeds > 0, every joint limit min < max
-  /// within +-can::kJointLimitRad (aborts otherwise: the loader validates user input).
+  /// @pre session != 0, the config's periods > 0, a valid profile (check_hand_profile)
+  /// (aborts otherwise: the loaders validate user input).
   HandServerCore(const HandServerCoreConfig& config, std::uint32_t session, std::int64_t now_ns,
                  HandServerSink& sink);
   HandServerCore(const HandServerCore&) = delete;
@@ -146,7 +156,7 @@ class HandServerCore {
   /// A frame received from the bus at now_ns (data or error frame).
   void on_frame(const can::Frame& frame, std::int64_t now_ns);
   /// Periodic work, every 10 ms or so: heartbeats every heartbeat_period_ms, the safe-pose
-  /// ramp (a step of safe_pose_speed_rad_s times the time since the last tick, at most
+  /// ramp (a step of the profile's safe_pose_speed times the time since the last tick, at most
   /// 0.1 s of it), the bus-off retry, a state at least every state_period_ms.
   void tick(std::int64_t now_ns);
 
@@ -156,6 +166,16 @@ class HandServerCore {
   /// can::kNoSession: a version-1 host), and whether it was within hand_heartbeat_timeout_ms.
   std::optional<std::uint32_t> other_host_session() const { return other_host_session_; }
   bool other_host_present(std::int64_t now_ns) const;
+  /// What the hand's last heartbeat announced (nullopt: no hand heartbeat yet). A heartbeat
+  /// without a profile reads as can::kNoProfile and 0 joints.
+  struct HandAnnouncement {
+    std::uint8_t profile_id = can::kNoProfile;
+    std::uint8_t joint_count = 0;
+  };
+  std::optional<HandAnnouncement> hand_announcement() const { return hand_announcement_; }
+  /// True while the hand's last heartbeat announced this core's profile (an SAH core also
+  /// takes a heartbeat without a profile). False before any hand heartbeat.
+  bool hand_matches_profile() const { return hand_matches_; }
   std::uint32_t session() const { return session_; }
   const HandServerCounters& counters() const { return counters_; }
   const HandServerCoreConfig& config() const { return config_; }
@@ -170,7 +190,7 @@ class HandServerCore {
     bool ambiguous = false;        // the hand was reporting this number when it was sent
   };
   static std::int64_t ns(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
-  bool send_setpoint(const SahJoints& setpoint, const InFlight& what, std::int64_t now_ns);
+  bool send_setpoint(const JointVector& setpoint, const InFlight& what, std::int64_t now_ns);
   void send_heartbeat(std::int64_t now_ns);
   void safe_pose_step(double dt_s, std::int64_t now_ns);
   void on_state_vector(std::uint8_t can_seq, std::int64_t now_ns);
@@ -183,7 +203,7 @@ class HandServerCore {
   std::vector<can::Frame> frames_;
   std::array<InFlight, 256> in_flight_{};  // by 8-bit CAN sequence number
   unsigned next_seq8_ = 0;
-  SahJoints measured_{};
+  JointVector measured_;
   bool have_command_ = false;
   std::int64_t last_command_ns_ = 0;
   std::uint64_t last_command_seq_ = 0;
@@ -192,11 +212,14 @@ class HandServerCore {
   can::HandError hand_error_ = can::HandError::kNone;
   std::optional<std::uint8_t> last_reported_seq8_;  // of the hand's latest state vector
   bool have_measured_ = false;  // a state vector arrived: measured_ is the hand's
+  std::optional<HandAnnouncement> hand_announcement_;
+  bool hand_matches_ = false;
   std::optional<std::uint32_t> other_host_session_;
   std::int64_t other_host_ns_ = 0;  // when its last heartbeat was seen
   // The safe-pose ramp: where its setpoint is (from the measured joints at entry).
   bool ramping_ = false;
-  SahJoints ramp_{};
+  JointVector ramp_;
+  JointVector safe_pose_;  // the profile's, in a vector: the ramp's target
   std::int64_t next_safe_resend_ns_ = 0;
   // Confirmation: the newest confirmed setpoint, and when the oldest one sent after it was.
   std::uint64_t setpoints_sent_ = 0;

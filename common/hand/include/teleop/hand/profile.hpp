@@ -32,7 +32,19 @@ const char* joint_units_name(JointUnits units);
 /// The modes of a hand command (teleop/hand/command `mode`), value for value the IDL's
 /// MappingMode: paper 1's joint-space and pose mappings command an SAH's joints, paper 2's
 /// gesture and direct mappings an ADAPT's motors.
-enum class CommandMode : std::uint8_t { kJoint = 0, kPose = 1, kGesture = 2, kDirect = 3 };
+/// kUnknown: a value beyond the IDL's (from a newer or broken writer); no profile takes it.
+enum class CommandMode : std::uint8_t {
+  kJoint = 0,
+  kPose = 1,
+  kGesture = 2,
+  kDirect = 3,
+  kUnknown = 0xFF,
+};
+/// The IDL's mode value as a CommandMode; kUnknown beyond kDirect.
+constexpr CommandMode command_mode_of(std::uint32_t value) {
+  return value <= static_cast<std::uint32_t>(CommandMode::kDirect) ? static_cast<CommandMode>(value)
+                                                                   : CommandMode::kUnknown;
+}
 /// "joint", "pose", "gesture", "direct" (as in the profile files); "unknown" otherwise.
 const char* command_mode_name(CommandMode mode);
 
