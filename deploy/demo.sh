@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The main job: the whole pipeline on this machine, bounded in time, then a summary.
 #   deploy/demo.sh [--duration S] [--qos FILE] [--mapping joint|fuzzy|hybrid|gesture|direct]
-#                  [--arm fr3|tx90] [--domain N] [--calibration FILE|USER] [--record DIR]
-#                  [--build-dir DIR] [--report FILE] [--no-setup] [--no-build]
-#                  [--secure [--security-dir DIR]]
+#                  [--hand sah|adapt|FILE] [--arm fr3|tx90] [--domain N]
+#                  [--calibration FILE|USER] [--record DIR] [--build-dir DIR] [--report FILE]
+#                  [--no-setup] [--no-build] [--secure [--security-dir DIR]]
 # Installs what is missing (Debian packages), builds, starts the simulated hand and arm,
 # the servers, the mapper and the synthetic operator (glove + tracker), stops them all
-# cleanly, fails loudly if any died, and prints what flowed and how late.
+# cleanly, fails loudly if any died, and prints what flowed and how late. The hand (server
+# and SIMULATED hand, docs/hands.md) follows the mapping: paper 1's drive an SAH, paper 2's
+# (gesture, direct) an ADAPT; --hand says otherwise.
 # --secure: DDS Security on every participant (certificates made in BUILD_DIR/security, or
 # --security-dir, if absent; docs/security.md); the summary says whether the run was secured.
 set -euo pipefail
@@ -15,6 +17,7 @@ source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 duration=12
 qos=""
 mapping="hybrid"
+hand=""
 arm="fr3"
 glove_config="$TELEOP_ROOT/config/components/glove_demo.yaml"
 domain=0
@@ -27,12 +30,13 @@ build=1
 
 secure=0
 security_dir=""
-usage() { sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration="$2"; shift 2 ;;
     --qos) qos="$(realpath "$2")"; shift 2 ;;
     --mapping) mapping="$2"; shift 2 ;;
+    --hand) hand="$2"; shift 2 ;;
     --arm) arm="$2"; shift 2 ;;
     --glove-config) glove_config="$(realpath "$2")"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
@@ -51,6 +55,15 @@ done
 
 [ -f "$TELEOP_ROOT/config/arm/$arm.yaml" ] ||
   { echo "demo: --arm '$arm': expected fr3 or tx90 (config/arm/*.yaml)" >&2; exit 2; }
+# The hand follows the mapping: paper 2's mappings command an ADAPT's 12 motors.
+if [ -z "$hand" ]; then
+  case "$mapping" in gesture|direct) hand=adapt ;; *) hand=sah ;; esac
+fi
+case "$hand" in
+  sah|adapt) ;;
+  *) [ -f "$hand" ] || { echo "demo: --hand '$hand': expected sah, adapt or a hand profile file (config/hands/*.yaml)" >&2; exit 2; }
+     hand="$(realpath "$hand")" ;;
+esac
 if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh" --runtime; fi
 if [ "$build" = 1 ]; then
   echo "demo: building in $build_dir"
@@ -68,7 +81,10 @@ done
 
 bin="$build_dir/bin"
 run_dir="$build_dir/demo/$(date +%Y%m%d-%H%M%S)"
-mkdir -p "$run_dir"
+mkdir -p "$build_dir/demo"
+# Two demos started in the same second (ctest -j2 runs two) get folders of their own: mkdir
+# without -p fails if the folder exists.
+mkdir "$run_dir" 2>/dev/null || { run_dir="$run_dir-$$"; mkdir "$run_dir"; }
 [ -n "$report" ] || report="$run_dir/report.json"
 common=(--domain "$domain")
 [ -n "$qos" ] && [ "$secure" = 0 ] && common+=(--qos "$qos")
@@ -87,13 +103,12 @@ if [ "$secure" = 1 ]; then
   done
   qos_of[record]="${qos_of[monitor]}"  # the recorder observes like the monitor: same identity
 fi
-# Paper 2 (gesture, direct): the gesture operator's 20 joint angles, the ADAPT models; the SAH
-# hand server refuses the 12-motor commands and holds, so hand states carry no latency.
+# Paper 2 (gesture, direct): the gesture operator's 20 joint angles, the ADAPT models and
+# the ADAPT hand (its 12 motor commands; an SAH hand server would refuse them and hold).
 glove_extra=(); mapper_extra=(); flow=(--require-flow)
 case "$mapping" in
   gesture|direct) glove_extra=(--operator gesture)
-                  mapper_extra=(--config "$TELEOP_ROOT/config/mapping/adapt_manus.yaml")
-                  flow=() ;;
+                  mapper_extra=(--config "$TELEOP_ROOT/config/mapping/adapt_manus.yaml") ;;
 esac
 
 declare -A pids=()
@@ -122,10 +137,10 @@ check_alive() {
   done
 }
 
-echo "demo: domain $domain, ${duration} s, mapping $mapping, arm $arm, QoS ${qos:-built-in default.xml}$([ "$secure" = 0 ] || echo ", secured with $security_dir"); logs in $run_dir"
+echo "demo: domain $domain, ${duration} s, mapping $mapping, hand $hand, arm $arm, QoS ${qos:-built-in default.xml}$([ "$secure" = 0 ] || echo ", secured with $security_dir"); logs in $run_dir"
 start monitor "$bin/teleop-monitor" "${common[@]}" --report "$report" "${flow[@]}"
-start hand-sim "$bin/teleop-hand-sim" "${common[@]}"
-start hand-server "$bin/teleop-hand-server" "${common[@]}"
+start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --hand "$hand"
+start hand-server "$bin/teleop-hand-server" "${common[@]}" --hand "$hand"
 start arm-server "$bin/teleop-arm-server" "${common[@]}" --config "$TELEOP_ROOT/config/arm/$arm.yaml"
 mapper_args=(--mapping "$mapping" "${mapper_extra[@]}")
 [ -n "$calibration" ] && mapper_args+=(--calibration "$calibration")
@@ -176,6 +191,10 @@ cat "$run_dir/monitor.log" | grep -v '^\[monitor\] info'
 echo "calibration: $(grep -o 'calibration: .*' "$run_dir/mapper.log" | head -n 1 | sed 's/^calibration: //')"
 [ -n "$record" ] && echo "session: $record ($(grep -c . "$record/glove.csv" 2>/dev/null || echo 0) lines of glove samples; check: $bin/teleop-record --inspect $record)"
 echo "hand bus: $(grep -o 'driving the hand over [^;]*' "$run_dir/hand-server.log" | sed 's/driving the hand over //' | head -n 1)"
+# The hand profile the server drives, and what the hand announced (docs/hands.md).
+echo "hand: $(grep -o "hand profile '[^;]*" "$run_dir/hand-server.log" | sed 's/^hand profile //' | head -n 1); $(grep -o 'the hand announces .*' "$run_dir/hand-server.log" | head -n 1 || echo 'no hand heartbeat heard') (SIMULATED hand, $(grep -o 'lag [^ ]* ms' "$run_dir/hand-sim.log" | head -n 1))"
+mismatch=$(grep -o 'hand profile mismatch: .*' "$run_dir/hand-server.log" | head -n 1 || true)
+[ -z "$mismatch" ] || echo "HAND PROFILE MISMATCH: $mismatch"
 echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
 echo "arm server ($arm): $(grep -o 'received .*' "$run_dir/arm-server.log" | tail -n 1)"
 for server in hand-server arm-server; do

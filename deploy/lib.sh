@@ -65,6 +65,9 @@ USAGE
   --real-hand             do not start teleop-hand-sim: a real hand is on the bus that
                           CONFIG_DIR/hand_server.yaml names (can.interface/can.device)   [TELEOP_REAL_HAND=1]
   --arm-config FILE       the arm server's arm (default config/arm/fr3.yaml; tx90.yaml)  [TELEOP_ARM_CONFIG]
+  --hand NAME|FILE        the hand profile of the hand server and the simulated hand:
+                          sah (default), adapt (paper 2's mappings), or a profile file
+                          (config/hands/*.yaml, docs/hands.md)                          [TELEOP_HAND]
 USAGE
   fi
   echo "Exit: 0 after a clean stop, 1 if a component died or failed to stop, 2 on a bad option."
@@ -112,9 +115,10 @@ teleop_role() {
   local mapping_config="${TELEOP_MAPPING_CONFIG:-$TELEOP_ROOT/config/mapping/sah_cyberglove.yaml}"
   local secure="${TELEOP_SECURITY_DIR:-}"
   local arm_config="${TELEOP_ARM_CONFIG:-$TELEOP_ROOT/config/arm/fr3.yaml}"
+  local hand="${TELEOP_HAND:-sah}"
   while [ $# -gt 0 ]; do
     case "$1" in
-      --qos|--domain|--peer|--discovery-server|--duration|--build-dir|--config-dir|--log-dir|--mapping|--mapping-config|--secure|--arm-config)
+      --qos|--domain|--peer|--discovery-server|--duration|--build-dir|--config-dir|--log-dir|--mapping|--mapping-config|--secure|--arm-config|--hand)
         [ $# -ge 2 ] || { echo "$tag: option $1 needs a value" >&2; return 2; } ;;
     esac
     case "$1" in
@@ -134,6 +138,8 @@ teleop_role() {
                  mapping_config="$2"; shift 2 ;;
       --arm-config) [ "$role" = robot ] || { echo "$tag: --arm-config is a robot option" >&2; return 2; }
                  arm_config="$2"; shift 2 ;;
+      --hand) [ "$role" = robot ] || { echo "$tag: --hand is a robot option" >&2; return 2; }
+                 hand="$2"; shift 2 ;;
       --real-hand) [ "$role" = robot ] || { echo "$tag: --real-hand is a robot option" >&2; return 2; }
                  real_hand=1; shift ;;
       -h|--help) teleop_role_usage "$role"; return 0 ;;
@@ -162,6 +168,11 @@ teleop_role() {
     echo "$tag: FAILED: --run-discovery-server needs --discovery-server ADDR[:PORT] (the address it listens on)" >&2
     return 2
   fi
+  case "$hand" in
+    sah|adapt) ;;
+    *) [ -f "$hand" ] || { echo "$tag: FAILED: --hand '$hand': expected sah, adapt or a hand profile file (config/hands/*.yaml)" >&2; return 2; }
+       hand="$(realpath "$hand")" ;;
+  esac
   build_dir="$(realpath -m "$build_dir")"
   config_dir="$(realpath -m "$config_dir")"
   mapping_config="$(realpath -m "$mapping_config")"
@@ -253,9 +264,9 @@ teleop_role() {
     robot)
       # The hand first: the hand server reports FAULT until it hears the hand's heartbeat.
       if [ "$real_hand" != 1 ]; then
-        _teleop_start hand-sim "$bin/teleop-hand-sim" --domain "$domain" --qos "${qos_of[hand-sim]}" --config "$config_dir/hand_sim.yaml"
+        _teleop_start hand-sim "$bin/teleop-hand-sim" --domain "$domain" --qos "${qos_of[hand-sim]}" --config "$config_dir/hand_sim.yaml" --hand "$hand"
       fi
-      _teleop_start hand-server "$bin/teleop-hand-server" --domain "$domain" --qos "${qos_of[hand-server]}" --config "$config_dir/hand_server.yaml"
+      _teleop_start hand-server "$bin/teleop-hand-server" --domain "$domain" --qos "${qos_of[hand-server]}" --config "$config_dir/hand_server.yaml" --hand "$hand"
       _teleop_start arm-server "$bin/teleop-arm-server" --domain "$domain" --qos "${qos_of[arm-server]}" --config "$arm_config"
       ;;
   esac

@@ -169,7 +169,7 @@ class HandServerComponent : private hand::HandServerSink {
     log::info("sent ", n.commands_sent, " commands (", n.refused, " rejected, ", n.saturated,
               " saturated, ", n.held_back, " held back while bus-off, ", n.held_back_other_host,
               " held back for another host on the bus, ", n.held_back_hand,
-              " held back for want of a '", core_.config().profile.name, "' hand, ", bus.dropped,
+              " held back for want of a hand of profile '", core_.config().profile.name, "', ", bus.dropped,
               " frames dropped); published ", n.states_published, " states; ", n.bad_frames,
               " bad state frames, ", bus.error_frames, " error frames");
     std::string extra = "\"hand_profile\": \"" + core_.config().profile.name + "\", ";

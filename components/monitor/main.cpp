@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <array>
@@ -154,9 +155,15 @@ class RecognitionStats {
     const std::lock_guard lock(mutex_);
     if (performed >= 0 && performed < kClasses) performed_.emplace(stamp, performed);
   }
-  void on_command(std::int64_t origin, int gt, MappingMode mode) {
+  void on_command(std::int64_t origin, int gt, MappingMode mode, double progress) {
     const std::lock_guard lock(mutex_);
     ++modes_[session::mapping_mode_name(mode)];
+    if (mode == MODE_GESTURE && std::isfinite(progress)) {  // paper 2's grasp progress p
+      ++progress_count_;
+      progress_sum_ += progress;
+      progress_max_ = std::max(progress_max_, progress);
+      progress_closed_ += progress >= 0.99 ? 1 : 0;
+    }
     if (gt >= 0 && gt < kClasses) recognised_.emplace(origin, gt);
   }
   /// Joins what can be joined; entries older than `keep_ns` that found no partner are
@@ -184,6 +191,13 @@ class RecognitionStats {
       for (auto v : row) joined += v;
     }
     if (joined > 0) j["confusion"] = confusion_;  // [performed][recognised]
+    if (progress_count_ > 0) {
+      const auto n = static_cast<double>(progress_count_);
+      j["progress"] = {{"count", progress_count_},
+                       {"mean", progress_sum_ / n},
+                       {"max", progress_max_},
+                       {"closed_share", static_cast<double>(progress_closed_) / n}};
+    }
     return j;
   }
 
@@ -194,6 +208,8 @@ class RecognitionStats {
   std::map<std::int64_t, int> recognised_;  // command origin -> recognised
   std::array<std::array<std::uint64_t, kClasses>, kClasses> confusion_{};
   std::map<std::string, std::uint64_t> modes_;
+  std::uint64_t progress_count_ = 0, progress_closed_ = 0;  // gesture commands; p >= 0.99
+  double progress_sum_ = 0.0, progress_max_ = 0.0;
 };
 
 /// How closely the arm follows its target (ArmState: target vs ee_pose, in TRACKING states
@@ -327,7 +343,7 @@ class MonitorComponent {
                   [this](const HandCommand& s, const dds::SampleMeta&) {
                     hand_cmd_stats_.record(s.header(), std::nullopt);
                     recognition_.on_command(s.header().origin_stamp_ns(), s.grasp_type(),
-                                            s.mode());
+                                            s.mode(), s.progress());
                   },
                   kWire),
         arm_cmd_(participant_, dds::kArmCommand,
@@ -519,6 +535,13 @@ void print_summary(const nlohmann::json& r) {
                     100.0 * static_cast<double>(recognised[g]) / static_cast<double>(all));
       }
       std::printf("\n");
+    }
+    if (rec.contains("progress")) {
+      const auto& p = rec["progress"];
+      std::printf("gesture progress p (hand commands): mean %.2f, max %.2f, %.1f %% closed "
+                  "(p >= 0.99), n=%llu\n",
+                  p["mean"].get<double>(), p["max"].get<double>(),
+                  100.0 * p["closed_share"].get<double>(), p["count"].get<unsigned long long>());
     }
     std::printf("performed (rows) vs recognised %s (columns), samples:\n%-*s",
                 gestures ? "gesture" : "GT", label, "");

@@ -1,6 +1,7 @@
 // deploy/demo.sh, as a user runs it (without the install and build steps, which the test
 // build has done): exits 0, prints the summary, and writes a report in which every topic
-// flowed and both robot states carry operator-to-robot latency.
+// flowed and both robot states carry operator-to-robot latency; with paper 2's gesture
+// mapping on the ADAPT hand too.
 
 #include <gtest/gtest.h>
 
@@ -72,12 +73,22 @@ TEST(Demo, RunsPaperTwosGestureMappingAndShowsTheGestureShares) {
   const auto& modes = r["recognition"]["modes"];
   ASSERT_TRUE(modes.contains("gesture")) << modes;
   EXPECT_GT(modes["gesture"].get<std::uint64_t>(), 100u);
-  // The SAH hand server refuses the 12-motor ADAPT commands: the hand never moves on them.
+  // The mapping implies the ADAPT hand: the server and the SIMULATED hand run its profile,
+  // so the 12-motor commands are applied (hand states carry the operator's latency), none is
+  // refused, and the states are OK.
+  EXPECT_NE(out.find("hand: 'adapt' (id 2: 12 joints in motor units"), std::string::npos) << out;
+  EXPECT_NE(out.find("(0 rejected,"), std::string::npos) << out;
+  EXPECT_EQ(out.find("HAND PROFILE MISMATCH"), std::string::npos) << out;
   for (const auto& t : r["topics"]) {
     if (t["topic"] == "teleop/hand/state") {
-      EXPECT_EQ(t["latency_ms"]["count"].get<std::size_t>(), 0u);
+      EXPECT_GT(t["latency_ms"]["count"].get<std::size_t>(), 100u) << t;
+      ASSERT_TRUE(t.contains("status")) << t;
+      EXPECT_GT(t["status"].value("OK", 0u), 100u) << t["status"];
     }
   }
+  ASSERT_TRUE(r["recognition"].contains("progress")) << r["recognition"];
+  EXPECT_GT(r["recognition"]["progress"]["max"].get<double>(), 0.5);
+  EXPECT_NE(out.find("gesture progress p (hand commands): mean"), std::string::npos) << out;
 }
 
 TEST(Demo, RefusesAnUnknownOption) {
