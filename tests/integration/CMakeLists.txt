@@ -24,6 +24,8 @@ integration_test(integration_demo demo_test.cpp 90 nlohmann_json::nlohmann_json)
 integration_test(integration_delay delay_test.cpp 60 teleop::dds)
 integration_test(integration_hand_faults hand_faults_test.cpp 60 teleop::dds)
 integration_test(integration_hand_restart hand_restart_test.cpp 60 teleop::dds)
+# Paper 2 on the ADAPT hand profile (docs/hands.md), and a hand of another profile refused.
+integration_test(integration_adapt_hand adapt_hand_test.cpp 90 teleop::dds nlohmann_json::nlohmann_json)
 integration_test(integration_mapper_equivalence mapper_equivalence_test.cpp 60 teleop::dds teleop::synthetic)
 integration_test(integration_session session_test.cpp 120 teleop::session teleop::config teleop::synthetic)
 integration_test(integration_bench bench_test.cpp 300 nlohmann_json::nlohmann_json)
