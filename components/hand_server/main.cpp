@@ -73,8 +73,7 @@ void read_rad_overrides(config::ConfigNode& root, hand::HandProfile& p) {
       // be inside them.
       if (root.has("safe_pose_rad")) {
         root.fail("safe_pose_rad[" + std::to_string(j) + "]", std::to_string(safe[j]),
-                  "a value within [y_min_rad, y_max_rad] of that joint (" + p.joints[j].name +
-                      ")");
+                  "a value within [y_min_rad, y_max_rad] of that joint (" + p.joints[j].name + ")");
       }
       safe[j] = std::clamp(safe[j], lim.min, lim.max);
     }
@@ -138,10 +137,9 @@ class HandServerComponent : private hand::HandServerSink {
       : name_(options.name),
         bus_(can::open_bus(config.can, can::BusEnd::kHost, options.domain)),
         core_(config.core, new_session(), monotonic_ns(), *this),
-        commit_id_(can::kCommandBaseId +
-                   static_cast<std::uint32_t>(
-                       can::segment_count(config.core.profile.joint_count())) -
-                   1),
+        commit_id_(
+            can::kCommandBaseId +
+            static_cast<std::uint32_t>(can::segment_count(config.core.profile.joint_count())) - 1),
         stage_times_(stats_path),
         participant_(options),
         state_writer_(participant_, dds::kHandState),
@@ -169,9 +167,9 @@ class HandServerComponent : private hand::HandServerSink {
     log::info("sent ", n.commands_sent, " commands (", n.refused, " rejected, ", n.saturated,
               " saturated, ", n.held_back, " held back while bus-off, ", n.held_back_other_host,
               " held back for another host on the bus, ", n.held_back_hand,
-              " held back for want of a hand of profile '", core_.config().profile.name, "', ", bus.dropped,
-              " frames dropped); published ", n.states_published, " states; ", n.bad_frames,
-              " bad state frames, ", bus.error_frames, " error frames");
+              " held back for want of a hand of profile '", core_.config().profile.name, "', ",
+              bus.dropped, " frames dropped); published ", n.states_published, " states; ",
+              n.bad_frames, " bad state frames, ", bus.error_frames, " error frames");
     std::string extra = "\"hand_profile\": \"" + core_.config().profile.name + "\", ";
     extra += "\"commands_sent\": " + std::to_string(n.commands_sent) + ", ";
     extra += "\"refused\": " + std::to_string(n.refused) + ", ";
@@ -226,8 +224,8 @@ class HandServerComponent : private hand::HandServerSink {
     const hand::HandProfile& p = core_.config().profile;
     bool finite = true;
     for (double v : cmd.joints()) finite = finite && std::isfinite(v);
-    std::string what = std::to_string(cmd.joints().size()) + " values" +
-                       (finite ? "" : ", not all finite");
+    std::string what =
+        std::to_string(cmd.joints().size()) + " values" + (finite ? "" : ", not all finite");
     std::string hint;
     for (const char* other : {"sah", "adapt"}) {
       const auto q = hand::builtin_hand_profile(other);
@@ -284,7 +282,9 @@ class HandServerComponent : private hand::HandServerSink {
     log::error("hand profile mismatch: this server drives hand profile ", p.describe(),
                " but the hand on the bus announces ", describe_announcement(*a),
                ": FAULT, no setpoint is sent; start the server with --hand ",
-               a->profile_id == can::kNoProfile ? "sah" : name ? *name : "FILE (that hand's profile)");
+               a->profile_id == can::kNoProfile ? "sah"
+               : name                           ? *name
+                                                : "FILE (that hand's profile)");
   }
 
   /// Requires mutex_.

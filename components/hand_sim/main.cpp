@@ -40,8 +40,8 @@ namespace {
 
 struct HandSimConfig {
   hand::HandProfile profile = hand::sah_profile();  // joints, ranges, speeds, lag, CAN scale
-  double range_tolerance = 0.01;  // profile units: setpoints this far beyond a range are clamped
-  std::optional<double> max_speed;         // units/s, every joint; default: the profile's
+  double range_tolerance = 0.01;    // profile units: setpoints this far beyond a range are clamped
+  std::optional<double> max_speed;  // units/s, every joint; default: the profile's
   std::optional<double> time_constant_ms;  // the joints' lag, ms; default: the profile's
   double state_period_ms = 10.0;       // state frames when no command arrives, ms
   double min_state_period_ms = 0.0;    // at most one state per this, ms; 0: one per command

@@ -12,9 +12,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
-#include <array>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -342,8 +342,8 @@ class MonitorComponent {
         hand_cmd_(participant_, dds::kHandCommand,
                   [this](const HandCommand& s, const dds::SampleMeta&) {
                     hand_cmd_stats_.record(s.header(), std::nullopt);
-                    recognition_.on_command(s.header().origin_stamp_ns(), s.grasp_type(),
-                                            s.mode(), s.progress());
+                    recognition_.on_command(s.header().origin_stamp_ns(), s.grasp_type(), s.mode(),
+                                            s.progress());
                   },
                   kWire),
         arm_cmd_(participant_, dds::kArmCommand,
@@ -538,10 +538,11 @@ void print_summary(const nlohmann::json& r) {
     }
     if (rec.contains("progress")) {
       const auto& p = rec["progress"];
-      std::printf("gesture progress p (hand commands): mean %.2f, max %.2f, %.1f %% closed "
-                  "(p >= 0.99), n=%llu\n",
-                  p["mean"].get<double>(), p["max"].get<double>(),
-                  100.0 * p["closed_share"].get<double>(), p["count"].get<unsigned long long>());
+      std::printf(
+          "gesture progress p (hand commands): mean %.2f, max %.2f, %.1f %% closed "
+          "(p >= 0.99), n=%llu\n",
+          p["mean"].get<double>(), p["max"].get<double>(), 100.0 * p["closed_share"].get<double>(),
+          p["count"].get<unsigned long long>());
     }
     std::printf("performed (rows) vs recognised %s (columns), samples:\n%-*s",
                 gestures ? "gesture" : "GT", label, "");

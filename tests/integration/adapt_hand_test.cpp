@@ -41,13 +41,13 @@ class AdaptHand : public ::testing::Test {
  protected:
   AdaptHand()
       : participant_({domain_.id(), "", "adapt-hand-test"}),
-        state_reader_(participant_, dds::kHandState,
-                      [this](const HandState& s, const dds::SampleMeta&) {
-                        const std::lock_guard lock(mutex_);
-                        states_.push_back({s.status(), s.applied_command_seq(),
-                                           s.header().origin_stamp_ns(),
-                                           std::vector<double>(s.joints().begin(), s.joints().end())});
-                      }),
+        state_reader_(
+            participant_, dds::kHandState,
+            [this](const HandState& s, const dds::SampleMeta&) {
+              const std::lock_guard lock(mutex_);
+              states_.push_back({s.status(), s.applied_command_seq(), s.header().origin_stamp_ns(),
+                                 std::vector<double>(s.joints().begin(), s.joints().end())});
+            }),
         command_reader_(participant_, dds::kHandCommand,
                         [this](const HandCommand& c, const dds::SampleMeta&) {
                           const std::lock_guard lock(mutex_);
@@ -91,11 +91,10 @@ class AdaptHand : public ::testing::Test {
 TEST_F(AdaptHand, TheGestureMappingDrivesTheSimulatedAdaptHandWithTwelveMotorCommands) {
   const std::string stats = temp_path("hand_server_stats.json");
   Process sim("teleop-hand-sim", with({"--hand", "adapt", "--config", config("sim.yaml")}));
-  Process server("teleop-hand-server", with({"--hand", "adapt", "--config",
-                                             config("server.yaml"), "--stats", stats}));
-  Process mapper("teleop-mapper",
-                 with({"--mapping", "gesture", "--config",
-                       source_dir() + "/config/mapping/adapt_manus.yaml"}));
+  Process server("teleop-hand-server",
+                 with({"--hand", "adapt", "--config", config("server.yaml"), "--stats", stats}));
+  Process mapper("teleop-mapper", with({"--mapping", "gesture", "--config",
+                                        source_dir() + "/config/mapping/adapt_manus.yaml"}));
   ASSERT_TRUE(eventually([&] { return state_reader_.matched() >= 1; }, 10s))
       << server.stderr_text();
   Process glove("teleop-glove", with({"--operator", "gesture", "--rate", "100", "--duration", "5",

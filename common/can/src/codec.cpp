@@ -83,8 +83,8 @@ std::optional<Heartbeat> decode_heartbeat(std::uint32_t id, const Frame& frame) 
     if (frame.data[3] == kNoProfile || frame.data[4] == 0 || frame.data[4] > kMaxJoints) {
       return std::nullopt;
     }
-    return Heartbeat{frame.data[0], frame.data[1], frame.data[2], kNoSession, frame.data[3],
-                     frame.data[4]};
+    return Heartbeat{frame.data[0], frame.data[1], frame.data[2],
+                     kNoSession,    frame.data[3], frame.data[4]};
   }
   return std::nullopt;
 }

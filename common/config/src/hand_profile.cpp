@@ -46,7 +46,8 @@ hand::HandProfile load_hand_profile(const std::string& path) {
 
   require(root, "modes", "a list of the command modes the hand takes (joint|pose|gesture|direct)");
   std::vector<std::string> modes;
-  root.get_list<std::string>("modes", modes, std::nullopt, one_of({"joint", "pose", "gesture", "direct"}));
+  root.get_list<std::string>("modes", modes, std::nullopt,
+                             one_of({"joint", "pose", "gesture", "direct"}));
   for (const std::string& m : modes) p.modes.push_back(*mode_of(m));
 
   require(root, "joints", "the list of joint (or motor) names, in command order");
@@ -67,7 +68,8 @@ hand::HandProfile load_hand_profile(const std::string& path) {
   const std::vector<double> hi = per_joint("max");
   const std::vector<double> safe = per_joint("safe_pose");
   const std::vector<double> speed = per_joint("max_speed", positive());
-  for (std::size_t j = 0; j < n; ++j) p.joints.push_back({names[j], {lo[j], hi[j]}, safe[j], speed[j]});
+  for (std::size_t j = 0; j < n; ++j)
+    p.joints.push_back({names[j], {lo[j], hi[j]}, safe[j], speed[j]});
   root.finish();
   if (const auto problem = hand::check_hand_profile(p)) {
     root.fail(problem->key, problem->value, problem->expected);

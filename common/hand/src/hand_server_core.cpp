@@ -192,9 +192,8 @@ HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
   // The hand holding for want of a host heartbeat, or frozen, applies nothing of ours.
   if (now_ns - last_hand_heartbeat_ns_ > ns(config_.hand_heartbeat_timeout_ms) ||
       hand_condition_ == can::HandCondition::kFault ||
-      hand_error_ == can::HandError::kHostHeartbeatLost ||
-      hand_error_ == can::HandError::kFrozen || other_host_present(now_ns) ||
-      (hand_announcement_ && !hand_matches_)) {
+      hand_error_ == can::HandError::kHostHeartbeatLost || hand_error_ == can::HandError::kFrozen ||
+      other_host_present(now_ns) || (hand_announcement_ && !hand_matches_)) {
     return HandServerStatus::kFault;
   }
   if (!have_command_) return HandServerStatus::kNoCommand;

@@ -121,13 +121,12 @@ std::optional<ProfileProblem> check_hand_profile(const HandProfile& p) {
     return ProfileProblem{"safe_pose_speed", quoted(p.safe_pose_speed), "a number > 0"};
   }
   if (!(p.time_constant_ms >= 0.0 && p.time_constant_ms <= 10000.0)) {
-    return ProfileProblem{"time_constant_ms", quoted(p.time_constant_ms),
-                          "a number in [0, 10000]"};
+    return ProfileProblem{"time_constant_ms", quoted(p.time_constant_ms), "a number in [0, 10000]"};
   }
   if (p.modes.empty()) return ProfileProblem{"modes", "an empty list", "at least one mode"};
   for (std::size_t i = 0; i < p.modes.size(); ++i) {
-    if (std::find(p.modes.begin(), p.modes.begin() + static_cast<std::ptrdiff_t>(i),
-                  p.modes[i]) != p.modes.begin() + static_cast<std::ptrdiff_t>(i)) {
+    if (std::find(p.modes.begin(), p.modes.begin() + static_cast<std::ptrdiff_t>(i), p.modes[i]) !=
+        p.modes.begin() + static_cast<std::ptrdiff_t>(i)) {
       return ProfileProblem{"modes[" + std::to_string(i) + "]",
                             std::string("'") + command_mode_name(p.modes[i]) + "'",
                             "each mode once"};
@@ -157,16 +156,14 @@ std::optional<ProfileProblem> check_hand_profile(const HandProfile& p) {
                             "a number less than max" + at + " (" + format_double(r.max) + ")"};
     }
     if (motor && (r.min < 0.0 || r.max > 1.0)) {
-      return ProfileProblem{(r.min < 0.0 ? "min" : "max") + at,
-                            quoted(r.min < 0.0 ? r.min : r.max),
+      return ProfileProblem{(r.min < 0.0 ? "min" : "max") + at, quoted(r.min < 0.0 ? r.min : r.max),
                             "a motor command within [0, 1] (units: motor)"};
     }
     if (r.min < -wire || r.max > wire) {
       return ProfileProblem{(r.min < -wire ? "min" : "max") + at,
                             quoted(r.min < -wire ? r.min : r.max),
-                            "within +-" + format_double(wire) +
-                                " (32767 counts of can_scale " + format_double(p.can_scale) +
-                                ")"};
+                            "within +-" + format_double(wire) + " (32767 counts of can_scale " +
+                                format_double(p.can_scale) + ")"};
     }
     if (!(jp.safe >= r.min && jp.safe <= r.max)) {
       return ProfileProblem{"safe_pose" + at, quoted(jp.safe),

@@ -6,8 +6,7 @@
 
 namespace teleop::hand {
 
-SimulatedJoints::SimulatedJoints(const HandProfile& profile,
-                                 std::optional<double> time_constant_ms,
+SimulatedJoints::SimulatedJoints(const HandProfile& profile, std::optional<double> time_constant_ms,
                                  std::optional<double> max_speed)
     : profile_(profile),
       tau_s_(time_constant_ms.value_or(profile.time_constant_ms) * 1e-3),

@@ -390,7 +390,7 @@ TEST(Heartbeat, RejectsAProfileAnnouncementWithoutAnIdOrWithAJointCountOutOfRang
 
 // The ADAPT's motor commands (0..1) in counts of 1e-4: 0..10000, a resolution of 0.01 %.
 TEST(EncodeJoints, CarriesMotorUnitsInCountsOfTheProfilesScale) {
-  const std::vector<double> motors = {0.0, 0.1, 0.125, 0.5, 0.77, 1.0,
+  const std::vector<double> motors = {0.0,     0.1,     0.125,   0.5,  0.77, 1.0,
                                       0.33333, 0.00004, 0.99996, 0.25, 0.75, 0.5};
   std::vector<Frame> frames;
   ASSERT_EQ(encode_joints(kCommandBaseId, 3, motors, frames, 1e-4), EncodeStatus::kOk);

@@ -69,8 +69,7 @@ class ModelHand {
   /// Its state frames, carrying the number of the vector it applied last.
   void state(std::vector<can::Frame>& out) const {
     std::vector<can::Frame> frames;
-    EXPECT_EQ(can::encode_joints(can::kStateBaseId, last_seq_, joints_, frames,
-                                 profile_.can_scale),
+    EXPECT_EQ(can::encode_joints(can::kStateBaseId, last_seq_, joints_, frames, profile_.can_scale),
               can::EncodeStatus::kOk);
     out.insert(out.end(), frames.begin(), frames.end());
   }
@@ -497,8 +496,8 @@ TEST_P(HandServerCoreTest, SaturatesToTheJointLimitsAndCountsEveryValueItCut) {
   const auto limits = ranges();
   const std::size_t last = n() - 1;
   std::vector<double> wild = kGood;
-  wild[0] = 50.0;                      // far beyond the range: saturated, never passed on
-  wild[4] = limits[4].min - 0.5;       // below (SAH: index abduction; ADAPT: index PIP-DIP)
+  wild[0] = 50.0;                        // far beyond the range: saturated, never passed on
+  wild[4] = limits[4].min - 0.5;         // below (SAH: index abduction; ADAPT: index PIP-DIP)
   wild[last] = limits[last].max + 0.03;  // just beyond
   ASSERT_EQ(command(1, wild), CommandResult::kSent);
   EXPECT_EQ(core_->counters().saturated, 3u);
@@ -728,7 +727,6 @@ TEST_P(HandServerCoreTest, AStateHeardBeforeAnyOtherConfirmsNoSetpointSentBefore
   EXPECT_EQ(status(), HandServerStatus::kOk);
   EXPECT_EQ(last_state().applied_command_seq, 2u);
 }
-
 
 /// The other built-in profile than this test's.
 HandProfile other_profile(const HandProfile& p) {

@@ -24,8 +24,8 @@ constexpr std::uint32_t kCommandBaseId = 0x100;    // host -> hand: joint setpoi
 constexpr std::uint32_t kStateBaseId = 0x180;      // hand -> host: measured joints
 constexpr std::uint32_t kHostHeartbeatId = 0x700;  // host -> hand
 constexpr std::uint32_t kHandHeartbeatId = 0x701;  // hand -> host
-constexpr std::int32_t kMaxCount = 32767;           // the int16 range, symmetric
-constexpr double kJointUnitRad = 1e-4;              // the default unit: one count = 0.1 mrad
+constexpr std::int32_t kMaxCount = 32767;          // the int16 range, symmetric
+constexpr double kJointUnitRad = 1e-4;             // the default unit: one count = 0.1 mrad
 constexpr double kJointLimitRad = kMaxCount * kJointUnitRad;
 constexpr std::size_t kMaxJoints = 16;
 
@@ -96,8 +96,8 @@ enum class EncodeStatus { kOk, kOutOfRange, kTooManyJoints };
 /// +-kMaxCount * unit; the caller saturates to the joint limits first. Allocation-free once
 /// `frames` has the capacity of a vector's segments.
 [[nodiscard]] EncodeStatus encode_joints(std::uint32_t base_id, std::uint8_t seq,
-                                         std::span<const double> joints,
-                                         std::vector<Frame>& frames, double unit = kJointUnitRad);
+                                         std::span<const double> joints, std::vector<Frame>& frames,
+                                         double unit = kJointUnitRad);
 
 enum class FeedStatus {
   kIncomplete,  // segment accepted, more to come

@@ -115,7 +115,7 @@ struct HandCommandInput {
   std::uint64_t seq = 0;             // Header.seq
   std::int64_t origin_stamp_ns = 0;  // Header.origin_stamp_ns
   CommandMode mode = CommandMode::kJoint;  // the mapping that made it
-  std::span<const double> joints;    // in the profile's units and joint order
+  std::span<const double> joints;          // in the profile's units and joint order
 };
 
 enum class CommandResult {
@@ -124,7 +124,7 @@ enum class CommandResult {
   kRefusedMode,     // a mode the profile does not take (a gesture command for an SAH): ditto
   kHeldBackBusOff,  // valid, but the bus is off: nothing sent
   kHeldBackOtherHost,  // valid, but another host is on the bus: nothing sent
-  kHeldBackHand,    // valid, but no hand of this profile announced itself (yet): nothing sent
+  kHeldBackHand,       // valid, but no hand of this profile announced itself (yet): nothing sent
 };
 
 struct HandServerCounters {
@@ -133,7 +133,7 @@ struct HandServerCounters {
   std::uint64_t saturated = 0;  // setpoint values cut at a joint limit
   std::uint64_t held_back = 0;  // setpoints not sent because the bus was off
   std::uint64_t held_back_other_host = 0;  // setpoints not sent: another host on the bus
-  std::uint64_t held_back_hand = 0;  // setpoints not sent: no hand of this profile heard
+  std::uint64_t held_back_hand = 0;        // setpoints not sent: no hand of this profile heard
   std::uint64_t other_host_heartbeats = 0;  // heartbeats of another host session seen
   std::uint64_t states_published = 0;
   std::uint64_t bad_frames = 0;     // state segments of a wrong length or out of order

@@ -52,10 +52,10 @@ constexpr std::uint8_t kSahProfileId = 1;
 constexpr std::uint8_t kAdaptProfileId = 2;
 
 struct JointProfile {
-  std::string name;         // snake_case, unique within the profile
-  Range range;              // limits, in the profile's units: min < max
-  double safe = 0.0;        // the safe pose's value, within range
-  double max_speed = 1.0;   // the hand's speed limit, units/s, > 0
+  std::string name;        // snake_case, unique within the profile
+  Range range;             // limits, in the profile's units: min < max
+  double safe = 0.0;       // the safe pose's value, within range
+  double max_speed = 1.0;  // the hand's speed limit, units/s, > 0
   bool operator==(const JointProfile&) const = default;
 };
 
@@ -67,8 +67,8 @@ struct HandProfile {
   /// What one int16 count of a joint vector on the bus is, in the profile's units (> 0); every
   /// limit lies within +-32767 counts.
   double can_scale = can::kJointUnitRad;
-  double safe_pose_speed = 0.5;   // the hand server's ramp to the safe pose, units/s, > 0
-  double time_constant_ms = 0.0;  // first-order lag of each joint (SIMULATED hand), ms; 0: none
+  double safe_pose_speed = 0.5;      // the hand server's ramp to the safe pose, units/s, > 0
+  double time_constant_ms = 0.0;     // first-order lag of each joint (SIMULATED hand), ms; 0: none
   std::vector<CommandMode> modes;    // the command modes this hand takes, at least one
   std::vector<JointProfile> joints;  // 1..can::kMaxJoints
 
