@@ -25,6 +25,8 @@ target_compile_definitions(unit_config_mapping_config PRIVATE
 teleop_test(unit_config_bus_config SOURCES config/bus_config_test.cpp LIBS teleop::config)
 teleop_test(unit_config_arm_config SOURCES config/arm_config_test.cpp LIBS teleop::config)
 target_compile_definitions(unit_config_arm_config PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+teleop_test(unit_config_hand_profile SOURCES config/hand_profile_test.cpp LIBS teleop::config)
+target_compile_definitions(unit_config_hand_profile PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # mapping
 teleop_test(unit_mapping_joint_space SOURCES mapping/joint_space_test.cpp LIBS teleop::mapping)
@@ -42,6 +44,7 @@ teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can
 # hand
 teleop_test(unit_hand_sah SOURCES hand/sah_test.cpp LIBS teleop::hand)
 teleop_test(unit_hand_server_core SOURCES hand/hand_server_core_test.cpp LIBS teleop::hand)
+teleop_test(unit_hand_simulated_joints SOURCES hand/simulated_joints_test.cpp LIBS teleop::hand)
 
 # synthetic
 teleop_test(unit_synthetic_glove SOURCES synthetic/synthetic_glove_test.cpp LIBS teleop::synthetic)
