@@ -35,8 +35,17 @@ long rss_kb(pid_t pid) {
   return 0;
 }
 
-TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
+// g++ says AddressSanitizer with __SANITIZE_ADDRESS__, clang++-14 only through __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define TELEOP_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define TELEOP_TEST_UNDER_ASAN 1
+#endif
+#endif
+
+TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
+#if defined(TELEOP_TEST_UNDER_ASAN)
   // AddressSanitizer keeps freed memory in a quarantine (up to 256 MB) and its allocator
   // never returns it, so RSS grows with every allocation whatever the monitor keeps; the
   // bound is checked in the normal build (deploy/test.sh's first pass).

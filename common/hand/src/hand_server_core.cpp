@@ -133,6 +133,12 @@ void HandServerCore::on_frame(const can::Frame& frame, std::int64_t now_ns) {
     last_hand_heartbeat_ns_ = now_ns;
     hand_condition_ = static_cast<can::HandCondition>(hb->state);
     hand_error_ = static_cast<can::HandError>(hb->error);
+    // "Host heartbeat lost" from a hand that cannot have heard this host yet is about the
+    // time before it (the server started after the hand): the hand clears it at this core's
+    // first heartbeat. It counts from two heartbeat periods after that one.
+    hand_lost_host_before_us_ =
+        hand_error_ == can::HandError::kHostHeartbeatLost &&
+        (!heartbeat_sent_ || now_ns - first_heartbeat_ns_ < 2 * ns(config_.heartbeat_period_ms));
     hand_announcement_ = HandAnnouncement{hb->profile_id, hb->joint_count};
     // A hand that announces nothing predates profiles: an SAH (13 joints).
     const std::uint8_t id = hb->profile_id == can::kNoProfile ? kSahProfileId : hb->profile_id;
@@ -192,7 +198,7 @@ HandServerStatus HandServerCore::status(std::int64_t now_ns) const {
   // The hand holding for want of a host heartbeat, or frozen, applies nothing of ours.
   if (now_ns - last_hand_heartbeat_ns_ > ns(config_.hand_heartbeat_timeout_ms) ||
       hand_condition_ == can::HandCondition::kFault ||
-      hand_error_ == can::HandError::kHostHeartbeatLost || hand_error_ == can::HandError::kFrozen ||
+      (hand_error_ == can::HandError::kHostHeartbeatLost && !hand_lost_host_before_us_) || hand_error_ == can::HandError::kFrozen ||
       other_host_present(now_ns) || (hand_announcement_ && !hand_matches_)) {
     return HandServerStatus::kFault;
   }
@@ -270,6 +276,7 @@ void HandServerCore::send_heartbeat(std::int64_t now_ns) {
                                                                       : can::HostState::kIdle;
   sink_.send(can::encode_heartbeat(
       can::kHostHeartbeatId, {heartbeat_counter_++, static_cast<std::uint8_t>(host), 0, session_}));
+  if (!heartbeat_sent_) first_heartbeat_ns_ = now_ns;
   heartbeat_sent_ = true;
 }
 

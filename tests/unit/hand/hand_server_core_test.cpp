@@ -664,6 +664,19 @@ TEST_P(HandServerCoreTest, ReportsAFaultWhileTheHandSaysItLostTheHostHeartbeatOr
   EXPECT_EQ(status(), HandServerStatus::kOk);
 }
 
+// A server started after the hand: the hand's watchdog expired before this host existed, and
+// its heartbeats say so until it hears this host's first one. That is no fault of this host.
+TEST_P(HandServerCoreTest, TakesTheHandsHostLostErrorFromBeforeItsFirstHeartbeatAsNoFault) {
+  start();
+  hand_error_ = can::HandError::kHostHeartbeatLost;
+  step();  // the hand's heartbeat (error 3) and this core's first one, in the same tick
+  EXPECT_EQ(status(), HandServerStatus::kNoCommand);
+  run_for_ms(100);  // still error 3 one heartbeat period later: the hand had not heard it yet
+  EXPECT_EQ(status(), HandServerStatus::kNoCommand);
+  run_for_ms(200);  // two periods on, the hand has had every chance to hear this host
+  EXPECT_EQ(status(), HandServerStatus::kFault);
+}
+
 // The ramp starts where the hand is, not at a setpoint it never applied.
 TEST_P(HandServerCoreTest, RampsToTheSafePoseFromTheMeasuredJointsNotTheLastSetpoint) {
   HandServerCoreConfig c = cfg();

@@ -210,6 +210,8 @@ class HandServerCore {
   std::int64_t last_hand_heartbeat_ns_;
   can::HandCondition hand_condition_ = can::HandCondition::kOk;
   can::HandError hand_error_ = can::HandError::kNone;
+  bool hand_lost_host_before_us_ = false;  // its error 3 predates this core's heartbeats
+  std::int64_t first_heartbeat_ns_ = 0;
   std::optional<std::uint8_t> last_reported_seq8_;  // of the hand's latest state vector
   bool have_measured_ = false;  // a state vector arrived: measured_ is the hand's
   std::optional<HandAnnouncement> hand_announcement_;
