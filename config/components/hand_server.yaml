@@ -21,4 +21,4 @@ bus_off_retry_ms: 1000.0
 can:
   interface: auto        # auto: socketcan if `device` exists, else udp (CAN simulated over UDP)
   device: vcan0          # SocketCAN interface; name can0 here to drive a real hand
-  host_port: 0           # udp: this end's port; 0: 47000 + 2 * domain. The hand listens on +1.
+  host_port: 0           # udp: this end's port; 0: 6000 + 2 * domain. The hand listens on +1.

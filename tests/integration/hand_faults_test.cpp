@@ -123,10 +123,10 @@ TEST_F(HandFaults, MissedCommandsHoldThenRampToTheSafePoseAndANewCommandResumes)
   const std::int64_t resumed = monotonic_ns();
   Process glove("teleop-glove", with({"--duration", "1.5"}));
   EXPECT_TRUE(eventually([&] { return saw(HAND_OK, resumed); }, 5s)) << "no resume after the safe pose";
-  EXPECT_EQ(glove.wait(scaled(10s)), 0);
-  EXPECT_EQ(mapper.stop(2s), 0);
+  EXPECT_EQ(glove.wait(scaled(10s)), 0) << glove.stderr_text();
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
-  EXPECT_EQ(sim.stop(2s), 0);
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
 }
 
 TEST_F(HandFaults, LostHandHeartbeatIsAFault) {
@@ -138,7 +138,7 @@ TEST_F(HandFaults, LostHandHeartbeatIsAFault) {
   // 1 s of heartbeats, then the 500 ms timeout.
   EXPECT_TRUE(eventually([&] { return saw(HAND_FAULT, start + 1000 * kNsPerMs); }, 4s));
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
-  EXPECT_EQ(sim.stop(2s), 0);
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
 }
 
 TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
@@ -157,10 +157,10 @@ TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
     }
     return false;
   }, 4s)) << "no recovery after the controller restart";
-  ASSERT_EQ(glove.wait(scaled(10s)), 0);
-  EXPECT_EQ(mapper.stop(2s), 0);
+  ASSERT_EQ(glove.wait(scaled(10s)), 0) << glove.stderr_text();
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
-  EXPECT_EQ(sim.stop(2s), 0);
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
   // While bus-off nothing reached the hand: the applied command stayed what it was.
   const auto all = states();
   std::uint64_t before = 0;
@@ -181,10 +181,10 @@ TEST_F(HandFaults, DroppedFramesNeverApplyAPartialVector) {
   Process mapper("teleop-mapper", with({}));
   wait_for_server();
   Process glove("teleop-glove", with({"--duration", "4"}));
-  ASSERT_EQ(glove.wait(scaled(10s)), 0);
+  ASSERT_EQ(glove.wait(scaled(10s)), 0) << glove.stderr_text();
   std::this_thread::sleep_for(300ms);
-  EXPECT_EQ(mapper.stop(2s), 0);
-  EXPECT_EQ(server.stop(2s), 0);
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
   // The command whose segments were lost is missing from the applied sequence; the ones
   // around it arrive whole, and the stream goes on.
@@ -239,8 +239,8 @@ TEST_F(HandFaults, GarbageCommandsNeverReachTheHand) {
     EXPECT_NE(s.applied, 2u) << "the 12-joint command was applied";
     for (double v : s.joints) EXPECT_LE(v, 1.5708 + 1e-3);
   }
-  EXPECT_EQ(server.stop(2s), 0);
-  EXPECT_EQ(sim.stop(2s), 0);
+  EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
+  EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
 }
 
 // A second hand server left running on the same SocketCAN bus: the hand cannot tell the two

@@ -39,7 +39,7 @@ std::unique_ptr<Bus> open_bus(const BusConfig& config, BusEnd end, int dds_domai
     throw ResourceError("CAN interface '" + config.interface +
                         "' is not one of auto, socketcan, udp");
   }
-  const int host = config.host_port != 0 ? config.host_port : 47000 + 2 * dds_domain;
+  const int host = config.host_port != 0 ? config.host_port : kUdpBasePort + 2 * dds_domain;
   const auto host_port = static_cast<std::uint16_t>(host);
   const auto hand_port = static_cast<std::uint16_t>(host + 1);
   if (end == BusEnd::kHost) {

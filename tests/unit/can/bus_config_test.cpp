@@ -109,14 +109,14 @@ TEST(OpenBus, ConnectsTheHostEndToTheHandEndOnAdjacentPorts) {
 TEST(OpenBus, DerivesTheHostPortFromTheDdsDomainWhenHostPortIsZero) {
   const BusConfig c;  // host_port 0
   ASSERT_EQ(c.host_port, 0);
-  const int domain = 150 + static_cast<int>(::getpid() % 80);  // ports 47300-47459
+  const int domain = 150 + static_cast<int>(::getpid() % 80);  // ports 6300-6459
   std::unique_ptr<Bus> host;
   try {
     host = open_bus(c, BusEnd::kHost, domain);
   } catch (const ResourceError& e) {
     GTEST_SKIP() << "port for DDS domain " << domain << " is taken: " << e.what();
   }
-  const int port = 47000 + 2 * domain;
+  const int port = 6000 + 2 * domain;  // kUdpBasePort
   EXPECT_NE(host->describe().find(std::to_string(port) + " -> " + std::to_string(port + 1)),
             std::string::npos)
       << host->describe();

@@ -26,10 +26,15 @@ struct BusConfig {
   /// SocketCAN interface. The default is a virtual bus, so that nothing drives a real hand
   /// on can0 unless the configuration names it.
   std::string device = "vcan0";
-  /// UDP port of the host (hand server) end; 0: 47000 + 2 * DDS domain, so that pipelines on
-  /// different domains never share a bus. The hand end listens on host_port + 1.
+  /// UDP port of the host (hand server) end; 0: kUdpBasePort + 2 * DDS domain, so that
+  /// pipelines on different domains never share a bus. The hand end listens on host_port + 1.
   int host_port = 0;
 };
+
+/// 6000..6465 for domains 0..232: below every Fast DDS port (7400 + 250 * domain + ...) and
+/// below Linux's ephemeral range (32768..60999), where any process's outgoing UDP socket may
+/// already hold a port (47000 + 2 * domain did collide so, with parallel tests).
+constexpr int kUdpBasePort = 6000;
 
 /// The ids each end receives (the other end's frames); see docs/can-protocol.md.
 std::vector<IdRange> accepted_ids(BusEnd end);
