@@ -57,7 +57,11 @@ all_tests=("${unit_tests[@]}" "${integration_tests[@]}")
 pattern="^($(IFS='|'; echo "${all_tests[*]}"))\\."
 run_start=$(date +%s)
 status=0
-(cd "$build" && ctest --output-on-failure -j "$(nproc)" -R "$pattern" "$@") || status=$?
+# -E SharedMemory: the pipeline test's shared-memory variants. Fast DDS's shared-memory
+# transport synchronises processes through mmap'ed segments and interprocess mutexes that
+# TSan cannot see (it reported a race between the segment's mmap and its mutex's timed lock,
+# every frame Fast DDS's); the default transport, UDPv4, is what these tests run otherwise.
+(cd "$build" && ctest --output-on-failure -j "$(nproc)" -R "$pattern" -E SharedMemory "$@") || status=$?
 echo "tsan.sh: tests took $(( $(date +%s) - run_start )) s"
 
 shopt -s nullglob

@@ -11,6 +11,7 @@
 #include <set>
 
 #include "support/process.hpp"
+#include "support/sanitizers.hpp"
 
 namespace teleop::testing {
 namespace {
@@ -23,6 +24,11 @@ std::string read_all(const std::string& path) {
 }
 
 TEST(Bench, QuickRunWritesOneObjectPerFigureWithItsBaseline) {
+#if defined(TELEOP_TEST_UNDER_ASAN)
+  // The benchmarks under AddressSanitizer measure the sanitizer (a quick run took 249 s of
+  // its 300 s limit there, against about a minute in the normal build, which runs it).
+  GTEST_SKIP() << "benchmark figures under AddressSanitizer mean nothing; the normal build runs it";
+#endif
   const std::string out = temp_path("bench");
   Process bench(source_dir() + "/deploy/bench.sh",
                 {"--quick", "--no-setup", "--no-build", "--build-dir",

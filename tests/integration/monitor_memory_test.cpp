@@ -12,6 +12,7 @@
 #include <string>
 
 #include "support/process.hpp"
+#include "support/sanitizers.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
 
@@ -34,15 +35,6 @@ long rss_kb(pid_t pid) {
   }
   return 0;
 }
-
-// g++ says AddressSanitizer with __SANITIZE_ADDRESS__, clang++-14 only through __has_feature.
-#if defined(__SANITIZE_ADDRESS__)
-#define TELEOP_TEST_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define TELEOP_TEST_UNDER_ASAN 1
-#endif
-#endif
 
 TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
 #if defined(TELEOP_TEST_UNDER_ASAN)
