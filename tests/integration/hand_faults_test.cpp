@@ -251,8 +251,13 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
   if (std::getenv("TELEOP_TEST_CAN_DEVICE") == nullptr) {
     GTEST_SKIP() << "needs SocketCAN (TELEOP_TEST_CAN_DEVICE; ctest -L vcan runs it in a VM)";
   }
+  // The other host counts for hand_heartbeat_timeout_ms after its last heartbeat: 500 ms
+  // at the VM's slowed time (TELEOP_TEST_TIMEOUT_SCALE), where a 100 ms heartbeat slips.
+  const std::int64_t window_ms = scaled(500ms).count();
+  const std::string cfg =
+      server_config("hand_heartbeat_timeout_ms: " + std::to_string(window_ms) + "\n");
   Process sim("teleop-hand-sim", sim_args({}));
-  Process first("teleop-hand-server", with({"--config", server_config("")}));
+  Process first("teleop-hand-server", with({"--config", cfg}));
   wait_for_server();
   dds::Writer<HandCommandPubSubType> writer(participant_, dds::kHandCommand);
   ASSERT_TRUE(eventually([&] { return writer.matched() >= 1; }, 10s));
@@ -271,7 +276,7 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
   };
   stream_for(scaled(2s));
   ASSERT_TRUE(saw(HAND_OK)) << first.stderr_text();
-  Process second("teleop-hand-server", with({"--config", server_config(""), "--name", "second"}));
+  Process second("teleop-hand-server", with({"--config", cfg, "--name", "second"}));
   ASSERT_TRUE(eventually([&] { return writer.matched() >= 2; }, 10s));
   const std::int64_t both = monotonic_ns();
   stream_for(scaled(3s));
@@ -287,10 +292,11 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
   EXPECT_EQ(second.stop(scaled(2s)), 0);
   EXPECT_NE(second.stderr_text().find("another host (session"), std::string::npos)
       << second.stderr_text();
-  // The first resumes once the other's heartbeats are gone (500 ms).
+  // The first resumes once the other's heartbeats are gone (the window) and the hand has
+  // taken its numbers again (up to 128 stale ones).
   const std::int64_t alone = monotonic_ns();
-  stream_for(scaled(2s));
-  EXPECT_TRUE(saw(HAND_OK, alone + scaled(1s).count() * 1'000'000)) << first.stderr_text();
+  stream_for(scaled(4s));
+  EXPECT_TRUE(saw(HAND_OK, alone + (window_ms + 100) * 1'000'000)) << first.stderr_text();
   EXPECT_EQ(first.stop(scaled(2s)), 0);
   EXPECT_NE(first.stderr_text().find("another host (session"), std::string::npos)
       << first.stderr_text();
