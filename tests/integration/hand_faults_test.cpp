@@ -77,6 +77,21 @@ class HandFaults : public ::testing::Test {
     const std::lock_guard lock(mutex_);
     return states_;
   }
+  /// How many states of each status arrived after `after_ns`: what a failure prints.
+  std::string status_counts(std::int64_t after_ns = 0) {
+    static constexpr const char* kNames[] = {"NO_COMMAND", "OK",    "STALE_COMMAND", "SAFE_POSE",
+                                             "FAULT",      "BUS_OFF", "UNCONFIRMED"};
+    std::size_t counts[7] = {};
+    const std::lock_guard lock(mutex_);
+    for (const auto& s : states_) {
+      if (s.t_ns >= after_ns && static_cast<std::size_t>(s.status) < 7) ++counts[s.status];
+    }
+    std::string out = "states seen:";
+    for (std::size_t i = 0; i < 7; ++i) {
+      if (counts[i] != 0) out += std::string(" ") + kNames[i] + " " + std::to_string(counts[i]);
+    }
+    return out + "\n";
+  }
   void wait_for_server() {
     ASSERT_TRUE(eventually([&] { return reader_.matched() >= 1; }, 10s));
   }
@@ -253,10 +268,16 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
   }
   // The other host counts for hand_heartbeat_timeout_ms after its last heartbeat: 500 ms
   // at the VM's slowed time (TELEOP_TEST_TIMEOUT_SCALE), where a 100 ms heartbeat slips.
+  // So are the confirmation window (a setpoint's round trip through the hand) and the
+  // simulated hand's wait for a host heartbeat: at their real-time defaults (100 ms, 500 ms)
+  // a VM under load saw UNCONFIRMED and "host heartbeat lost" the whole run and never OK.
   const std::int64_t window_ms = scaled(500ms).count();
-  const std::string cfg =
-      server_config("hand_heartbeat_timeout_ms: " + std::to_string(window_ms) + "\n");
-  Process sim("teleop-hand-sim", sim_args({}));
+  const std::string cfg = server_config(
+      "hand_heartbeat_timeout_ms: " + std::to_string(window_ms) + "\napply_timeout_ms: " +
+      std::to_string(scaled(100ms).count()) + "\n");
+  const std::string sim_cfg = temp_path("hand_sim_slow.yaml");
+  std::ofstream(sim_cfg) << can_yaml() << "host_timeout_ms: " << window_ms << "\n";
+  Process sim("teleop-hand-sim", with({"--config", sim_cfg}));
   Process first("teleop-hand-server", with({"--config", cfg}));
   wait_for_server();
   dds::Writer<HandCommandPubSubType> writer(participant_, dds::kHandCommand);
@@ -275,7 +296,7 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
     }
   };
   stream_for(scaled(2s));
-  ASSERT_TRUE(saw(HAND_OK)) << first.stderr_text();
+  ASSERT_TRUE(saw(HAND_OK)) << status_counts() << first.stderr_text() << sim.stderr_text();
   Process second("teleop-hand-server", with({"--config", cfg, "--name", "second"}));
   ASSERT_TRUE(eventually([&] { return writer.matched() >= 2; }, 10s));
   const std::int64_t both = monotonic_ns();
@@ -296,7 +317,8 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
   // taken its numbers again (up to 128 stale ones).
   const std::int64_t alone = monotonic_ns();
   stream_for(scaled(4s));
-  EXPECT_TRUE(saw(HAND_OK, alone + (window_ms + 100) * 1'000'000)) << first.stderr_text();
+  EXPECT_TRUE(saw(HAND_OK, alone + (window_ms + 100) * 1'000'000))
+      << status_counts(alone) << first.stderr_text() << sim.stderr_text();
   EXPECT_EQ(first.stop(scaled(2s)), 0);
   EXPECT_NE(first.stderr_text().find("another host (session"), std::string::npos)
       << first.stderr_text();
