@@ -6,14 +6,14 @@
 set -euo pipefail
 
 RUNTIME=(
-  g++ cmake ninja-build pkg-config          # toolchain
+  g++ cmake ninja-build pkg-config mold     # toolchain (mold: the fast linker CMake picks up)
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libsvm-dev                                # paper 2: SVM training (reference predictor)
   procps bc python3 openssl                 # the deploy scripts; DDS Security certificates
 )
 PACKAGES=(
-  g++ cmake ninja-build pkg-config          # toolchain
+  g++ cmake ninja-build pkg-config mold     # toolchain (mold: the fast linker CMake picks up)
   libfastrtps-dev fastddsgen fastdds-tools  # Fast DDS 2.9 and its IDL generator
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev  # tests and benchmarks

@@ -1,19 +1,26 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs every test: once in a normal build with
-# warnings as errors (g++), then again with AddressSanitizer and UndefinedBehaviorSanitizer
-# (clang++-14, whose sanitizer build costs half of g++'s), in which tree the libFuzzer targets
-# then run 10 s each from their seed corpus with a fixed seed (deploy/fuzz.sh). Then
-# ThreadSanitizer over the threaded unit tests (deploy/tsan.sh --unit-only; deploy/tsan.sh
-# alone also runs the servers' integration tests under TSan, a build as long as the whole
-# project's).
-#   deploy/test.sh [--no-sanitize] [ctest args...]
+# Installs what is missing, builds, and runs the tests: every test in a normal build with
+# warnings as errors (g++), then the sanitizer pass: AddressSanitizer + UndefinedBehaviorSanitizer
+# (clang++-14) over the unit tests, in a tree whose libFuzzer targets then run 10 s each from
+# their seed corpus with a fixed seed (deploy/fuzz.sh). This is what CI runs (.ci/run), sized
+# to finish in about 20 minutes on 2 cores.
+#   deploy/test.sh [--no-sanitize | --full] [ctest args...]
 #     --no-sanitize   the normal build and its tests only
+#     --full          the sanitizer pass over every test (integration, VM and two-host tests
+#                     too: every component built instrumented), then deploy/tsan.sh's
+#                     ThreadSanitizer pass over the threaded unit and integration tests;
+#                     about an hour on 2 cores
 # Prints how long each phase took, and the total, at the end.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
 sanitize=1
-if [ "${1:-}" = "--no-sanitize" ]; then sanitize=0; shift; fi
+full=0
+case "${1:-}" in
+  --no-sanitize) sanitize=0; shift ;;
+  --full) full=1; shift ;;
+  -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+esac
 
 t0=$(date +%s)
 phases=()
@@ -35,29 +42,42 @@ trap print_phases EXIT
 jobs=$(nproc)
 # A compiler cache, when one is installed, kept inside the build folder (so a second run of
 # this script rebuilds in seconds, and nothing outside the clone changes what a run costs).
+# (deploy/setup.sh does not install one: CI builds from a clean clone, where it saves nothing.)
 export CCACHE_DIR="${CCACHE_DIR:-$TELEOP_ROOT/build/.ccache}"
+launcher=()
+if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 phase_done setup
 
 echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
 # -g0: the tests need no debug info, and it is a third of the compile time (-O2 stays: the
 # tests' processes run as a user's do).
 teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG"
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" "${launcher[@]}"
 phase_done build
 echo "=== tests ==="
 (cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@")
 phase_done tests
 
 if [ "$sanitize" = 1 ]; then
-  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer, fuzz targets) ==="
   # -O1 with assertions on (no NDEBUG): the usual sanitizer build; at -O0 the Eigen-heavy
   # kinematics and MLP-training tests ran tens of times slower for no extra checking.
   # -g1 (line tables): the sanitizers' reports name file and line; full -g nearly doubled
   # the compile time of this build. clang++-14: the hand server's main.cpp took 47 s of CPU
   # with g++'s UBSan, 23 s with clang's (the same checks); and libFuzzer needs clang.
-  teleop_build "$TELEOP_ROOT/build-asan" -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON -DTELEOP_FUZZ=ON \
-    -DCMAKE_CXX_COMPILER=clang++-14 \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1"
+  cmake -S "$TELEOP_ROOT" -B "$TELEOP_ROOT/build-asan" -G Ninja \
+    -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON -DTELEOP_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" "${launcher[@]}"
+  if [ "$full" = 1 ]; then
+    echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; everything) ==="
+    cmake --build "$TELEOP_ROOT/build-asan"
+    sanitized_tests=("$@")
+  else
+    # The unit tests and the fuzz targets (and the libraries under them): the components and
+    # the process-level tests are the normal build's, or --full's.
+    echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; unit tests, fuzz targets) ==="
+    cmake --build "$TELEOP_ROOT/build-asan" --target unit_tests fuzz
+    sanitized_tests=(-L unit "$@")
+  fi
   phase_done "build (sanitizers)"
   echo "=== tests under sanitizers ==="
   # new_delete_type_mismatch=0: Debian's libfastrtps 2.9.1 itself deletes an RTPSWriter
@@ -68,12 +88,14 @@ if [ "$sanitize" = 1 ]; then
     ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:new_delete_type_mismatch=0" \
     LSAN_OPTIONS="suppressions=$TELEOP_ROOT/tests/lsan.supp:print_suppressions=0" \
     UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-      ctest --output-on-failure -j "$jobs" "$@")
+      ctest --output-on-failure -j "$jobs" "${sanitized_tests[@]}")
   phase_done "tests (sanitizers)"
   echo "=== fuzzing: deploy/fuzz.sh --build-dir build-asan --seconds 10 --seed 1 ==="
   "$TELEOP_ROOT/deploy/fuzz.sh" --build-dir "$TELEOP_ROOT/build-asan" --seconds 10 --seed 1
   phase_done "fuzzing (10 s a target)"
-  echo "=== ThreadSanitizer: deploy/tsan.sh --unit-only ==="
-  "$TELEOP_ROOT/deploy/tsan.sh" --unit-only
-  phase_done "ThreadSanitizer (unit)"
+  if [ "$full" = 1 ]; then
+    echo "=== ThreadSanitizer: deploy/tsan.sh ==="
+    "$TELEOP_ROOT/deploy/tsan.sh"
+    phase_done "ThreadSanitizer"
+  fi
 fi

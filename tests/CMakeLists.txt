@@ -1,9 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# teleop_test(NAME SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable per test file.
+# teleop_test(NAME SOURCES ... LIBS ... [TIMEOUT s] [COST c] [LABELS ...]): one GoogleTest
+# executable per test file. COST orders ctest -j: the costliest start first, so that a long
+# test does not begin last and run alone (a clean clone has no timing history for ctest to
+# go by). Unit tests join the target `unit_tests` (what the sanitizer pass builds).
 function(teleop_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;COST" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main teleop::warnings
                         ${ARG_LIBS})
@@ -18,6 +21,12 @@ function(teleop_test name)
   if(ARG_LABELS)
     list(APPEND props LABELS "${ARG_LABELS}")
   endif()
+  if(ARG_COST)
+    list(APPEND props COST ${ARG_COST})
+  endif()
+  if(ARG_LABELS STREQUAL "unit")
+    set_property(GLOBAL APPEND PROPERTY TELEOP_UNIT_TESTS ${name})
+  endif()
   gtest_discover_tests(${name} TEST_PREFIX "${name}."
     PROPERTIES ${props}
                SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]"
@@ -25,6 +34,8 @@ function(teleop_test name)
 endfunction()
 
 add_subdirectory(unit)
+get_property(teleop_unit_tests GLOBAL PROPERTY TELEOP_UNIT_TESTS)
+add_custom_target(unit_tests DEPENDS ${teleop_unit_tests})
 add_subdirectory(integration)
 add_subdirectory(netns)
 add_subdirectory(bench)

@@ -10,9 +10,11 @@ set(components teleop-glove teleop-tracker teleop-mapper teleop-hand-server tele
                teleop-calibrate teleop-train teleop-eval)
 
 # integration_test(NAME SOURCE TIMEOUT LIBS...): a test that starts the executables, so it
-# depends on all of them being built.
+# depends on all of them being built. Its COST (the ctest -j order) is its timeout: the
+# long ones start first, beside the many short unit tests.
 function(integration_test name source timeout)
-  teleop_test(${name} SOURCES ${source} LIBS teleop_test_support ${ARGN} TIMEOUT ${timeout})
+  teleop_test(${name} SOURCES ${source} LIBS teleop_test_support ${ARGN} TIMEOUT ${timeout}
+              COST ${timeout})
   add_dependencies(${name} ${components})
 endfunction()
 

@@ -11,5 +11,7 @@ set_tests_properties(netns_two_hosts PROPERTIES
   TIMEOUT 150
   # Seven processes with 100 Hz streams and a latency check: do not share the CPUs with
   # other tests under ctest -j.
-  PROCESSORS 2)
+  PROCESSORS 2
+  # First in ctest -j's order, alone, before the rest share the cores.
+  COST 10000)
 

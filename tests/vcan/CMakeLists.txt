@@ -47,7 +47,8 @@ function(teleop_vcan_test name)
     LABELS "vcan;${ARG_LABELS}"
     SKIP_RETURN_CODE 77
     TIMEOUT ${ARG_TIMEOUT}
-    PROCESSORS 1)
+    PROCESSORS 1
+    COST ${ARG_TIMEOUT})  # long: among the first to start under ctest -j
   if(ARG_ENVIRONMENT)
     set_tests_properties(${name} PROPERTIES ENVIRONMENT "${ARG_ENVIRONMENT}")
   endif()
