@@ -4,6 +4,7 @@
 // DDS and them.
 
 #include <atomic>
+#include <cstdlib>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -88,6 +89,8 @@ class MapperComponent {
         case pipeline::CommandMode::kDirect:
           out.mode(MODE_DIRECT);
           break;
+        case pipeline::CommandMode::kUnknown:
+          std::abort();  // the pipeline yields one of the four mappings' modes
       }
       out.grasp_type(hand_out_.grasp_type);
       out.progress(hand_out_.progress);

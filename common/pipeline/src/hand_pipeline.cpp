@@ -9,20 +9,6 @@ std::string_view glove_kind_name(GloveKind g) {
   return g == GloveKind::kJointAngles20 ? "joint_angles20" : "cyberglove_raw22";
 }
 
-std::string_view command_mode_name(CommandMode m) {
-  switch (m) {
-    case CommandMode::kJoint:
-      return "joint";
-    case CommandMode::kPose:
-      return "pose";
-    case CommandMode::kGesture:
-      return "gesture";
-    case CommandMode::kDirect:
-      return "direct";
-  }
-  return "unknown";
-}
-
 HandPipeline::HandPipeline(const std::string& mapping, const config::MappingConfig& config,
                            const std::string& config_file)
     : name_(mapping) {

@@ -18,6 +18,7 @@
 
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/gesture/direct.hpp"
+#include "teleop/hand/profile.hpp"
 #include "teleop/gesture/gesture.hpp"
 #include "teleop/mapping/hybrid.hpp"
 
@@ -28,10 +29,11 @@ enum class GloveKind { kCyberGloveRaw22, kJointAngles20 };
 /// "cyberglove_raw22", "joint_angles20" (the session files' names).
 std::string_view glove_kind_name(GloveKind g);
 
-/// Which mapping produced a command (as the HandCommand's mode says).
-enum class CommandMode { kJoint, kPose, kGesture, kDirect };
-/// "joint", "pose", "gesture", "direct" (teleop-map's mode column).
-std::string_view command_mode_name(CommandMode m);
+/// Which mapping produced a command (as the HandCommand's mode says): the hand library's
+/// modes, which a hand profile accepts or refuses (the pipeline never yields kUnknown).
+/// command_mode_name gives "joint", "pose", "gesture", "direct" (teleop-map's mode column).
+using hand::CommandMode;
+using hand::command_mode_name;
 
 struct HandOutput {
   CommandMode mode = CommandMode::kJoint;
