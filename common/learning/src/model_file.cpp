@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -175,12 +176,27 @@ void ModelReader::finish() const {
 void ModelReader::fail(const std::string& what) const { throw ModelError(file_, what); }
 
 std::string read_model_text(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    // A FIFO or a device would block or never end; a folder is a mistyped path.
+    throw ModelError(path, std::filesystem::exists(path, ec)
+                               ? "cannot open the model file: not a regular file"
+                               : "cannot open the model file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ModelError(path, "cannot open the model file");
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  char chunk[1 << 16];
+  while (in) {
+    in.read(chunk, sizeof chunk);
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxModelBytes) {
+      throw ModelError(path, "the file is larger than the " + std::to_string(kMaxModelBytes) +
+                                 " bytes a model file may be");
+    }
+  }
   if (in.bad()) throw ModelError(path, "cannot read the model file");
-  return text.str();
+  return text;
 }
 
 void write_model_text(const std::string& path, const std::string& text) {

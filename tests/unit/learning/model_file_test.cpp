@@ -3,8 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "teleop/gesture/direct.hpp"
 #include "teleop/gesture/gesture.hpp"
@@ -94,6 +98,29 @@ TEST(ModelFile, NamesAWrongKindVersionOrRecord) {
 TEST(ModelFile, RefusesAMissingFile) {
   EXPECT_NE(message_of([] { (void)read_model_text("/nonexistent/x.model"); }).find("cannot open"),
             std::string::npos);
+}
+
+TEST(ModelFile, RefusesAFolderAFifoAndAnOversizedFile) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("teleop-model-file-test-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  // A FIFO would block a plain read forever (no writer): refused before it is opened.
+  const std::string fifo = (dir / "model.fifo").string();
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(message_of([&] { (void)read_model_text(fifo); }),
+            fifo + ": cannot open the model file: not a regular file");
+  EXPECT_EQ(message_of([&] { (void)read_model_text(dir.string()); }),
+            dir.string() + ": cannot open the model file: not a regular file");
+  const std::string big = (dir / "big.model").string();
+  {
+    std::ofstream out(big, std::ios::binary);
+    out.seekp(static_cast<std::streamoff>(kMaxModelBytes));  // a sparse file one byte too long
+    out.put('\n');
+  }
+  EXPECT_EQ(message_of([&] { (void)read_model_text(big); }),
+            big + ": the file is larger than the " + std::to_string(kMaxModelBytes) +
+                " bytes a model file may be");
+  std::filesystem::remove_all(dir);
 }
 
 /// The file text with one record changed and the hash made right again: a valid file that

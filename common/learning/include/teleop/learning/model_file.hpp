@@ -76,6 +76,9 @@ class ModelReader {
 
 /// Reads a whole file. @throws ModelError when it cannot be read.
 std::string read_model_text(const std::string& path);
+/// The largest model file read_model_text() takes (the shipped ones are below 1 MB; an SVM
+/// of 100 000 support vectors is about 50 MB).
+constexpr std::size_t kMaxModelBytes = std::size_t{64} << 20;
 /// Writes `text` to `path` with teleop::write_file_atomic(): never half-written.
 /// @throws Error when it cannot.
 void write_model_text(const std::string& path, const std::string& text);
