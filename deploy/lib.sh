@@ -56,8 +56,11 @@ deploy/$role.sh [options]: the $role workstation's components, until Ctrl-C (or 
 USAGE
   if [ "$role" = operator ]; then
     cat <<USAGE
-  --mapping NAME          hand mapping: joint, fuzzy, hybrid (default hybrid)          [TELEOP_MAPPING]
-  --mapping-config FILE   mapping YAML (default config/mapping/sah_cyberglove.yaml)     [TELEOP_MAPPING_CONFIG]
+  --mapping NAME          hand mapping: paper 1's joint, fuzzy, hybrid (default hybrid;
+                          the synthetic CyberGlove operator) or paper 2's gesture, direct
+                          (the synthetic gesture operator; the robot runs --hand adapt) [TELEOP_MAPPING]
+  --mapping-config FILE   mapping YAML (default config/mapping/sah_cyberglove.yaml, for
+                          gesture and direct config/mapping/adapt_manus.yaml)           [TELEOP_MAPPING_CONFIG]
 USAGE
   fi
   if [ "$role" = robot ]; then
@@ -112,7 +115,7 @@ teleop_role() {
   local log_dir="${TELEOP_LOG_DIR:-}"
   local mapping="${TELEOP_MAPPING:-hybrid}"
   local real_hand="${TELEOP_REAL_HAND:-0}"
-  local mapping_config="${TELEOP_MAPPING_CONFIG:-$TELEOP_ROOT/config/mapping/sah_cyberglove.yaml}"
+  local mapping_config="${TELEOP_MAPPING_CONFIG:-}"
   local secure="${TELEOP_SECURITY_DIR:-}"
   local arm_config="${TELEOP_ARM_CONFIG:-$TELEOP_ROOT/config/arm/fr3.yaml}"
   local hand="${TELEOP_HAND:-sah}"
@@ -172,6 +175,13 @@ teleop_role() {
     sah|adapt) ;;
     *) [ -f "$hand" ] || { echo "$tag: FAILED: --hand '$hand': expected sah, adapt or a hand profile file (config/hands/*.yaml)" >&2; return 2; }
        hand="$(realpath "$hand")" ;;
+  esac
+  local -a glove_extra=()
+  case "$mapping" in
+    joint|fuzzy|hybrid) : "${mapping_config:=$TELEOP_ROOT/config/mapping/sah_cyberglove.yaml}" ;;
+    gesture|direct) : "${mapping_config:=$TELEOP_ROOT/config/mapping/adapt_manus.yaml}"
+                    glove_extra=(--operator gesture) ;;
+    *) echo "$tag: FAILED: --mapping '$mapping': expected joint, fuzzy, hybrid, gesture or direct" >&2; return 2 ;;
   esac
   build_dir="$(realpath -m "$build_dir")"
   config_dir="$(realpath -m "$config_dir")"
@@ -258,7 +268,7 @@ teleop_role() {
   case "$role" in
     operator)
       _teleop_start mapper "$bin/teleop-mapper" --domain "$domain" --qos "${qos_of[mapper]}" --config "$mapping_config" --mapping "$mapping"
-      _teleop_start glove "$bin/teleop-glove" --domain "$domain" --qos "${qos_of[glove]}" --config "$config_dir/glove.yaml"
+      _teleop_start glove "$bin/teleop-glove" --domain "$domain" --qos "${qos_of[glove]}" --config "$config_dir/glove.yaml" "${glove_extra[@]}"
       _teleop_start tracker "$bin/teleop-tracker" --domain "$domain" --qos "${qos_of[tracker]}" --config "$config_dir/tracker.yaml"
       ;;
     robot)
