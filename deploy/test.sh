@@ -54,10 +54,8 @@ echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
 teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" "${launcher[@]}"
 phase_done build
-echo "=== tests ==="
-(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@")
-phase_done tests
 
+asan_targets=()
 if [ "$sanitize" = 1 ]; then
   # -O1 with assertions on (no NDEBUG): the usual sanitizer build; at -O0 the Eigen-heavy
   # kinematics and MLP-training tests ran tens of times slower for no extra checking.
@@ -66,17 +64,49 @@ if [ "$sanitize" = 1 ]; then
   # with g++'s UBSan, 23 s with clang's (the same checks); and libFuzzer needs clang.
   cmake -S "$TELEOP_ROOT" -B "$TELEOP_ROOT/build-asan" -G Ninja \
     -DTELEOP_WERROR=ON -DTELEOP_SANITIZE=ON -DTELEOP_FUZZ=ON -DCMAKE_CXX_COMPILER=clang++-14 \
-    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" "${launcher[@]}"
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" "${launcher[@]}" \
+    >"$TELEOP_ROOT/build-asan.configure.log" ||
+    { cat "$TELEOP_ROOT/build-asan.configure.log" >&2; exit 1; }
   if [ "$full" = 1 ]; then
-    echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; everything) ==="
-    cmake --build "$TELEOP_ROOT/build-asan"
-    sanitized_tests=("$@")
+    sanitized_tests=("$@")  # everything
   else
     # The unit tests and the fuzz targets (and the libraries under them): the components and
     # the process-level tests are the normal build's, or --full's.
-    echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; unit tests, fuzz targets) ==="
-    cmake --build "$TELEOP_ROOT/build-asan" --target unit_tests fuzz
+    asan_targets=(--target unit_tests fuzz)
     sanitized_tests=(-L unit "$@")
+  fi
+fi
+
+# The sanitizer build starts beside the tests, at the lowest CPU priority: the tests wait on
+# DDS, the VMs and their own clocks much of the time, and the build takes what they leave
+# (the suite passed 809/809 at a load of 6 on 2 cores). It goes on alone after them.
+asan_pid=""
+asan_log="$TELEOP_ROOT/build-asan.build.log"
+stop_asan_build() { [ -z "$asan_pid" ] || kill -- "-$asan_pid" 2>/dev/null || true; }
+if [ "$sanitize" = 1 ]; then
+  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}), beside the tests at nice 19; log $asan_log ==="
+  set -m  # its own process group, so that a failed run stops all of it
+  nice -n 19 cmake --build "$TELEOP_ROOT/build-asan" "${asan_targets[@]}" >"$asan_log" 2>&1 &
+  asan_pid=$!
+  set +m
+  trap 'stop_asan_build; print_phases' EXIT
+fi
+echo "=== tests ==="
+tests_rc=0
+(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@") || tests_rc=$?
+phase_done "tests (sanitizer build beside)"
+[ "$tests_rc" = 0 ] || exit "$tests_rc"
+
+if [ "$sanitize" = 1 ]; then
+  echo "=== build: $TELEOP_ROOT/build-asan: the rest ==="
+  asan_rc=0
+  wait "$asan_pid" || asan_rc=$?
+  asan_pid=""
+  tail -n 3 "$asan_log"
+  if [ "$asan_rc" != 0 ]; then
+    tail -n 60 "$asan_log" >&2
+    echo "test.sh: FAILED: the sanitizer build (log: $asan_log)" >&2
+    exit 1
   fi
   phase_done "build (sanitizers)"
   echo "=== tests under sanitizers ==="
