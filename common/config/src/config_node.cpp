@@ -3,6 +3,7 @@
 #include "teleop/config/yaml.hpp"
 #include "teleop/core/format.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -55,6 +56,8 @@ ConfigNode::ConfigNode(YAML::Node node, std::shared_ptr<const std::string> file,
     : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
 namespace {
+constexpr std::size_t kMaxKeyBytes = 128;
+
 /// Every mapping key must be a scalar and appear once (yaml-cpp keeps duplicates and
 /// would let the first one win silently).
 void check_keys(const YAML::Node& node, const std::string& file, const std::string& path) {
@@ -74,6 +77,19 @@ void check_keys(const YAML::Node& node, const std::string& file, const std::stri
                         "plain keys");
     }
     const std::string key = entry.first.Scalar();
+    // The project's keys are short names: a long key or one with a control or non-ASCII byte
+    // is a corrupt file (and would be echoed into every later message).
+    const bool printable = std::all_of(key.begin(), key.end(),
+                                       [](char ch) { return ch >= 0x20 && ch <= 0x7e; });
+    if (key.size() > kMaxKeyBytes || !printable) {
+      const std::string line = std::to_string(entry.first.Mark().line + 1);
+      throw ConfigError(file, where,
+                        key.size() > kMaxKeyBytes
+                            ? "a key of " + std::to_string(key.size()) + " bytes (line " + line + ")"
+                            : "a key with a control or non-ASCII byte (line " + line + ")",
+                        "keys of at most " + std::to_string(kMaxKeyBytes) +
+                            " printable ASCII characters");
+    }
     const std::string key_path = path.empty() ? key : path + "." + key;
     if (!seen.insert(key).second) {
       throw ConfigError(file, key_path,

@@ -155,6 +155,19 @@ TEST(ConfigNode, RejectsANonScalarKeyWithAConfigError) {
             "f.yaml: (top level): got a key that is a list (line 1), expected plain keys");
 }
 
+TEST(ConfigNode, RejectsAKeyWithAControlByteOrOver128BytesWithoutEchoingIt) {
+  EXPECT_EQ(error_of([] { parse("rate_hz: 1\nsec\x18tion:\n  a\xc3\xa9: 2\n"); }),
+            "f.yaml: (top level): got a key with a control or non-ASCII byte (line 2), expected "
+            "keys of at most 128 printable ASCII characters");
+  EXPECT_EQ(error_of([] { parse("s:\n  a\xc3\xa9: 2\n"); }),
+            "f.yaml: s: got a key with a control or non-ASCII byte (line 2), expected "
+            "keys of at most 128 printable ASCII characters");
+  EXPECT_EQ(error_of([] { parse(std::string(129, 'k') + ": 1\n"); }),
+            "f.yaml: (top level): got a key of 129 bytes (line 1), expected "
+            "keys of at most 128 printable ASCII characters");
+  (void)parse(std::string(128, 'k') + ": 1\n");  // the longest key taken
+}
+
 // --- Wrong types --------------------------------------------------------------------------------
 
 TEST(ConfigNode, RejectsTextWhereANumberIsExpected) {
