@@ -27,6 +27,8 @@ target_compile_definitions(teleop-record PRIVATE PROJECT_VERSION="${PROJECT_VERS
 teleop_component(teleop-calibrate SOURCES calibrate/main.cpp
   LIBS teleop::dds teleop::config teleop::calibration teleop::session)
 teleop_component(teleop-train SOURCES train/main.cpp
-  LIBS teleop::config teleop::gesture teleop::synthetic)
+  LIBS teleop::config teleop::gesture teleop::synthetic teleop::dataset teleop::evaluation)
 teleop_component(teleop-eval SOURCES eval/main.cpp
-  LIBS teleop::config teleop::gesture teleop::synthetic)
+  LIBS teleop::config teleop::gesture teleop::synthetic teleop::dataset teleop::evaluation)
+teleop_component(teleop-dataset SOURCES dataset/main.cpp
+  LIBS teleop::dataset)

@@ -1,10 +1,13 @@
-// teleop-train: trains paper 2's models on a SIMULATED data set made by the seeded synthetic
-// operators (teleop::synthetic, the expert's hand of Tables I/II) and writes the model files.
-// Deterministic: the same seed and options give byte-identical model files, which is how
-// config/models/ is made (docs/mapping.md):
+// teleop-train: trains paper 2's models and writes the model files, either on a SIMULATED
+// data set made by the seeded synthetic operators (teleop::synthetic, the expert's hand of
+// Tables I/II) or on labelled data sets (docs/dataset.md). Deterministic: the same seed, or
+// the same data sets in the same order, and the same options give byte-identical model files,
+// which is how config/models/ is made (docs/mapping.md):
 //
 //   teleop-train --seed 42 --out-dir config/models
+//   teleop-train --data lab/alice lab/bob --out-dir models
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +19,8 @@
 #include "teleop/core/file.hpp"
 #include "teleop/core/format.hpp"
 #include "teleop/core/log.hpp"
+#include "teleop/dataset/dataset.hpp"
+#include "teleop/evaluation/evaluation.hpp"
 #include "teleop/gesture/training.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
 
@@ -27,6 +32,7 @@ struct Options {
   std::string out_dir;
   std::string which = "both";
   std::string dataset_dir;
+  std::vector<std::string> data;  // labelled data sets; empty: the synthetic data set
   int classifier_repetitions = 15;  // the paper: 15 repetitions ...
   int classifier_samples = 800;     // ... 800 samples per gesture
   int progress_repetitions = 10;    // 10 repetitions x 6 levels per gesture
@@ -146,43 +152,120 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
   return app::kExitOk;
 }
 
+/// Training on labelled data sets: every data set read and checked first, then both models
+/// on all of their samples, in the order given.
+int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
+  std::vector<dataset::Dataset> sets;
+  try {
+    for (const std::string& dir : o.data) {
+      sets.push_back(dataset::read_dataset(dir));
+      const auto& d = sets.back();
+      const dataset::Counts c = dataset::count(d.labels);
+      log::info("data set ", dir, ": operator ", d.info.operator_name, ", ", d.glove.size(),
+                " glove samples; labels: ", c.classifier, " classifier, ", c.progress,
+                " progress, ", c.direct, " direct");
+    }
+  } catch (const Error& e) {
+    log::error("data set refused: ", e.what());
+    return app::kExitConfigError;
+  }
+  dataset::TrainingSet set;
+  for (const dataset::Dataset& d : sets) set.append(d);
+  std::filesystem::create_directories(o.out_dir);
+  if (o.which != "direct") {
+    log::info("training the gesture model on ", set.classifier_x.size(), " classifier samples and ",
+              set.progress_x.size(), " progress holds ...");
+    const auto t0 = std::chrono::steady_clock::now();
+    const gesture::GestureModel model = evaluation::train_gesture(set);
+    const double train_s = seconds_since(t0);
+    std::size_t right = 0;
+    for (std::size_t i = 0; i < set.classifier_x.size(); ++i) {
+      right += model.classifier.predict(set.classifier_x[i]) == set.classifier_gesture[i] ? 1 : 0;
+    }
+    const std::string path = o.out_dir + "/gesture_manus.model";
+    learning::write_model_text(path, gesture::gesture_model_text(model));
+    log::info("gesture model: ", model.classifier.support_vectors(), " support vectors, gamma ",
+              model.classifier.gamma(), ", training accuracy ",
+              100.0 * static_cast<double>(right) / static_cast<double>(set.classifier_x.size()),
+              " %; trained in ", train_s, " s -> ", path);
+  }
+  if (o.which != "gesture") {
+    log::info("training the direct model on ", set.direct_x.size(), " direct pairs (",
+              learned.groups.size(), " networks, at most ", o.mlp.max_epochs, " epochs) ...");
+    std::vector<learning::MlpTrainReport> reports;
+    const auto t0 = std::chrono::steady_clock::now();
+    const gesture::DirectModel model = evaluation::train_direct(set, learned.groups, o.mlp, &reports);
+    const double train_s = seconds_since(t0);
+    const std::string path = o.out_dir + "/direct_manus.model";
+    learning::write_model_text(path, gesture::direct_model_text(model));
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      log::info("direct model, ", model.groups[i].name, ": ", reports[i].epochs, " epochs, MSE ",
+                reports[i].mse, reports[i].converged ? " (converged)" : " (max epochs)");
+    }
+    log::info("direct model: trained in ", train_s, " s -> ", path);
+  }
+  log::info("trained on ", sets.size(), " data sets of ",
+            [&] {
+              std::vector<std::string> names;
+              for (const auto& d : sets) {
+                if (std::find(names.begin(), names.end(), d.info.operator_name) == names.end())
+                  names.push_back(d.info.operator_name);
+              }
+              return names.size();
+            }(),
+            " operators");
+  return app::kExitOk;
+}
+
 }  // namespace
 }  // namespace teleop::train
 
 int main(int argc, char** argv) {
   using namespace teleop;
   CLI::App cli{
-      "teleop-train: trains paper 2's gesture and direct models on a SIMULATED data "
-      "set from seeded synthetic operators; the same seed gives byte-identical files"};
+      "teleop-train: trains paper 2's gesture and direct models on labelled data sets "
+      "(--data, docs/dataset.md) or on a SIMULATED data set from seeded synthetic operators "
+      "(--seed); the same data and options give byte-identical files"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
   train::Options o;
+  CLI::Option* data = cli.add_option(
+      "--data", o.data,
+      "labelled data set folders to train on (docs/dataset.md), instead of the synthetic data");
   cli.add_option("--seed", o.seed, "seed of the synthetic data sets")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1 << 20));
+      ->check(CLI::Range(0, 1 << 20))
+      ->excludes(data);
   cli.add_option("--out-dir", o.out_dir, "where gesture_manus.model and direct_manus.model go")
       ->required();
   cli.add_option("--models", o.which, "which models: gesture, direct, both")
       ->check(CLI::IsMember({"gesture", "direct", "both"}))
       ->capture_default_str();
-  cli.add_option("--write-dataset", o.dataset_dir, "also write the data sets as CSV here");
-  cli.add_option("--classifier-repetitions", o.classifier_repetitions)
+  cli.add_option("--write-dataset", o.dataset_dir,
+                 "also write the synthetic training samples as plain CSV here (for a labelled "
+                 "data set: teleop-dataset simulate)")
+      ->excludes(data);
+  cli.add_option("--classifier-repetitions", o.classifier_repetitions, "synthetic data only")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  cli.add_option("--classifier-samples", o.classifier_samples, "per gesture")
+      ->check(CLI::Range(1, 1000))
+      ->excludes(data);
+  cli.add_option("--classifier-samples", o.classifier_samples, "per gesture; synthetic data only")
       ->capture_default_str()
-      ->check(CLI::Range(3, 1000000));
-  cli.add_option("--progress-repetitions", o.progress_repetitions)
+      ->check(CLI::Range(3, 1000000))
+      ->excludes(data);
+  cli.add_option("--progress-repetitions", o.progress_repetitions, "synthetic data only")
       ->capture_default_str()
-      ->check(CLI::Range(1, 1000));
-  cli.add_option("--direct-pairs", o.direct_pairs)
+      ->check(CLI::Range(1, 1000))
+      ->excludes(data);
+  cli.add_option("--direct-pairs", o.direct_pairs, "synthetic data only")
       ->capture_default_str()
-      ->check(CLI::Range(2, 1000000));
+      ->check(CLI::Range(2, 1000000))
+      ->excludes(data);
   cli.add_option("--max-epochs", o.mlp.max_epochs, "MLP training stops here at the latest")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
   return app::run(cli, argc, argv, "train", common, app::kExitFailure, [&] {
     const config::MappingConfig config = config::load_mapping_config(common.config);
-    return train::run(o, config.learned);
+    return o.data.empty() ? train::run(o, config.learned) : train::run_data(o, config.learned);
   });
 }

@@ -1,0 +1,231 @@
+#include "teleop/evaluation/evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "teleop/core/error.hpp"
+#include "teleop/gesture/training.hpp"
+#include "teleop/synthetic/synthetic_gesture.hpp"
+
+namespace teleop::evaluation {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+template <std::size_t N>
+Eigen::MatrixXd matrix(const std::vector<std::array<double, N>>& rows) {
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(N));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < N; ++j) {
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+    }
+  }
+  return m;
+}
+
+gesture::Motors motors_of(const dataset::Motors& m) {
+  gesture::Motors out{};
+  std::copy(m.begin(), m.end(), out.begin());
+  return out;
+}
+
+}  // namespace
+
+void ConfusionMatrix::add(int truth, int predicted) {
+  if (truth < 1 || truth > 3 || predicted < 1 || predicted > 3) std::abort();
+  ++counts[static_cast<std::size_t>(truth - 1)][static_cast<std::size_t>(predicted - 1)];
+}
+
+std::uint64_t ConfusionMatrix::total() const {
+  std::uint64_t t = 0;
+  for (const auto& row : counts) {
+    for (const std::uint64_t c : row) t += c;
+  }
+  return t;
+}
+
+std::uint64_t ConfusionMatrix::right() const { return counts[0][0] + counts[1][1] + counts[2][2]; }
+
+double ConfusionMatrix::accuracy_percent() const {
+  const std::uint64_t t = total();
+  return t == 0 ? kNaN : 100.0 * static_cast<double>(right()) / static_cast<double>(t);
+}
+
+ConfusionMatrix& ConfusionMatrix::operator+=(const ConfusionMatrix& o) {
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t j = 0; j < 3; ++j) counts[i][j] += o.counts[i][j];
+  }
+  return *this;
+}
+
+int ProgressBins::bin_of(double progress) {
+  const double p = std::clamp(progress, 0.0, 1.0);
+  return std::min(kBins - 1, static_cast<int>(p * kBins));
+}
+
+void ProgressBins::add(double progress, bool correct) {
+  const auto b = static_cast<std::size_t>(bin_of(progress));
+  ++total[b];
+  right[b] += correct ? 1 : 0;
+}
+
+double ProgressBins::percent(int bin) const {
+  const auto b = static_cast<std::size_t>(bin);
+  return total[b] == 0 ? kNaN
+                       : 100.0 * static_cast<double>(right[b]) / static_cast<double>(total[b]);
+}
+
+ProgressBins& ProgressBins::operator+=(const ProgressBins& o) {
+  for (std::size_t b = 0; b < static_cast<std::size_t>(kBins); ++b) {
+    right[b] += o.right[b];
+    total[b] += o.total[b];
+  }
+  return *this;
+}
+
+double Mean::value() const { return n == 0 ? kNaN : sum / static_cast<double>(n); }
+
+Mean& Mean::operator+=(const Mean& o) {
+  sum += o.sum;
+  n += o.n;
+  return *this;
+}
+
+double rms_error(const gesture::Motors& a, const gesture::Motors& b) {
+  double s = 0.0;
+  for (std::size_t m = 0; m < a.size(); ++m) s += (a[m] - b[m]) * (a[m] - b[m]);
+  return std::sqrt(s / static_cast<double>(a.size()));
+}
+
+std::vector<Fold> leave_one_operator_out(std::span<const std::string> operators) {
+  std::vector<Fold> folds;
+  for (std::size_t i = 0; i < operators.size(); ++i) {
+    const auto it = std::find_if(folds.begin(), folds.end(),
+                                 [&](const Fold& f) { return f.held_out == operators[i]; });
+    if (it == folds.end()) folds.push_back({operators[i], {}, {}});
+  }
+  if (folds.size() < 2) {
+    throw Error("leave-one-operator-out needs data sets of at least 2 operators, got " +
+                std::to_string(folds.size()) +
+                (folds.empty() ? std::string() : " ('" + folds.front().held_out + "')"));
+  }
+  for (Fold& f : folds) {
+    for (std::size_t i = 0; i < operators.size(); ++i) {
+      (operators[i] == f.held_out ? f.test : f.train).push_back(i);
+    }
+  }
+  return folds;
+}
+
+std::vector<std::string> operators_of(std::span<const dataset::Dataset> sets) {
+  std::vector<std::string> out;
+  for (const dataset::Dataset& d : sets) out.push_back(d.info.operator_name);
+  return out;
+}
+
+dataset::TrainingSet training_set(std::span<const dataset::Dataset> sets,
+                                  std::span<const std::size_t> indices) {
+  dataset::TrainingSet t;
+  for (const std::size_t i : indices) t.append(sets[i]);
+  return t;
+}
+
+gesture::GestureModel train_gesture(const dataset::TrainingSet& set,
+                                    const gesture::GestureTraining& params) {
+  if (set.classifier_x.empty() || set.progress_x.empty()) {
+    throw Error("gesture training: no classifier or no progress samples");
+  }
+  return gesture::train_gesture_model(matrix(set.classifier_x), set.classifier_gesture,
+                                      matrix(set.progress_x), set.progress_gesture,
+                                      set.progress_level, params);
+}
+
+gesture::DirectModel train_direct(const dataset::TrainingSet& set,
+                                  const std::vector<gesture::FingerGroup>& groups,
+                                  const learning::MlpConfig& mlp,
+                                  std::vector<learning::MlpTrainReport>* reports) {
+  if (set.direct_x.empty()) throw Error("direct training: no direct pairs");
+  return gesture::train_direct_model(matrix(set.direct_x), matrix(set.direct_y), groups, mlp,
+                                     reports);
+}
+
+OperatorResult evaluate(const std::string& operator_name,
+                        std::span<const dataset::Dataset* const> held_out,
+                        const gesture::GestureMapping& gm, const gesture::DirectMapping& dm,
+                        const gesture::Waypoints& waypoints) {
+  OperatorResult r;
+  r.operator_name = operator_name;
+  const auto mapped = [&](const auto& mapping, const dataset::GloveRow& row,
+                          const dataset::Dataset& d) {
+    const auto res = mapping.map(row.angles);
+    if (!res) {
+      throw Error(d.dir + "/glove.csv:" + std::to_string(row.line) +
+                  ": a mapping refused this labelled sample");
+    }
+    return res->motors;
+  };
+  for (const dataset::Dataset* d : held_out) {
+    for (const dataset::Label& l : d->labels) {
+      const auto rows = d->samples(l);
+      switch (l.kind) {
+        case dataset::Kind::kClassifier:
+          for (const dataset::GloveRow& row : rows) {
+            const int predicted = static_cast<int>(gm.classify(row.angles));
+            r.confusion.add(l.gesture, predicted);
+            r.accuracy.add(dataset::position_in_motion(rows, row), predicted == l.gesture);
+          }
+          break;
+        case dataset::Kind::kProgress: {
+          const auto g = static_cast<gesture::Gesture>(l.gesture);
+          const gesture::Motors target = gesture::playback(waypoints, g, l.level);
+          const auto level = static_cast<std::size_t>(std::lround(l.level * 5.0));
+          for (const dataset::GloveRow& row : rows) {
+            const double e = std::abs(gm.progress(g, row.angles) - l.level);
+            r.progress_error[static_cast<std::size_t>(l.gesture - 1)].add(e);
+            r.progress_error_by_level[level].add(e);
+            r.holds_gesture.add(rms_error(mapped(gm, row, *d), target));
+            r.holds_direct.add(rms_error(mapped(dm, row, *d), target));
+          }
+          break;
+        }
+        case dataset::Kind::kDirect: {
+          const gesture::Motors target = motors_of(l.motors);
+          for (const dataset::GloveRow& row : rows) {
+            r.pairs_gesture.add(rms_error(mapped(gm, row, *d), target));
+            r.pairs_direct.add(rms_error(mapped(dm, row, *d), target));
+          }
+          break;
+        }
+      }
+    }
+  }
+  return r;
+}
+
+std::vector<OperatorResult> leave_one_operator_out_evaluation(
+    std::span<const dataset::Dataset> sets, const Trainer& train,
+    const gesture::Waypoints& waypoints, const std::vector<gesture::FingerGroup>& groups) {
+  const std::vector<std::string> names = operators_of(sets);
+  std::vector<OperatorResult> results;
+  for (const Fold& fold : leave_one_operator_out(names)) {
+    Models models = train(fold, training_set(sets, fold.train));
+    const gesture::GestureMapping gm(std::move(models.gesture), waypoints);
+    const gesture::DirectMapping dm(std::move(models.direct), groups);
+    std::vector<const dataset::Dataset*> test;
+    for (const std::size_t i : fold.test) test.push_back(&sets[i]);
+    results.push_back(evaluate(fold.held_out, test, gm, dm, waypoints));
+  }
+  return results;
+}
+
+gesture::Motors synthetic_target(int gesture, double p) {
+  const synthetic::GloveAngles pose = synthetic::nominal_pose(gesture, p);
+  const synthetic::MotorCommands m = synthetic::mirrored_motors(pose);
+  gesture::Motors out{};
+  std::copy(m.begin(), m.end(), out.begin());
+  return out;
+}
+
+}  // namespace teleop::evaluation
