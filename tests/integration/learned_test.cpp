@@ -93,9 +93,25 @@ TEST(TeleopEval, PrintsTheTablesAndWritesCsvAndPng) {
   // SIMULATED testers).
   EXPECT_EQ(split(acc.back())[7], "100.00");
 
-  const auto spread = lines_of(slurp(dir + "/mapping_spread.csv"));
-  ASSERT_EQ(spread.size(), 1u + 2 * 2 * 6);  // 2 gestures x 2 methods x (5 testers + spread)
-  EXPECT_EQ(spread[0], "gesture,method,tester,length_cm,width_cm,error_rms,final_command_mean");
+  EXPECT_NE(out.find("Confusion matrix"), std::string::npos) << out;
+  EXPECT_NE(out.find("Progress error"), std::string::npos) << out;
+  EXPECT_NE(out.find("Robot commands against the target"), std::string::npos) << out;
+  const auto commands = lines_of(slurp(dir + "/command_error.csv"));
+  ASSERT_EQ(commands.size(), 1u + 3 * 2 * 6);  // 3 gestures x 2 methods x (5 testers + spread)
+  EXPECT_EQ(commands[0],
+            "gesture,method,tester,length_cm,width_cm,error_rms_sweep,error_rms_closed,"
+            "final_command_mean");
+  // Against what the testers intended, neither method is exact by construction: the old
+  // comparison with the gesture's own closed waypoint gave the gesture mapping 0.000.
+  for (std::size_t i = 1; i < commands.size(); ++i) {
+    const auto f = split(commands[i]);
+    if (f[2] == "spread") continue;
+    EXPECT_GT(std::stod(f[5]), 0.005) << commands[i];
+  }
+  const auto confusion = lines_of(slurp(dir + "/confusion.csv"));
+  ASSERT_EQ(confusion.size(), 1u + 6 * 3);  // 5 testers and all, 3 performed gestures each
+  EXPECT_EQ(confusion[0], "tester,performed,power,semi-power,precision");
+  EXPECT_EQ(lines_of(slurp(dir + "/progress_error.csv")).size(), 1u + 3 * 6);
 
   const std::string png = slurp(dir + "/classification_accuracy.png");
   ASSERT_GT(png.size(), 8u);

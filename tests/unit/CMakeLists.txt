@@ -97,3 +97,9 @@ teleop_test(unit_kinematics_arm_controller SOURCES kinematics/arm_controller_tes
             LIBS teleop::kinematics TIMEOUT 240)
 teleop_test(unit_kinematics_closed_loop SOURCES kinematics/closed_loop_test.cpp
             LIBS teleop::kinematics teleop::mapping teleop::synthetic TIMEOUT 240)
+
+# dataset
+teleop_test(unit_dataset_dataset SOURCES dataset/dataset_test.cpp
+            LIBS teleop::dataset teleop::session)
+teleop_test(unit_evaluation_evaluation SOURCES evaluation/evaluation_test.cpp
+            LIBS teleop::evaluation teleop::dataset teleop::gesture)
