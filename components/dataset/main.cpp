@@ -31,6 +31,12 @@ struct SimulateOptions {
 };
 
 int simulate(const SimulateOptions& o) {
+  if (o.protocol.classifier_samples < 2 * o.protocol.classifier_repetitions) {
+    log::error("--classifier-samples: got ", o.protocol.classifier_samples,
+               ", expected at least 2 per motion (2 x --classifier-repetitions = ",
+               2 * o.protocol.classifier_repetitions, ")");
+    return app::kExitConfigError;
+  }
   synthetic::GestureOperatorConfig op;
   op.seed = static_cast<std::uint64_t>(o.seed);
   op.hand = {o.hand_length_cm, o.hand_width_cm};

@@ -47,3 +47,6 @@ integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::
 integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)
 # Two command sources on one domain: exclusive ownership of the command topics (docs/qos.md).
 integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)
+# Paper 2 on labelled data sets (docs/dataset.md): teleop-dataset, teleop-train --data, teleop-eval --data.
+integration_test(integration_dataset dataset_test.cpp 120 teleop::gesture)
+add_dependencies(integration_dataset teleop-dataset)

@@ -1,0 +1,199 @@
+// Paper 2 on labelled data sets, end to end with the real executables: teleop-dataset writes
+// three SIMULATED operators' data sets, teleop-train --data trains on them (the same bytes
+// twice), teleop-eval --data runs leave-one-operator-out and writes its tables, CSV and plot;
+// bad data sets are refused with exit code 2 and the file named.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/process.hpp"
+#include "teleop/gesture/direct.hpp"
+#include "teleop/gesture/gesture.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream s(line);
+  for (std::string x; std::getline(s, x, ',');) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.push_back("");
+  return f;
+}
+
+/// A small SIMULATED data set of operator synthetic-SEED (3 motions of 10 samples per
+/// gesture, 2 holds per gesture and level, 20 direct pairs).
+std::string simulated(const std::string& name, int seed, const std::string& length,
+                      const std::string& width) {
+  const std::string dir = temp_path(name);
+  Process p("teleop-dataset",
+            {"simulate", "--out", dir, "--operator-seed", std::to_string(seed), "--hand-length",
+             length, "--hand-width", width, "--classifier-repetitions", "3",
+             "--classifier-samples", "30", "--progress-repetitions", "2", "--direct-pairs", "20",
+             "--hold-samples", "3"});
+  EXPECT_EQ(p.wait(scaled(30s)), 0) << p.stderr_text();
+  return dir;
+}
+
+struct ThreeOperators {
+  std::string a = simulated("op1", 1, "22.6", "12.3");
+  std::string b = simulated("op2", 2, "18.3", "9.6");
+  std::string c = simulated("op3", 3, "17.7", "10.9");
+};
+
+/// A copy of data set `dir` with `from` replaced by `to` in its file `file`.
+std::string damaged(const std::string& dir, const std::string& name, const std::string& file,
+                    const std::string& from, const std::string& to) {
+  const std::string out = temp_path(name);
+  std::filesystem::copy(dir, out);
+  std::string text = slurp(out + "/" + file);
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  std::ofstream(out + "/" + file, std::ios::trunc) << text;
+  return out;
+}
+
+TEST(TeleopDataset, WritesASimulatedDataSetThatInspectReads) {
+  const std::string dir = simulated("one", 4, "20.4", "11.0");
+  for (const char* f : {"manifest.yaml", "glove.csv", "labels.csv", "dataset.yaml"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
+  }
+  EXPECT_NE(slurp(dir + "/dataset.yaml").find("operator: synthetic-4\n"), std::string::npos);
+  Process inspect("teleop-dataset", {"inspect", dir});
+  ASSERT_EQ(inspect.wait(scaled(30s)), 0) << inspect.stderr_text();
+  const std::string out = inspect.stdout_text();
+  EXPECT_NE(out.find("synthetic-4"), std::string::npos) << out;
+  EXPECT_NE(out.find(" 9 "), std::string::npos) << out;  // 9 classifier labels
+}
+
+TEST(TeleopTrainAndEval, TrainOnDataSetsAndLeaveOneOperatorOut) {
+  const ThreeOperators ops;
+  const std::vector<std::string> data{"--data", ops.a, ops.b, ops.c};
+  const auto train = [&](const std::string& out) {
+    std::vector<std::string> args = data;
+    args.insert(args.end(), {"--out-dir", out, "--max-epochs", "20"});
+    Process p("teleop-train", args);
+    EXPECT_EQ(p.wait(scaled(60s)), 0) << p.stderr_text();
+    return std::pair{slurp(out + "/gesture_manus.model"), slurp(out + "/direct_manus.model")};
+  };
+  const std::string models = temp_path("models");
+  const auto first = train(models);
+  EXPECT_EQ(first.first.rfind("teleop-model 1 gesture\n", 0), 0u);
+  EXPECT_EQ(first.second.rfind("teleop-model 1 direct\n", 0), 0u);
+  EXPECT_TRUE(first == train(temp_path("models2"))) << "the same data sets gave other bytes";
+  // The files are models the mappings load.
+  EXPECT_NO_THROW((void)gesture::load_gesture_model(models + "/gesture_manus.model"));
+  EXPECT_NO_THROW((void)gesture::load_direct_model(models + "/direct_manus.model"));
+
+  const std::string out_dir = temp_path("looo");
+  std::vector<std::string> args = data;
+  args.insert(args.end(), {"--out-dir", out_dir, "--max-epochs", "20"});
+  Process eval("teleop-eval", args);
+  ASSERT_EQ(eval.wait(scaled(60s)), 0) << eval.stderr_text();
+  const std::string out = eval.stdout_text();
+  EXPECT_NE(out.find("Leave-one-operator-out on 3 operators, 3 data sets"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("Confusion matrix"), std::string::npos) << out;
+  EXPECT_NE(out.find("Progress error"), std::string::npos) << out;
+  EXPECT_NE(out.find("holds         gesture"), std::string::npos) << out;
+
+  const auto acc = lines_of(slurp(out_dir + "/looo_accuracy.csv"));
+  ASSERT_EQ(acc.size(), 11u);
+  EXPECT_EQ(acc[0], "progress_bin_lo,progress_bin_hi,synthetic-1,synthetic-2,synthetic-3,all");
+  for (std::size_t i = 1; i < acc.size(); ++i) {
+    const auto f = split(acc[i]);
+    ASSERT_EQ(f.size(), 6u) << acc[i];
+    for (std::size_t c = 2; c < f.size(); ++c) {
+      EXPECT_GE(std::stod(f[c]), 0.0);
+      EXPECT_LE(std::stod(f[c]), 100.0);
+    }
+  }
+  // Every held-out operator is evaluated on its own 90 classifier samples.
+  const auto confusion = lines_of(slurp(out_dir + "/looo_confusion.csv"));
+  ASSERT_EQ(confusion.size(), 1u + 4 * 3);
+  EXPECT_EQ(confusion[0], "operator,labelled,power,semi-power,precision");
+  for (std::size_t op = 0; op < 3; ++op) {
+    long sum = 0;
+    for (std::size_t g = 0; g < 3; ++g) {
+      const auto f = split(confusion[1 + 3 * op + g]);
+      ASSERT_EQ(f.size(), 5u);
+      EXPECT_EQ(f[0], "synthetic-" + std::to_string(op + 1));
+      sum += std::stol(f[2]) + std::stol(f[3]) + std::stol(f[4]);
+    }
+    EXPECT_EQ(sum, 90) << "operator " << op + 1;
+  }
+  const auto commands = lines_of(slurp(out_dir + "/looo_commands.csv"));
+  ASSERT_EQ(commands.size(), 1u + 4 * 4);
+  EXPECT_EQ(commands[0], "operator,target,method,error_rms,samples");
+  for (std::size_t i = 1; i < commands.size(); ++i) {
+    const auto f = split(commands[i]);
+    ASSERT_EQ(f.size(), 5u);
+    EXPECT_GE(std::stod(f[3]), 0.0) << commands[i];
+    EXPECT_LE(std::stod(f[3]), 1.0) << commands[i];
+  }
+  EXPECT_EQ(split(commands[1])[4], "108");  // holds of synthetic-1: 3 x 6 x 2 x 3 samples
+  EXPECT_EQ(lines_of(slurp(out_dir + "/looo_progress_error.csv")).size(), 1u + 4 * 9);
+  const std::string png = slurp(out_dir + "/looo_accuracy.png");
+  ASSERT_GT(png.size(), 8u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST(TeleopEval, LeaveOneOperatorOutNeedsTwoOperators) {
+  const std::string a = simulated("only", 1, "18.3", "10.5");
+  Process eval("teleop-eval", {"--data", a, "--out-dir", temp_path("e")});
+  EXPECT_EQ(eval.wait(scaled(30s)), 2);
+  EXPECT_NE(eval.stderr_text().find("needs data sets of at least 2 operators, got 1 "
+                                    "('synthetic-1')"),
+            std::string::npos)
+      << eval.stderr_text();
+}
+
+TEST(TeleopTrainAndEval, BadDataSetsAreRefusedWithExitCode2NamingTheFile) {
+  const ThreeOperators ops;
+  const std::string level = damaged(ops.a, "bad_level", "labels.csv", "progress,1,0.2,",
+                                    "progress,1,0.3,");
+  Process train("teleop-train", {"--data", ops.b, level, "--out-dir", temp_path("m")});
+  EXPECT_EQ(train.wait(scaled(30s)), 2);
+  EXPECT_NE(train.stderr_text().find(level + "/labels.csv:"), std::string::npos)
+      << train.stderr_text();
+  EXPECT_NE(train.stderr_text().find("column 'level': got '0.3'"), std::string::npos)
+      << train.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(temp_path("m") + "/gesture_manus.model"));
+
+  const std::string collecting = damaged(ops.b, "collecting", "dataset.yaml", "status: complete",
+                                         "status: collecting");
+  Process eval("teleop-eval", {"--data", ops.a, collecting, ops.c, "--out-dir", temp_path("e")});
+  EXPECT_EQ(eval.wait(scaled(30s)), 2);
+  EXPECT_NE(eval.stderr_text().find(collecting + "/dataset.yaml:4: status: got 'collecting'"),
+            std::string::npos)
+      << eval.stderr_text();
+
+  const std::string glove = damaged(ops.c, "glove", "dataset.yaml", "glove_model: joint_angles20",
+                                    "glove_model: cyberglove_raw22");
+  Process inspect("teleop-dataset", {"inspect", glove});
+  EXPECT_EQ(inspect.wait(scaled(30s)), 2);
+  EXPECT_NE(inspect.stderr_text().find(glove + "/dataset.yaml:8: glove_model"), std::string::npos)
+      << inspect.stderr_text();
+
+  Process none("teleop-train", {"--data", temp_path("absent"), "--out-dir", temp_path("m2")});
+  EXPECT_EQ(none.wait(scaled(30s)), 2);
+  EXPECT_NE(none.stderr_text().find(temp_path("absent") + "/dataset.yaml: missing"),
+            std::string::npos)
+      << none.stderr_text();
+}
+
+}  // namespace
+}  // namespace teleop::testing
