@@ -76,8 +76,8 @@ std::string bin_label(int b) {
 
 const std::array<std::string, 3> kGestureNames{"power", "semi-power", "precision"};
 
-/// Writes a gnuplot script for `csv` (bins in columns 1-2, series in columns 3.., the last
-/// one drawn thick) and runs it into `png`, put in place atomically.
+/// Writes a gnuplot script for `csv` (bins in columns 1-2, `series` series in the columns
+/// after them, then "all", drawn thick) and runs it into `png`, put in place atomically.
 void plot(const Options& o, const std::string& name, const std::string& title, int series) {
   const std::string csv = o.out_dir + "/" + name + ".csv";
   const std::string png = o.out_dir + "/" + name + ".png";
@@ -89,9 +89,9 @@ void plot(const Options& o, const std::string& name, const std::string& title, i
       "set title '" + title + "'\n"
       "set xlabel 'gesture progress (%)'\nset ylabel 'accuracy (%)'\n"
       "set yrange [0:105]\nset xrange [0:100]\nset grid\n"
-      "plot for [c=3:" + std::to_string(series + 1) + "] '" + csv +
+      "plot for [c=3:" + std::to_string(series + 2) + "] '" + csv +
       "' using (($1+$2)/2):c with linespoints title columnheader(c), '" + csv +
-      "' using (($1+$2)/2):" + std::to_string(series + 2) +
+      "' using (($1+$2)/2):" + std::to_string(series + 3) +
       " with linespoints lw 3 title 'all'\n";
   write_file_atomic(script, gp);
   const std::string cmd = "gnuplot '" + script + "' 2>&1";
