@@ -66,14 +66,14 @@ int inspect(const std::vector<std::string>& dirs) {
     log::error("data set refused: ", e.what());
     return app::kExitConfigError;
   }
-  std::printf("%-32s %-24s %6s %6s %8s %10s %8s %7s\n", "data set", "operator", "length",
-              "width", "samples", "classifier", "progress", "direct");
+  std::printf("%-32s %-24s %6s %6s %8s %10s %8s %7s\n", "data set", "operator", "length", "width",
+              "samples", "classifier", "progress", "direct");
   for (const dataset::Dataset& d : sets) {
     const dataset::Counts c = dataset::count(d.labels);
     std::printf("%-32s %-24s %6s %6s %8zu %10zu %8zu %7zu\n", d.dir.c_str(),
                 d.info.operator_name.c_str(), size_text(d.info.hand_length_cm).c_str(),
-                size_text(d.info.hand_width_cm).c_str(), d.glove.size(), c.classifier,
-                c.progress, c.direct);
+                size_text(d.info.hand_width_cm).c_str(), d.glove.size(), c.classifier, c.progress,
+                c.direct);
   }
   return app::kExitOk;
 }
@@ -83,8 +83,9 @@ int inspect(const std::vector<std::string>& dirs) {
 
 int main(int argc, char** argv) {
   using namespace teleop;
-  CLI::App cli{"teleop-dataset: paper 2's labelled data sets (docs/dataset.md): write a "
-               "SIMULATED one, or check and summarise data sets"};
+  CLI::App cli{
+      "teleop-dataset: paper 2's labelled data sets (docs/dataset.md): write a "
+      "SIMULATED one, or check and summarise data sets"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
   cli.require_subcommand(1);
@@ -102,7 +103,8 @@ int main(int argc, char** argv) {
   sim->add_option("--hand-width", s.hand_width_cm, "hand width, cm")
       ->capture_default_str()
       ->check(CLI::Range(5.0, 20.0));
-  sim->add_option("--style", s.style_rad, "the operator's own offset of each closed pose (std. dev., rad)")
+  sim->add_option("--style", s.style_rad,
+                  "the operator's own offset of each closed pose (std. dev., rad)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.5));
   auto& p = s.protocol;

@@ -62,7 +62,8 @@ std::string fmt(const char* f, double v) {
 /// `v` right-aligned in `width` columns; "-" for NaN (nothing to count).
 std::string cell(const char* f, double v, int width) {
   std::string s = std::isnan(v) ? "-" : fmt(f, v);
-  if (static_cast<int>(s.size()) < width) s.insert(0, static_cast<std::size_t>(width) - s.size(), ' ');
+  if (static_cast<int>(s.size()) < width)
+    s.insert(0, static_cast<std::size_t>(width) - s.size(), ' ');
   return s;
 }
 
@@ -82,17 +83,19 @@ void plot(const Options& o, const std::string& name, const std::string& title, i
   const std::string csv = o.out_dir + "/" + name + ".csv";
   const std::string png = o.out_dir + "/" + name + ".png";
   const std::string script = o.out_dir + "/" + name + ".gp";
-  std::string gp =
-      "set terminal png size 800,500\nset output '" + png +
-      ".tmp'\n"
-      "set datafile separator ','\nset datafile missing ''\nset key bottom right\n"
-      "set title '" + title + "'\n"
-      "set xlabel 'gesture progress (%)'\nset ylabel 'accuracy (%)'\n"
-      "set yrange [0:105]\nset xrange [0:100]\nset grid\n"
-      "plot for [c=3:" + std::to_string(series + 2) + "] '" + csv +
-      "' using (($1+$2)/2):c with linespoints title columnheader(c), '" + csv +
-      "' using (($1+$2)/2):" + std::to_string(series + 3) +
-      " with linespoints lw 3 title 'all'\n";
+  std::string gp = "set terminal png size 800,500\nset output '" + png +
+                   ".tmp'\n"
+                   "set datafile separator ','\nset datafile missing ''\nset key bottom right\n"
+                   "set title '" +
+                   title +
+                   "'\n"
+                   "set xlabel 'gesture progress (%)'\nset ylabel 'accuracy (%)'\n"
+                   "set yrange [0:105]\nset xrange [0:100]\nset grid\n"
+                   "plot for [c=3:" +
+                   std::to_string(series + 2) + "] '" + csv +
+                   "' using (($1+$2)/2):c with linespoints title columnheader(c), '" + csv +
+                   "' using (($1+$2)/2):" + std::to_string(series + 3) +
+                   " with linespoints lw 3 title 'all'\n";
   write_file_atomic(script, gp);
   const std::string cmd = "gnuplot '" + script + "' 2>&1";
   if (std::system(cmd.c_str()) != 0) {
@@ -104,7 +107,8 @@ void plot(const Options& o, const std::string& name, const std::string& title, i
 
 /// The accuracy table and CSV: one column per series, then all.
 void accuracy_table(const Options& o, const std::string& title, const std::string& csv_name,
-                    const std::vector<std::string>& headers, const std::vector<std::string>& csv_headers,
+                    const std::vector<std::string>& headers,
+                    const std::vector<std::string>& csv_headers,
                     const std::vector<evaluation::ProgressBins>& bins) {
   std::string csv = "progress_bin_lo,progress_bin_hi";
   std::string table = title + "\n  progress ";
@@ -164,8 +168,9 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     for (const std::string& dir : o.data) {
       sets.push_back(dataset::read_dataset(dir));
       const dataset::Counts c = dataset::count(sets.back().labels);
-      log::info("data set ", dir, ": operator ", sets.back().info.operator_name, "; labels: ",
-                c.classifier, " classifier, ", c.progress, " progress, ", c.direct, " direct");
+      log::info("data set ", dir, ": operator ", sets.back().info.operator_name,
+                "; labels: ", c.classifier, " classifier, ", c.progress, " progress, ", c.direct,
+                " direct");
     }
   } catch (const Error& e) {
     log::error("data set refused: ", e.what());
@@ -180,9 +185,8 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
   std::filesystem::create_directories(o.out_dir);
   const auto trainer = [&](const evaluation::Fold& fold, const dataset::TrainingSet& set) {
     log::info("fold '", fold.held_out, "': training on ", fold.train.size(), " data sets (",
-              set.classifier_x.size(), " classifier samples, ", set.progress_x.size(),
-              " holds, ", set.direct_x.size(), " direct pairs), evaluating on ", fold.test.size(),
-              " ...");
+              set.classifier_x.size(), " classifier samples, ", set.progress_x.size(), " holds, ",
+              set.direct_x.size(), " direct pairs), evaluating on ", fold.test.size(), " ...");
     evaluation::Models m;
     m.gesture = evaluation::train_gesture(set);
     m.direct = evaluation::train_direct(set, learned.groups, o.mlp);
@@ -197,7 +201,8 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     all.confusion += r.confusion;
     all.accuracy += r.accuracy;
     for (std::size_t g = 0; g < 3; ++g) all.progress_error[g] += r.progress_error[g];
-    for (std::size_t l = 0; l < 6; ++l) all.progress_error_by_level[l] += r.progress_error_by_level[l];
+    for (std::size_t l = 0; l < 6; ++l)
+      all.progress_error_by_level[l] += r.progress_error_by_level[l];
     all.holds_gesture += r.holds_gesture;
     all.holds_direct += r.holds_direct;
     all.pairs_gesture += r.pairs_gesture;
@@ -210,11 +215,13 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
   for (const auto* r : cols) width = std::max(width, r->operator_name.size() + 2);
   const auto w = static_cast<int>(width);
   std::string head;
-  for (const auto* r : cols) head += std::string(width - r->operator_name.size(), ' ') + r->operator_name;
+  for (const auto* r : cols)
+    head += std::string(width - r->operator_name.size(), ' ') + r->operator_name;
 
-  std::printf("Leave-one-operator-out on %zu operators, %zu data sets: each column's models were "
-              "trained on the other operators' data sets only\n\n",
-              results.size(), sets.size());
+  std::printf(
+      "Leave-one-operator-out on %zu operators, %zu data sets: each column's models were "
+      "trained on the other operators' data sets only\n\n",
+      results.size(), sets.size());
   std::vector<std::string> names, csv_names;
   std::vector<evaluation::ProgressBins> bins;
   for (const auto* r : cols) {
@@ -227,14 +234,17 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
                  "motions; progress = position in the motion, by seq)",
                  "looo_accuracy.csv", names, csv_names, bins);
 
-  std::printf("Confusion matrix, all held-out operators (glove samples of the classifier motions)\n%s\n",
-              confusion_table(all.confusion).c_str());
+  std::printf(
+      "Confusion matrix, all held-out operators (glove samples of the classifier motions)\n%s\n",
+      confusion_table(all.confusion).c_str());
   std::string conf_csv = "operator,labelled,power,semi-power,precision\n";
   for (const auto* r : cols) conf_csv += confusion_csv_rows(r->operator_name, r->confusion);
   write_file_atomic(o.out_dir + "/looo_confusion.csv", conf_csv);
 
-  std::string prog = "Progress error |p - level| on the held-out holds (the labelled gesture's "
-                     "regression, every glove sample of a hold)\n  " + pad("", 12) + head + "\n";
+  std::string prog =
+      "Progress error |p - level| on the held-out holds (the labelled gesture's "
+      "regression, every glove sample of a hold)\n  " +
+      pad("", 12) + head + "\n";
   std::string prog_csv = "operator,gesture,level,mean_abs_error,samples\n";
   for (std::size_t g = 0; g < 3; ++g) {
     prog += "  " + pad(kGestureNames[g], 12);
@@ -290,9 +300,10 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     plot(o, "looo_accuracy", "Classification accuracy against progress (held-out operators)",
          static_cast<int>(results.size()));
   }
-  log::info("wrote looo_accuracy.csv, looo_confusion.csv, looo_progress_error.csv, "
-            "looo_commands.csv",
-            o.plot ? ", looo_accuracy.png" : "", " in ", o.out_dir);
+  log::info(
+      "wrote looo_accuracy.csv, looo_confusion.csv, looo_progress_error.csv, "
+      "looo_commands.csv",
+      o.plot ? ", looo_accuracy.png" : "", " in ", o.out_dir);
   return app::kExitOk;
 }
 
@@ -360,7 +371,8 @@ void classification(const Options& o, const gesture::GestureMapping& mapping) {
 
   std::string table =
       "Progress error |p - p_true| (the performed gesture's regression, every sample of the "
-      "sweeps), testers of Table I (SIMULATED)\n  " + pad("gesture", 12);
+      "sweeps), testers of Table I (SIMULATED)\n  " +
+      pad("gesture", 12);
   for (const auto& h : headers) table += std::string(14 - h.size(), ' ') + h;
   table += "\n";
   std::string csv = "gesture,tester,mean_abs_error\n";
@@ -379,7 +391,8 @@ void classification(const Options& o, const gesture::GestureMapping& mapping) {
 
 /// Experiment 3 on the testers of Table II: every tester sweeps each gesture from open to
 /// closed; both mappings' commands against the target (evaluation::synthetic_target).
-void commands(const Options& o, const gesture::GestureMapping& gm, const gesture::DirectMapping& dm) {
+void commands(const Options& o, const gesture::GestureMapping& gm,
+              const gesture::DirectMapping& dm) {
   const std::size_t testers = synthetic::kMappingTesters.size();
   std::string csv =
       "gesture,method,tester,length_cm,width_cm,error_rms_sweep,error_rms_closed,"
@@ -437,12 +450,14 @@ void commands(const Options& o, const gesture::GestureMapping& gm, const gesture
       for (std::size_t m = 0; m < gesture::kMotors; ++m) {
         double mu = 0.0, var = 0.0;
         for (const auto& f : finals) mu += f[m] / static_cast<double>(testers);
-        for (const auto& f : finals) var += (f[m] - mu) * (f[m] - mu) / static_cast<double>(testers);
+        for (const auto& f : finals)
+          var += (f[m] - mu) * (f[m] - mu) / static_cast<double>(testers);
         spread_all += std::sqrt(var) / static_cast<double>(gesture::kMotors);
       }
       rows[method] +=
           fmt("%8.3f", sweep_mean[method]) + fmt("%8.3f", closed_mean) + fmt("%8.3f", spread_all);
-      csv += kGestureNames[gi] + "," + method_name + ",spread,,,,," + fmt("%.6f", spread_all) + "\n";
+      csv +=
+          kGestureNames[gi] + "," + method_name + ",spread,,,,," + fmt("%.6f", spread_all) + "\n";
     }
     rows[0] += fmt("%12.1f %%", 100.0 * sweep_mean[0] / sweep_mean[1]);
     table += rows[0] + "\n" + rows[1] + "\n";
@@ -502,9 +517,10 @@ int main(int argc, char** argv) {
                  "Classification accuracy against progress (SIMULATED testers of Table I)",
                  static_cast<int>(synthetic::kClassificationTesters.size()));
     }
-    log::info("wrote classification_accuracy.csv, confusion.csv, progress_error.csv, "
-              "command_error.csv",
-              o.plot ? ", classification_accuracy.png" : "", " in ", o.out_dir);
+    log::info(
+        "wrote classification_accuracy.csv, confusion.csv, progress_error.csv, "
+        "command_error.csv",
+        o.plot ? ", classification_accuracy.png" : "", " in ", o.out_dir);
     return app::kExitOk;
   });
 }

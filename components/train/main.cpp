@@ -7,11 +7,11 @@
 //   teleop-train --seed 42 --out-dir config/models
 //   teleop-train --data lab/alice lab/bob --out-dir models
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 
 #include "teleop/app/app.hpp"
@@ -32,7 +32,7 @@ struct Options {
   std::string out_dir;
   std::string which = "both";
   std::string dataset_dir;
-  std::vector<std::string> data;  // labelled data sets; empty: the synthetic data set
+  std::vector<std::string> data;    // labelled data sets; empty: the synthetic data set
   int classifier_repetitions = 15;  // the paper: 15 repetitions ...
   int classifier_samples = 800;     // ... 800 samples per gesture
   int progress_repetitions = 10;    // 10 repetitions x 6 levels per gesture
@@ -194,7 +194,8 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
               learned.groups.size(), " networks, at most ", o.mlp.max_epochs, " epochs) ...");
     std::vector<learning::MlpTrainReport> reports;
     const auto t0 = std::chrono::steady_clock::now();
-    const gesture::DirectModel model = evaluation::train_direct(set, learned.groups, o.mlp, &reports);
+    const gesture::DirectModel model =
+        evaluation::train_direct(set, learned.groups, o.mlp, &reports);
     const double train_s = seconds_since(t0);
     const std::string path = o.out_dir + "/direct_manus.model";
     learning::write_model_text(path, gesture::direct_model_text(model));
@@ -204,16 +205,9 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     }
     log::info("direct model: trained in ", train_s, " s -> ", path);
   }
-  log::info("trained on ", sets.size(), " data sets of ",
-            [&] {
-              std::vector<std::string> names;
-              for (const auto& d : sets) {
-                if (std::find(names.begin(), names.end(), d.info.operator_name) == names.end())
-                  names.push_back(d.info.operator_name);
-              }
-              return names.size();
-            }(),
-            " operators");
+  std::set<std::string> operators;
+  for (const dataset::Dataset& d : sets) operators.insert(d.info.operator_name);
+  log::info("trained on ", sets.size(), " data sets of ", operators.size(), " operators");
   return app::kExitOk;
 }
 

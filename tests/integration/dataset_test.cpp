@@ -40,9 +40,8 @@ std::string simulated(const std::string& name, int seed, const std::string& leng
   const std::string dir = temp_path(name);
   Process p("teleop-dataset",
             {"simulate", "--out", dir, "--operator-seed", std::to_string(seed), "--hand-length",
-             length, "--hand-width", width, "--classifier-repetitions", "3",
-             "--classifier-samples", "30", "--progress-repetitions", "2", "--direct-pairs", "20",
-             "--hold-samples", "3"});
+             length, "--hand-width", width, "--classifier-repetitions", "3", "--classifier-samples",
+             "30", "--progress-repetitions", "2", "--direct-pairs", "20", "--hold-samples", "3"});
   EXPECT_EQ(p.wait(scaled(30s)), 0) << p.stderr_text();
   return dir;
 }
@@ -163,8 +162,8 @@ TEST(TeleopEval, LeaveOneOperatorOutNeedsTwoOperators) {
 
 TEST(TeleopTrainAndEval, BadDataSetsAreRefusedWithExitCode2NamingTheFile) {
   const ThreeOperators ops;
-  const std::string level = damaged(ops.a, "bad_level", "labels.csv", "progress,1,0.2,",
-                                    "progress,1,0.3,");
+  const std::string level =
+      damaged(ops.a, "bad_level", "labels.csv", "progress,1,0.2,", "progress,1,0.3,");
   Process train("teleop-train", {"--data", ops.b, level, "--out-dir", temp_path("m")});
   EXPECT_EQ(train.wait(scaled(30s)), 2);
   EXPECT_NE(train.stderr_text().find(level + "/labels.csv:"), std::string::npos)
@@ -173,8 +172,8 @@ TEST(TeleopTrainAndEval, BadDataSetsAreRefusedWithExitCode2NamingTheFile) {
       << train.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(temp_path("m") + "/gesture_manus.model"));
 
-  const std::string collecting = damaged(ops.b, "collecting", "dataset.yaml", "status: complete",
-                                         "status: collecting");
+  const std::string collecting =
+      damaged(ops.b, "collecting", "dataset.yaml", "status: complete", "status: collecting");
   Process eval("teleop-eval", {"--data", ops.a, collecting, ops.c, "--out-dir", temp_path("e")});
   EXPECT_EQ(eval.wait(scaled(30s)), 2);
   EXPECT_NE(eval.stderr_text().find(collecting + "/dataset.yaml:4: status: got 'collecting'"),

@@ -35,9 +35,12 @@ std::vector<std::string> label_columns() {
 
 const char* gesture_text(int g) {
   switch (g) {
-    case 1: return "power";
-    case 2: return "semi-power";
-    case 3: return "precision";
+    case 1:
+      return "power";
+    case 2:
+      return "semi-power";
+    case 3:
+      return "precision";
   }
   return "?";
 }
@@ -119,9 +122,9 @@ std::pair<Info, Counts> read_dataset_yaml(const std::string& dir) {
     throw InputError(path, static_cast<std::size_t>(e.mark.line + 1), e.msg);
   }
   if (!root.IsMap()) throw InputError(path, 1, "expected a map of keys (format, version, ...)");
-  const std::set<std::string> known{"format",  "version",     "status",  "operator",
-                                    "hand_length_cm", "hand_width_cm", "glove_model",
-                                    "created", "counts",      "notes"};
+  const std::set<std::string> known{"format",         "version",       "status",      "operator",
+                                    "hand_length_cm", "hand_width_cm", "glove_model", "created",
+                                    "counts",         "notes"};
   for (const auto& kv : root) {
     const std::string key = kv.first.Scalar();
     if (known.count(key) == 0) {
@@ -174,7 +177,8 @@ std::pair<Info, Counts> read_dataset_yaml(const std::string& dir) {
     bad_key(path, glove, "glove_model", glove_text);
   }
   const YAML::Node created = required(path, root, "created", "a UTC time");
-  if (!created.IsScalar() || created.Scalar().empty()) bad_key(path, created, "created", "a UTC time");
+  if (!created.IsScalar() || created.Scalar().empty())
+    bad_key(path, created, "created", "a UTC time");
   info.created = created.Scalar();
   if (const YAML::Node notes = root["notes"]) {
     if (!notes.IsScalar()) bad_key(path, notes, "notes", "text");
@@ -220,9 +224,9 @@ std::vector<GloveRow> read_glove(const std::string& dir) {
                            "joint angles in rad)");
     }
     if (g.values.size() != kAngles) {
-      throw InputError(rec.path, g.header.line,
-                       std::to_string(g.values.size()) +
-                           " values, expected 20 (v0..v19, joint_angles20)");
+      throw InputError(
+          rec.path, g.header.line,
+          std::to_string(g.values.size()) + " values, expected 20 (v0..v19, joint_angles20)");
     }
     if (!out.empty() && g.header.seq <= out.back().seq) {
       throw InputError(rec.path, g.header.line,
@@ -293,7 +297,8 @@ std::vector<Label> read_labels(const std::string& dir) {
       }
       if (row->text(col).empty()) row->bad(col, "a motor command in [0, 1]");
       const double v = row->number<double>(col);
-      if (!std::isfinite(v) || v < 0.0 || v > 1.0) row->bad(col, "a finite motor command in [0, 1]");
+      if (!std::isfinite(v) || v < 0.0 || v > 1.0)
+        row->bad(col, "a finite motor command in [0, 1]");
       l.motors[m] = v;
     }
     out.push_back(l);
@@ -315,12 +320,13 @@ void check_ranges(const Dataset& d, const std::string& labels_path, const std::s
                                      [](const GloveRow& r, std::uint64_t s) { return r.seq < s; });
     return it != d.glove.end() && it->seq == seq;
   };
-  const std::string span_text =
-      d.glove.empty() ? std::string(" (glove.csv holds no sample)")
-                      : " (glove.csv's samples run from seq " + std::to_string(d.glove.front().seq) +
-                            " to " + std::to_string(d.glove.back().seq) + ")";
+  const std::string span_text = d.glove.empty() ? std::string(" (glove.csv holds no sample)")
+                                                : " (glove.csv's samples run from seq " +
+                                                      std::to_string(d.glove.front().seq) + " to " +
+                                                      std::to_string(d.glove.back().seq) + ")";
   for (const Label& l : d.labels) {
-    for (const auto& [name, seq] : {std::pair{"first_seq", l.first_seq}, {"last_seq", l.last_seq}}) {
+    for (const auto& [name, seq] :
+         {std::pair{"first_seq", l.first_seq}, {"last_seq", l.last_seq}}) {
       if (!has(seq)) {
         throw InputError(labels_path, l.line,
                          std::string(name) + " " + std::to_string(seq) +
@@ -360,8 +366,7 @@ void check_ranges(const Dataset& d, const std::string& labels_path, const std::s
                        "seqs " + std::to_string(later.first_seq) + ".." +
                            std::to_string(later.last_seq) + " overlap the label on line " +
                            std::to_string(other.line) + " (seqs " +
-                           std::to_string(other.first_seq) + ".." +
-                           std::to_string(other.last_seq) +
+                           std::to_string(other.first_seq) + ".." + std::to_string(other.last_seq) +
                            "): a glove sample belongs to one label at most");
     }
   }
@@ -376,8 +381,12 @@ void check_classes(const Dataset& d, const Limits& limits, const std::string& la
       case Kind::kClassifier:
         classifier[static_cast<std::size_t>(l.gesture - 1)] += d.samples(l).size();
         break;
-      case Kind::kProgress: levels[static_cast<std::size_t>(l.gesture - 1)].insert(l.level); break;
-      case Kind::kDirect: ++direct; break;
+      case Kind::kProgress:
+        levels[static_cast<std::size_t>(l.gesture - 1)].insert(l.level);
+        break;
+      case Kind::kDirect:
+        ++direct;
+        break;
     }
   }
   for (int g = 1; g <= kGestures; ++g) {
@@ -396,8 +405,8 @@ void check_classes(const Dataset& d, const Limits& limits, const std::string& la
     }
   }
   if (direct < limits.min_direct_pairs) {
-    throw Error(labels_path + ": " + std::to_string(direct) +
-                " direct labels, expected at least " + std::to_string(limits.min_direct_pairs));
+    throw Error(labels_path + ": " + std::to_string(direct) + " direct labels, expected at least " +
+                std::to_string(limits.min_direct_pairs));
   }
 }
 
@@ -474,9 +483,12 @@ std::string manifest_text(const Dataset& d, std::int64_t start_ns) {
 
 std::string_view kind_name(Kind k) {
   switch (k) {
-    case Kind::kClassifier: return "classifier";
-    case Kind::kProgress: return "progress";
-    case Kind::kDirect: return "direct";
+    case Kind::kClassifier:
+      return "classifier";
+    case Kind::kProgress:
+      return "progress";
+    case Kind::kDirect:
+      return "direct";
   }
   return "?";
 }
@@ -485,9 +497,15 @@ Counts count(std::span<const Label> labels) {
   Counts c;
   for (const Label& l : labels) {
     switch (l.kind) {
-      case Kind::kClassifier: ++c.classifier; break;
-      case Kind::kProgress: ++c.progress; break;
-      case Kind::kDirect: ++c.direct; break;
+      case Kind::kClassifier:
+        ++c.classifier;
+        break;
+      case Kind::kProgress:
+        ++c.progress;
+        break;
+      case Kind::kDirect:
+        ++c.direct;
+        break;
     }
   }
   return c;
@@ -505,8 +523,8 @@ std::span<const GloveRow> Dataset::samples(const Label& label) const {
 bool valid_operator_name(std::string_view name) {
   if (name.empty() || name.size() > 64) return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
-    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-           c == '.' || c == '_' || c == '-';
+    return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
+           c == '_' || c == '-';
   });
 }
 
@@ -568,9 +586,8 @@ void write_dataset_yaml(const std::string& dir, const Info& info, const Counts& 
   y << YAML::EndMap;
   if (!info.notes.empty()) y << YAML::Key << "notes" << YAML::Value << info.notes;
   y << YAML::EndMap;
-  write_file_atomic(dir + "/" + kDatasetFile,
-                    "# teleop-dds labelled data set (docs/dataset.md)\n" + std::string(y.c_str()) +
-                        "\n");
+  write_file_atomic(dir + "/" + kDatasetFile, "# teleop-dds labelled data set (docs/dataset.md)\n" +
+                                                  std::string(y.c_str()) + "\n");
 }
 
 void write_dataset(const std::string& dir, const Dataset& d, const std::string& source) {

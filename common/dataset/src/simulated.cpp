@@ -35,7 +35,8 @@ Dataset simulate_dataset(const synthetic::GestureOperatorConfig& op_config,
   const auto add = [&](const synthetic::GloveAngles& a, int performed) {
     GloveRow r;
     r.seq = seq;
-    r.recv_ns = start_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(seq) * period_ns));
+    r.recv_ns =
+        start_ns + static_cast<std::int64_t>(std::llround(static_cast<double>(seq) * period_ns));
     r.stamp_ns = r.recv_ns - 1'000'000;  // sampled 1 ms before the recorder had it
     r.performed = performed;
     r.angles = a;

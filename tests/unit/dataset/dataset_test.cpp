@@ -199,10 +199,10 @@ TEST(Dataset, LabelsFileHasTheBindingHeaderAndEmptyFieldsWhereAKindHasNone) {
   EXPECT_EQ(direct[2], "");
   EXPECT_NE(direct[17], "");
   const std::string yaml = read_text(dir + "/dataset.yaml");
-  for (const char* key : {"format: teleop-dataset\n", "version: 1\n", "status: complete\n",
-                          "operator: synthetic-5\n", "glove_model: joint_angles20\n",
-                          "hand_length_cm: 20.4\n", "classifier: 6\n", "progress: 18\n",
-                          "direct: 3\n"}) {
+  for (const char* key :
+       {"format: teleop-dataset\n", "version: 1\n", "status: complete\n", "operator: synthetic-5\n",
+        "glove_model: joint_angles20\n", "hand_length_cm: 20.4\n", "classifier: 6\n",
+        "progress: 18\n", "direct: 3\n"}) {
     EXPECT_NE(yaml.find(key), std::string::npos) << key << " in\n" << yaml;
   }
 }
@@ -268,31 +268,35 @@ TEST(Dataset, ADataSetStillCollectingIsRefused) {
   const Dataset d = read_dataset(dir);
   write_dataset_yaml(dir, d.info, count(d.labels), Status::kCollecting);
   EXPECT_EQ(read_error(dir),
-            dir + "/dataset.yaml:4: status: got 'collecting', expected complete (the data set is "
-                  "still being collected, or its collector stopped before the end; it is not used)");
+            dir +
+                "/dataset.yaml:4: status: got 'collecting', expected complete (the data set is "
+                "still being collected, or its collector stopped before the end; it is not used)");
 }
 
 TEST(Dataset, AGloveModelOtherThanJointAngles20IsRefused) {
   const std::string dir = written("glovemodel");
   replace_in(dir + "/dataset.yaml", "glove_model: joint_angles20", "glove_model: cyberglove_raw22");
-  EXPECT_EQ(read_error(dir), dir + "/dataset.yaml:8: glove_model: got 'cyberglove_raw22', expected "
-                                   "joint_angles20 (paper 2's 20 glove joint angles, rad)");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/dataset.yaml:8: glove_model: got 'cyberglove_raw22', expected "
+                                 "joint_angles20 (paper 2's 20 glove joint angles, rad)");
   const std::string dir2 = written("glovemodel_csv");
   std::string glove = read_text(dir2 + "/glove.csv");
   for (std::size_t at; (at = glove.find(",joint_angles20,")) != std::string::npos;) {
     glove.replace(at, 16, ",cyberglove_raw22,");
   }
   write_text(dir2 + "/glove.csv", glove);
-  EXPECT_EQ(read_error(dir2), dir2 + "/glove.csv:2: column 'model': got 'cyberglove_raw22', "
-                                     "expected joint_angles20 (a data set's glove gives paper 2's "
-                                     "20 joint angles in rad)");
+  EXPECT_EQ(read_error(dir2), dir2 +
+                                  "/glove.csv:2: column 'model': got 'cyberglove_raw22', "
+                                  "expected joint_angles20 (a data set's glove gives paper 2's "
+                                  "20 joint angles in rad)");
 }
 
 TEST(Dataset, AnUnknownKindIsRefused) {
   const std::string dir = written("kind");
   set_label_field(dir, 2, 0, "grasp");
-  EXPECT_EQ(read_error(dir), dir + "/labels.csv:2: column 'kind': got 'grasp', expected "
-                                   "classifier, progress or direct");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/labels.csv:2: column 'kind': got 'grasp', expected "
+                                 "classifier, progress or direct");
 }
 
 TEST(Dataset, ABadNumberIsRefused) {
@@ -302,8 +306,9 @@ TEST(Dataset, ABadNumberIsRefused) {
             dir + "/labels.csv:3: column 'first_seq': got '12x', expected a non-negative integer");
   const std::string dir2 = written("gesture");
   set_label_field(dir2, 2, 1, "4");
-  EXPECT_EQ(read_error(dir2), dir2 + "/labels.csv:2: column 'gesture': got '4', expected a "
-                                     "gesture id 1, 2 or 3 (power, semi-power, precision)");
+  EXPECT_EQ(read_error(dir2), dir2 +
+                                  "/labels.csv:2: column 'gesture': got '4', expected a "
+                                  "gesture id 1, 2 or 3 (power, semi-power, precision)");
 }
 
 TEST(Dataset, ALevelOffTheSixLevelsIsRefused) {
@@ -315,8 +320,9 @@ TEST(Dataset, ALevelOffTheSixLevelsIsRefused) {
                                  "0.2, 0.4, 0.6, 0.8, 1");
   const std::string dir2 = written("level_classifier");
   set_label_field(dir2, 2, 2, "0.2");
-  EXPECT_EQ(read_error(dir2), dir2 + "/labels.csv:2: column 'level': got '0.2', expected empty "
-                                     "(only a progress label has a level)");
+  EXPECT_EQ(read_error(dir2), dir2 +
+                                  "/labels.csv:2: column 'level': got '0.2', expected empty "
+                                  "(only a progress label has a level)");
 }
 
 TEST(Dataset, MotorValuesOutsideZeroToOneOrNotFiniteAreRefused) {
@@ -334,9 +340,10 @@ TEST(Dataset, ASeqRangeNotInTheGloveFileIsRefused) {
   const std::string dir = written("range");
   const std::uint64_t last = small_dataset().glove.back().seq;
   set_label_field(dir, 2, 5, "999999");
-  EXPECT_EQ(read_error(dir), dir + "/labels.csv:2: last_seq 999999 is not the seq of a sample in "
-                                   "glove.csv (glove.csv's samples run from seq 0 to " +
-                                   std::to_string(last) + ")");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/labels.csv:2: last_seq 999999 is not the seq of a sample in "
+                                 "glove.csv (glove.csv's samples run from seq 0 to " +
+                                 std::to_string(last) + ")");
   const std::string dir2 = written("reversed");
   set_label_field(dir2, 2, 4, "7");
   EXPECT_EQ(read_error(dir2), dir2 + "/labels.csv:2: first_seq 7 is after last_seq 6");
@@ -345,53 +352,61 @@ TEST(Dataset, ASeqRangeNotInTheGloveFileIsRefused) {
 TEST(Dataset, TwoLabelsSharingAGloveSampleAreRefused) {
   const std::string dir = written("overlap");
   set_label_field(dir, 3, 4, "6");  // the second motion starts at the first one's last sample
-  EXPECT_EQ(read_error(dir), dir + "/labels.csv:3: seqs 6..13 overlap the label on line 2 (seqs "
-                                   "1..6): a glove sample belongs to one label at most");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/labels.csv:3: seqs 6..13 overlap the label on line 2 (seqs "
+                                 "1..6): a glove sample belongs to one label at most");
 }
 
 TEST(Dataset, AClassWithTooFewSamplesIsRefused) {
   const std::string dir = written("few");
   Limits limits;
   limits.min_classifier_samples = 13;
-  EXPECT_EQ(read_error(dir, limits), dir + "/labels.csv: gesture 1 (power) has 12 classifier "
-                                           "samples, expected at least 13");
+  EXPECT_EQ(read_error(dir, limits), dir +
+                                         "/labels.csv: gesture 1 (power) has 12 classifier "
+                                         "samples, expected at least 13");
   limits = {};
   limits.min_direct_pairs = 4;
-  EXPECT_EQ(read_error(dir, limits),
-            dir + "/labels.csv: 3 direct labels, expected at least 4");
+  EXPECT_EQ(read_error(dir, limits), dir + "/labels.csv: 3 direct labels, expected at least 4");
   limits = {};
   limits.min_progress_levels = 7;
   EXPECT_EQ(read_error(dir, limits),
-            dir + "/labels.csv: gesture 1 (power) is held at 6 progress levels, expected at "
-                  "least 7 (its progress regression needs distinct levels)");
+            dir +
+                "/labels.csv: gesture 1 (power) is held at 6 progress levels, expected at "
+                "least 7 (its progress regression needs distinct levels)");
 }
 
 TEST(Dataset, CountsThatDisagreeWithTheLabelsAreRefused) {
   const std::string dir = written("counts");
   replace_in(dir + "/dataset.yaml", "direct: 3", "direct: 4");
-  EXPECT_EQ(read_error(dir), dir + "/dataset.yaml: counts: 6 classifier, 18 progress, 4 direct "
-                                   "labels, but " + dir + "/labels.csv holds 6 classifier, 18 "
-                                   "progress, 3 direct (the two files are of different data sets?)");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/dataset.yaml: counts: 6 classifier, 18 progress, 4 direct "
+                                 "labels, but " +
+                                 dir +
+                                 "/labels.csv holds 6 classifier, 18 "
+                                 "progress, 3 direct (the two files are of different data sets?)");
 }
 
 TEST(Dataset, AnUnknownKeyOrAnotherFormatIsRefused) {
   const std::string dir = written("unknown");
   replace_in(dir + "/dataset.yaml", "glove_model:", "hand: big\nglove_model:");
   EXPECT_EQ(read_error(dir),
-            dir + "/dataset.yaml:8: unknown key 'hand' (a data set of version 1 has format, "
-                  "version, status, operator, hand_length_cm, hand_width_cm, glove_model, "
-                  "created, counts, notes)");
+            dir +
+                "/dataset.yaml:8: unknown key 'hand' (a data set of version 1 has format, "
+                "version, status, operator, hand_length_cm, hand_width_cm, glove_model, "
+                "created, counts, notes)");
   const std::string dir2 = written("version");
   replace_in(dir2 + "/dataset.yaml", "version: 1", "version: 2");
-  EXPECT_EQ(read_error(dir2), dir2 + "/dataset.yaml:3: version: got '2', expected 1 (the version "
-                                     "of the format this teleop-dds reads)");
+  EXPECT_EQ(read_error(dir2), dir2 +
+                                  "/dataset.yaml:3: version: got '2', expected 1 (the version "
+                                  "of the format this teleop-dds reads)");
 }
 
 TEST(Dataset, AGloveRecordingThatDidNotFinishIsRefused) {
   const std::string dir = written("recording");
   replace_in(dir + "/manifest.yaml", "status: complete", "status: recording");
-  EXPECT_EQ(read_error(dir), dir + "/manifest.yaml: status: got 'recording', expected complete "
-                                   "(the glove recording did not finish)");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/manifest.yaml: status: got 'recording', expected complete "
+                                 "(the glove recording did not finish)");
 }
 
 TEST(Dataset, ANonFiniteAngleInALabelledSampleIsRefused) {
@@ -401,9 +416,10 @@ TEST(Dataset, ANonFiniteAngleInALabelledSampleIsRefused) {
   f[7 + 4] = "nan";
   ls[2] = row(f);
   write_text(dir + "/glove.csv", joined(ls));
-  EXPECT_EQ(read_error(dir), dir + "/glove.csv:3: column 'v4': got 'nan', expected a finite angle "
-                                   "(rad): the sample is in the label on line 2 of " + dir +
-                                   "/labels.csv");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/glove.csv:3: column 'v4': got 'nan', expected a finite angle "
+                                 "(rad): the sample is in the label on line 2 of " +
+                                 dir + "/labels.csv");
 }
 
 TEST(Dataset, AGloveFileWhoseSeqDoesNotIncreaseIsRefused) {
@@ -413,9 +429,10 @@ TEST(Dataset, AGloveFileWhoseSeqDoesNotIncreaseIsRefused) {
   f[1] = "1";
   ls[3] = row(f);
   write_text(dir + "/glove.csv", joined(ls));
-  EXPECT_EQ(read_error(dir), dir + "/glove.csv:4: seq 1 is not above the previous row's 1 (a data "
-                                   "set's glove.csv holds one recording of one glove, seq "
-                                   "strictly increasing)");
+  EXPECT_EQ(read_error(dir), dir +
+                                 "/glove.csv:4: seq 1 is not above the previous row's 1 (a data "
+                                 "set's glove.csv holds one recording of one glove, seq "
+                                 "strictly increasing)");
 }
 
 }  // namespace

@@ -82,8 +82,9 @@ TEST(LeaveOneOperatorOut, NeedsAtLeastTwoOperators) {
     (void)leave_one_operator_out(one);
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "leave-one-operator-out needs data sets of at least 2 operators, got 1 "
-                           "('alice')");
+    EXPECT_STREQ(e.what(),
+                 "leave-one-operator-out needs data sets of at least 2 operators, got 1 "
+                 "('alice')");
   }
   EXPECT_THROW((void)leave_one_operator_out(std::vector<std::string>{}), Error);
 }
@@ -136,7 +137,8 @@ TEST(LeaveOneOperatorOut, TheHeldOutOperatorsDataNeverReachesTraining) {
     EXPECT_EQ(set.classifier_x.size(), expected_classifier) << fold.held_out;
     for (const auto* xs : {&set.classifier_x, &set.progress_x, &set.direct_x}) {
       for (const auto& x : *xs) {
-        EXPECT_EQ(held_out.count(x), 0u) << "fold " << fold.held_out << ": a held-out sample trained";
+        EXPECT_EQ(held_out.count(x), 0u)
+            << "fold " << fold.held_out << ": a held-out sample trained";
         EXPECT_EQ(others.count(x), 1u) << "fold " << fold.held_out;
       }
     }

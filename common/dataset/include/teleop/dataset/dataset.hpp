@@ -72,7 +72,7 @@ Counts count(std::span<const Label> labels);
 
 /// What dataset.yaml says besides its format, status and counts.
 struct Info {
-  std::string operator_name;            // the key of leave-one-operator-out; [A-Za-z0-9._-]+
+  std::string operator_name;             // the key of leave-one-operator-out; [A-Za-z0-9._-]+
   std::optional<double> hand_length_cm;  // wrist crease to middle fingertip, cm
   std::optional<double> hand_width_cm;   // across the knuckles, cm
   std::string created;                   // UTC, "2026-12-16T18:00:00Z"

@@ -73,9 +73,9 @@ double rms_error(const gesture::Motors& a, const gesture::Motors& b);
 // ---- Leave one operator out ----
 
 struct Fold {
-  std::string held_out;           // the operator evaluated
-  std::vector<std::size_t> test;  // the data sets of that operator (indices)
-  std::vector<std::size_t> train; // every other data set
+  std::string held_out;            // the operator evaluated
+  std::vector<std::size_t> test;   // the data sets of that operator (indices)
+  std::vector<std::size_t> train;  // every other data set
 };
 /// One fold per distinct operator name, in order of first appearance.
 /// @throws teleop::Error with fewer than 2 distinct operators.
@@ -104,8 +104,8 @@ gesture::DirectModel train_direct(const dataset::TrainingSet& set,
 /// What one held-out operator's data sets give.
 struct OperatorResult {
   std::string operator_name;
-  ConfusionMatrix confusion;  // classifier motions' samples
-  ProgressBins accuracy;      // the same, by position in the motion
+  ConfusionMatrix confusion;                      // classifier motions' samples
+  ProgressBins accuracy;                          // the same, by position in the motion
   std::array<Mean, 3> progress_error{};           // |p - level| on holds, per gesture
   std::array<Mean, 6> progress_error_by_level{};  // the same, per level of kLevels
   Mean holds_gesture;  // RMS error to the designed command, holds' samples, gesture mapping
