@@ -522,6 +522,8 @@ std::span<const GloveRow> Dataset::samples(const Label& label) const {
 
 bool valid_operator_name(std::string_view name) {
   if (name.empty() || name.size() > 64) return false;
+  // YAML reads these as null, not as a name.
+  if (name == "null" || name == "Null" || name == "NULL") return false;
   return std::all_of(name.begin(), name.end(), [](char c) {
     return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' ||
            c == '_' || c == '-';

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/time.hpp"
 #include "teleop/dataset/simulated.hpp"
 #include "teleop/session/session.hpp"
 
@@ -433,6 +434,72 @@ TEST(Dataset, AGloveFileWhoseSeqDoesNotIncreaseIsRefused) {
                                  "/glove.csv:4: seq 1 is not above the previous row's 1 (a data "
                                  "set's glove.csv holds one recording of one glove, seq "
                                  "strictly increasing)");
+}
+
+TEST(Dataset, ACollectorsLiveSessionPlusItsLabelsIsADataSetOnceComplete) {
+  // What a collector does: record the glove with the session writer, say `collecting`, then
+  // write the labels and `complete` once the session is finished.
+  const std::string dir = fresh_dir("collector");
+  Info info;
+  info.operator_name = "alice";
+  info.created = "2026-12-16T18:00:00Z";
+  std::vector<Label> labels;
+  const auto label = [&](Kind kind, int gesture, double level, std::uint64_t first,
+                         std::uint64_t last) {
+    Label l;
+    l.kind = kind;
+    l.gesture = gesture;
+    l.level = level;
+    l.repetition = 1;
+    l.first_seq = first;
+    l.last_seq = last;
+    l.motors.fill(0.25);
+    labels.push_back(l);
+  };
+  for (int g = 1; g <= 3; ++g) {
+    const auto base = static_cast<std::uint64_t>(5 * (g - 1));
+    label(Kind::kClassifier, g, 0.0, base, base + 4);
+    label(Kind::kProgress, g, 0.0, 15 + 2 * (g - 1), 15 + 2 * (g - 1));
+    label(Kind::kProgress, g, 1.0, 16 + 2 * (g - 1), 16 + 2 * (g - 1));
+  }
+  label(Kind::kDirect, 0, 0.0, 21, 22);
+  {
+    session::SessionWriter w(dir, {"host", "default.xml", "0.0.0", 0, {session::TopicId::kGlove}});
+    write_dataset_yaml(dir, info, count(labels), Status::kCollecting);
+    for (std::uint64_t seq = 0; seq < 24; ++seq) {
+      GloveSample s;
+      s.header().seq(static_cast<std::uint32_t>(seq));
+      const std::int64_t now = realtime_ns();
+      s.header().stamp_ns(now);
+      s.header().origin_stamp_ns(now);
+      s.header().source("glove@lab");
+      s.model(GLOVE_JOINT_ANGLES20);
+      s.values(std::vector<double>(20, 0.01 * static_cast<double>(seq)));
+      w.add(s, now);
+    }
+    w.finish();
+  }
+  Limits limits;
+  limits.min_classifier_samples = 5;
+  limits.min_direct_pairs = 1;
+  EXPECT_NE(read_error(dir, limits).find("status: got 'collecting'"), std::string::npos);
+  write_labels(dir, labels);
+  write_dataset_yaml(dir, info, count(labels), Status::kComplete);
+  const Dataset d = read_dataset(dir, limits);
+  EXPECT_EQ(d.info.operator_name, "alice");
+  EXPECT_EQ(d.glove.size(), 24u);
+  EXPECT_EQ(count(d.labels), (Counts{3, 6, 1}));
+  EXPECT_EQ(d.samples(d.labels.back()).size(), 2u);
+}
+
+TEST(Dataset, AnOperatorNameIsOneOfLettersDigitsDotsDashesAndUnderscores) {
+  EXPECT_TRUE(valid_operator_name("alice"));
+  EXPECT_TRUE(valid_operator_name("P01_day-2.b"));
+  EXPECT_FALSE(valid_operator_name(""));
+  EXPECT_FALSE(valid_operator_name("al ice"));
+  EXPECT_FALSE(valid_operator_name("a,b"));
+  EXPECT_FALSE(valid_operator_name("null"));
+  EXPECT_FALSE(valid_operator_name(std::string(65, 'a')));
 }
 
 }  // namespace

@@ -89,7 +89,8 @@ struct Dataset {
   std::span<const GloveRow> samples(const Label& label) const;
 };
 
-/// True when `name` is a valid operator name: 1..64 of A-Z a-z 0-9 . _ -
+/// True when `name` is a valid operator name: 1..64 of A-Z a-z 0-9 . _ -, not YAML's null
+/// ("null", "Null", "NULL").
 bool valid_operator_name(std::string_view name);
 /// The UTC time `realtime_ns` as dataset.yaml writes `created`: "2026-12-16T18:00:00Z".
 std::string utc_text(std::int64_t realtime_ns);
