@@ -135,9 +135,10 @@ void accuracy_table(const Options& o, const std::string& title, const std::strin
   write_file_atomic(o.out_dir + "/" + csv_name, csv);
 }
 
-std::string confusion_table(const evaluation::ConfusionMatrix& c) {
+/// `rows` names the truth: "performed" (a SIMULATED tester) or "labelled" (a data set).
+std::string confusion_table(const evaluation::ConfusionMatrix& c, const std::string& rows) {
   const auto right = [](const std::string& s) { return std::string(12 - s.size(), ' ') + s; };
-  std::string t = "  " + pad("performed \\ classified", 24);
+  std::string t = "  " + pad(rows + " \\ classified", 24);
   for (const std::string& n : kGestureNames) t += right(n);
   t += "\n";
   for (std::size_t i = 0; i < 3; ++i) {
@@ -236,7 +237,7 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
 
   std::printf(
       "Confusion matrix, all held-out operators (glove samples of the classifier motions)\n%s\n",
-      confusion_table(all.confusion).c_str());
+      confusion_table(all.confusion, "labelled").c_str());
   std::string conf_csv = "operator,labelled,power,semi-power,precision\n";
   for (const auto* r : cols) conf_csv += confusion_csv_rows(r->operator_name, r->confusion);
   write_file_atomic(o.out_dir + "/looo_confusion.csv", conf_csv);
@@ -362,7 +363,7 @@ void classification(const Options& o, const gesture::GestureMapping& mapping) {
                  "(SIMULATED; length x width in cm; truth: the gesture the tester performed)",
                  "classification_accuracy.csv", headers, csv_headers, bins);
   std::printf("Confusion matrix, all testers of Table I (SIMULATED; samples)\n%s\n",
-              confusion_table(confusion[testers]).c_str());
+              confusion_table(confusion[testers], "performed").c_str());
   std::string conf_csv = "tester,performed,power,semi-power,precision\n";
   for (std::size_t t = 0; t <= testers; ++t) {
     conf_csv += confusion_csv_rows(t == testers ? "all" : std::to_string(t + 1), confusion[t]);
