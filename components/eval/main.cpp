@@ -310,13 +310,11 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
 
 // ---- SIMULATED testers ----
 
-/// Testers' seeds: seed * 1000 + 100 * experiment + i (experiment 1..2, i 0..4), never a
-/// training operator's (teleop-train: seed * 1000 + 1..3) whatever the two seeds.
+/// A tester of seed evaluation::tester_seed: never a training operator's.
 synthetic::GestureOperator tester(const Options& o, int experiment, std::size_t i,
                                   const synthetic::HandSize& hand) {
   synthetic::GestureOperatorConfig c;
-  c.seed =
-      static_cast<std::uint64_t>(o.seed) * 1000 + static_cast<std::uint64_t>(experiment * 100) + i;
+  c.seed = evaluation::tester_seed(o.seed, experiment, i);
   c.hand = hand;
   return synthetic::GestureOperator(c);
 }

@@ -80,7 +80,7 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
   // One SIMULATED expert per data set, each seeded from --seed.
   const auto expert = [&](int offset) {
     synthetic::GestureOperatorConfig c;
-    c.seed = static_cast<std::uint64_t>(o.seed) * 1000 + static_cast<std::uint64_t>(offset);
+    c.seed = evaluation::training_operator_seed(o.seed, offset);
     c.hand = synthetic::kExpertHand;
     c.style_rad = 0.0;  // the expert defines the gestures
     return synthetic::GestureOperator(c);

@@ -220,6 +220,15 @@ std::vector<OperatorResult> leave_one_operator_out_evaluation(
   return results;
 }
 
+std::uint64_t training_operator_seed(int seed, int k) {
+  return static_cast<std::uint64_t>(seed) * 1000 + static_cast<std::uint64_t>(k);
+}
+
+std::uint64_t tester_seed(int seed, int experiment, std::size_t tester) {
+  return static_cast<std::uint64_t>(seed) * 1000 + static_cast<std::uint64_t>(experiment * 100) +
+         tester;
+}
+
 gesture::Motors synthetic_target(int gesture, double p) {
   const synthetic::GloveAngles pose = synthetic::nominal_pose(gesture, p);
   const synthetic::MotorCommands m = synthetic::mirrored_motors(pose);

@@ -190,5 +190,20 @@ TEST(SyntheticTarget, IsTheMixersCommandOfTheNominalGesture) {
   }
 }
 
+TEST(SyntheticSeeds, NoTesterIsATrainingOperatorWhateverTheSeeds) {
+  std::set<std::uint64_t> training;
+  for (int seed = 0; seed <= 2000; ++seed) {
+    for (int k = 1; k <= 3; ++k) training.insert(training_operator_seed(seed, k));
+  }
+  EXPECT_EQ(training_operator_seed(42, 1), 42001u);  // what made config/models
+  for (int seed = 0; seed <= 2000; ++seed) {
+    for (int experiment = 1; experiment <= 2; ++experiment) {
+      for (std::size_t t = 0; t < 5; ++t) {
+        EXPECT_EQ(training.count(tester_seed(seed, experiment, t)), 0u) << seed;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace teleop::evaluation

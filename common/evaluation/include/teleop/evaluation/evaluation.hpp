@@ -132,6 +132,14 @@ std::vector<OperatorResult> leave_one_operator_out_evaluation(
 
 // ---- The synthetic evaluation ----
 
+/// The seed of teleop-train's SIMULATED training operator `k` (1 classifier, 2 progress,
+/// 3 direct data) for --seed `seed`: seed * 1000 + k.
+std::uint64_t training_operator_seed(int seed, int k);
+/// The seed of teleop-eval's SIMULATED tester `tester` (0..4) of `experiment` (1 Table I,
+/// 2 Table II) for --seed `seed`: seed * 1000 + 100 * experiment + tester, never a training
+/// operator's seed whatever the two --seed values (100..204 against 1..3 modulo 1000).
+std::uint64_t tester_seed(int seed, int experiment, std::size_t tester);
+
 /// The command a SIMULATED tester means performing `gesture` at progress p: the SIMULATED
 /// signal mixer's mirrored command of the gesture as defined (the nominal hand's pose at p),
 /// known to the generator, made by neither mapping.
