@@ -101,8 +101,10 @@ std::string utc_text(std::int64_t realtime_ns);
 /// glove.csv and the session's manifest.yaml (docs/session.md; the glove rows with their
 /// stamps, receive times and `source`), labels.csv, then dataset.yaml with status complete.
 /// Every file whole or absent (write_file_atomic).
-/// @throws teleop::Error naming the path, or what in `d` is not a valid data set (the same
-/// rules read_dataset checks).
+/// @throws teleop::Error naming the path, before anything is written when the operator name,
+/// the glove seqs (not strictly increasing) or a label (gesture, level, repetition, seq order,
+/// motor values, no glove sample in its range) is not valid. The rules about the whole set
+/// (overlaps, class sizes) are read_dataset's.
 void write_dataset(const std::string& dir, const Dataset& d, const std::string& source);
 
 /// For a collector that records the glove session itself (teleop::session::SessionWriter in
