@@ -16,7 +16,9 @@ gesture:
   # from this file's folder. Made by: teleop-train --seed 42 --out-dir config/models
   model: ../models/gesture_manus.model
   # Per gesture, the motor commands recorded at p = 0, 0.2, 0.4, 0.6, 0.8, 1 (the paper's
-  # "signal mixer" step). Another robot hand: replace these 18 rows; no retraining.
+  # "signal mixer" step). Another robot hand: replace these 18 rows; no retraining. Or name a
+  # waypoint file instead of the rows (not both), relative to this file's folder, as
+  # teleop-waypoints writes it (docs/waypoints.md):  waypoints_file: my_hand_waypoints.yaml
   # These are the SIMULATED mixer's commands for the synthetic expert's nominal gestures.
   waypoints:
     power:

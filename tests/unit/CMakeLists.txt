@@ -97,3 +97,6 @@ teleop_test(unit_kinematics_arm_controller SOURCES kinematics/arm_controller_tes
             LIBS teleop::kinematics TIMEOUT 240)
 teleop_test(unit_kinematics_closed_loop SOURCES kinematics/closed_loop_test.cpp
             LIBS teleop::kinematics teleop::mapping teleop::synthetic TIMEOUT 240)
+
+# waypoints
+teleop_test(unit_config_waypoints_file SOURCES config/waypoints_file_test.cpp LIBS teleop::config)

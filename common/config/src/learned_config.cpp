@@ -2,6 +2,9 @@
 
 #include <array>
 #include <filesystem>
+#include <sstream>
+
+#include "teleop/core/format.hpp"
 
 namespace teleop::config {
 namespace {
@@ -19,6 +22,25 @@ std::string resolve(const ConfigNode& node, const std::string& path) {
 
 Check<int> index_below(int n) { return int_in_range(0, n - 1); }
 
+/// The rows of `wp` (a `waypoints` mapping) into `out`; with `all_required`, a gesture that is
+/// absent is an error, else it keeps its rows.
+void read_waypoint_rows(ConfigNode& wp, gesture::Waypoints& out, bool all_required) {
+  for (std::size_t i = 0; i < gesture::kGestures; ++i) {
+    const std::string name(gesture::gesture_name(gesture::gesture_at(i)));
+    if (all_required && !wp.has(name)) {
+      wp.fail(name, "nothing",
+              "a list of " + std::to_string(gesture::kWaypoints) +
+                  " lists (a waypoint file holds every gesture's waypoints)");
+    }
+    std::vector<std::vector<double>> rows;
+    wp.get_rows<double>(name, rows, gesture::kWaypoints, gesture::kMotors, in_range(0.0, 1.0));
+    for (std::size_t r = 0; r < rows.size(); ++r) {
+      for (std::size_t m = 0; m < gesture::kMotors; ++m) out[i][r][m] = rows[r][m];
+    }
+  }
+  wp.finish();
+}
+
 }  // namespace
 
 std::string default_model_dir() { return TELEOP_MODEL_DIR; }
@@ -30,16 +52,20 @@ void read_learned_sections(ConfigNode& root, LearnedMappingConfig& out) {
     g.get<std::string>("model", model);
     out.gesture_model = resolve(g, model);
   }
-  ConfigNode wp = g.child("waypoints");
-  for (std::size_t i = 0; i < gesture::kGestures; ++i) {
-    const std::string name(gesture::gesture_name(gesture::gesture_at(i)));
-    std::vector<std::vector<double>> rows;
-    wp.get_rows<double>(name, rows, gesture::kWaypoints, gesture::kMotors, in_range(0.0, 1.0));
-    for (std::size_t r = 0; r < rows.size(); ++r) {
-      for (std::size_t m = 0; m < gesture::kMotors; ++m) out.waypoints[i][r][m] = rows[r][m];
+  if (g.has("waypoints_file")) {
+    if (g.has("waypoints")) {
+      g.fail("waypoints_file", "gesture.waypoints too",
+             "either gesture.waypoints_file or gesture.waypoints, not both");
     }
+    std::string file;
+    g.get<std::string>("waypoints_file", file);
+    if (file.empty()) g.fail("waypoints_file", "''", "a waypoint file's path");
+    out.waypoints_file = resolve(g, file);
+    out.waypoints = load_waypoints_file(out.waypoints_file);
+  } else {
+    ConfigNode wp = g.child("waypoints");
+    read_waypoint_rows(wp, out.waypoints, false);
   }
-  wp.finish();
   g.finish();
 
   ConfigNode d = root.child("direct");
@@ -68,6 +94,48 @@ void read_learned_sections(ConfigNode& root, LearnedMappingConfig& out) {
   }
   groups.finish();
   d.finish();
+}
+
+gesture::Waypoints load_waypoints_file(const std::string& path) {
+  ConfigNode root = ConfigNode::load_file(path);
+  if (!root.has("gesture")) {
+    root.fail("gesture", "nothing", "a mapping with the key waypoints (a waypoint file)");
+  }
+  ConfigNode g = root.child("gesture");
+  if (!g.has("waypoints")) {
+    g.fail("waypoints", "nothing", "a mapping of power, semi-power and precision");
+  }
+  ConfigNode wp = g.child("waypoints");
+  gesture::Waypoints w{};
+  read_waypoint_rows(wp, w, true);
+  g.finish();
+  root.finish();
+  return w;
+}
+
+std::string waypoints_file_text(const gesture::Waypoints& w, const std::string& comment) {
+  std::string out;
+  std::istringstream lines(comment);
+  for (std::string line; std::getline(lines, line);) {
+    out += line.empty() ? "#\n" : "# " + line + "\n";
+  }
+  out += "gesture:\n  waypoints:\n";
+  for (std::size_t g = 0; g < gesture::kGestures; ++g) {
+    out += "    ";
+    out += gesture::gesture_name(gesture::gesture_at(g));
+    out += ":\n";
+    for (std::size_t r = 0; r < gesture::kWaypoints; ++r) {
+      out += "      - [";
+      for (std::size_t m = 0; m < gesture::kMotors; ++m) {
+        if (m > 0) out += ", ";
+        append_double(out, w[g][r][m]);
+      }
+      out += "]   # p = ";
+      append_double(out, static_cast<double>(r) / static_cast<double>(gesture::kWaypoints - 1), 2);
+      out += "\n";
+    }
+  }
+  return out;
 }
 
 }  // namespace teleop::config
