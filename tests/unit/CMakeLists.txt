@@ -100,3 +100,5 @@ teleop_test(unit_kinematics_closed_loop SOURCES kinematics/closed_loop_test.cpp
 
 # waypoints
 teleop_test(unit_config_waypoints_file SOURCES config/waypoints_file_test.cpp LIBS teleop::config)
+teleop_test(unit_waypoints_editor SOURCES waypoints/editor_test.cpp LIBS teleop::waypoints)
+teleop_test(unit_waypoints_terminal SOURCES waypoints/terminal_test.cpp LIBS teleop::waypoints util)
