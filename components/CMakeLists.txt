@@ -30,3 +30,5 @@ teleop_component(teleop-train SOURCES train/main.cpp
   LIBS teleop::config teleop::gesture teleop::synthetic)
 teleop_component(teleop-eval SOURCES eval/main.cpp
   LIBS teleop::config teleop::gesture teleop::synthetic)
+teleop_component(teleop-waypoints SOURCES waypoints/main.cpp
+  LIBS teleop::dds teleop::config teleop::waypoints)

@@ -1,0 +1,347 @@
+// teleop-waypoints: records a hand's 18 waypoints for paper 2's gesture mapping (the paper's
+// "signal mixer" step; docs/waypoints.md). A terminal tool: the keys move one motor at a time,
+// the hand shows every value live (teleop/hand/command to teleop-hand-server --hand adapt),
+// its measured motors come back on teleop/hand/state, and the table is written atomically as
+// a waypoint file that a mapping config names with gesture.waypoints_file. The editing is
+// teleop::waypoints::WaypointEditor (pure); this component moves its output to DDS and the
+// terminal's bytes to it.
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <mutex>
+#include <optional>
+#include <string>
+
+#include "teleop/app/app.hpp"
+#include "teleop/config/config_node.hpp"
+#include "teleop/config/hand_profile.hpp"
+#include "teleop/config/learned_config.hpp"
+#include "teleop/config/mapping_config.hpp"
+#include "teleop/core/file.hpp"
+#include "teleop/core/format.hpp"
+#include "teleop/core/log.hpp"
+#include "teleop/core/shutdown.hpp"
+#include "teleop/core/time.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/waypoints/editor.hpp"
+#include "teleop/waypoints/terminal.hpp"
+
+namespace teleop::waypoints_tool {
+namespace {
+
+using waypoints::Motors;
+
+struct Settings {
+  double fine_step = 0.01;    // motor units per key
+  double coarse_step = 0.05;  // motor units per key; also the largest change per command
+  double max_speed = 0.5;     // motor units/s: how fast the commanded motors may move
+  double preview_s = 4.0;     // s: one preview sweep p 0 -> 1 -> 0
+  double rate_hz = 50.0;      // commands per second
+};
+
+Settings load_settings(const std::string& path) {
+  Settings s;
+  if (path.empty()) return s;
+  config::ConfigNode root = config::ConfigNode::load_file(path);
+  root.get<double>("fine_step", s.fine_step, config::in_range(0.0001, 0.2));
+  root.get<double>("coarse_step", s.coarse_step, config::in_range(0.0001, 0.2));
+  root.get<double>("max_speed", s.max_speed, config::in_range(0.01, 2.0));
+  root.get<double>("preview_s", s.preview_s, config::in_range(0.5, 60.0));
+  root.get<double>("rate_hz", s.rate_hz, config::in_range(20.0, 200.0));
+  if (s.fine_step > s.coarse_step) {
+    root.fail("fine_step", format_double(s.fine_step),
+              "at most coarse_step (" + format_double(s.coarse_step) + ")");
+  }
+  root.finish();
+  return s;
+}
+
+const char* status_name(HandStatus s) {
+  switch (s) {
+    case HAND_NO_COMMAND: return "NO_COMMAND";
+    case HAND_OK: return "OK";
+    case HAND_STALE_COMMAND: return "STALE_COMMAND";
+    case HAND_SAFE_POSE: return "SAFE_POSE";
+    case HAND_FAULT: return "FAULT";
+    case HAND_BUS_OFF: return "BUS_OFF";
+    case HAND_UNCONFIRMED: return "UNCONFIRMED";
+  }
+  return "?";
+}
+
+/// How a session ended, for the lines printed once the terminal is back.
+struct Outcome {
+  std::uint64_t published = 0;
+  std::string written;  // the file last written; "" when none
+  bool unsaved = false;
+};
+
+class WaypointsComponent {
+ public:
+  WaypointsComponent(const waypoints::EditorConfig& editor, const gesture::Waypoints& source,
+                     bool blank, const hand::HandProfile& profile, const Settings& settings,
+                     std::string out_file, const dds::ParticipantOptions& options)
+      : editor_(editor, source, blank),
+        profile_(profile),
+        settings_(settings),
+        out_file_(std::move(out_file)),
+        name_(options.name),
+        mode_(profile.accepts(hand::CommandMode::kGesture) ? MODE_GESTURE : MODE_DIRECT),
+        participant_(options),
+        writer_(participant_, dds::kHandCommand),
+        state_reader_(participant_, dds::kHandState,
+                      [this](const HandState& s, const dds::SampleMeta&) { on_state(s); }) {}
+  WaypointsComponent(const WaypointsComponent&) = delete;
+  WaypointsComponent& operator=(const WaypointsComponent&) = delete;
+
+  Outcome run(const waypoints::RawTerminal& terminal) {
+    const std::int64_t period = static_cast<std::int64_t>(1e9 / settings_.rate_hz);
+    std::int64_t last = monotonic_ns();
+    std::int64_t next = last;
+    std::int64_t next_draw = last;
+    bool dirty = true;
+    while (!shutdown_requested()) {
+      const std::int64_t now = monotonic_ns();
+      const int wait_ms = static_cast<int>(std::clamp<std::int64_t>((next - now) / kNsPerMs, 0, 100));
+      pollfd in{STDIN_FILENO, POLLIN, 0};
+      if (poll(&in, 1, wait_ms) > 0 && (in.revents & POLLIN) != 0) {
+        char buf[64];
+        const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+        if (n > 0) {
+          for (const waypoints::Key key : keys_.feed(buf, static_cast<std::size_t>(n))) {
+            const waypoints::Request r = editor_.handle(key);
+            dirty = true;
+            if (r == waypoints::Request::kWrite) write_table();
+            if (r == waypoints::Request::kQuit) return outcome();
+          }
+        }
+      }
+      const std::int64_t t = monotonic_ns();
+      if (t >= next) {
+        on_tick(static_cast<double>(t - last) * 1e-9);
+        last = t;
+        next = std::max(next + period, t);
+      }
+      if (dirty || t >= next_draw) {
+        (void)terminal.write(waypoints::render(editor_, view()));
+        dirty = false;
+        next_draw = t + 100 * kNsPerMs;
+      }
+    }
+    return outcome();
+  }
+
+ private:
+  void on_state(const HandState& s) {
+    const std::lock_guard lock(mutex_);
+    last_state_ns_ = monotonic_ns();
+    state_status_ = status_name(s.status());
+    state_source_ = s.command_source().c_str();
+    state_writers_ = s.command_writers();
+    if (s.joints().size() == waypoints::kMotors) {
+      Motors m{};
+      std::copy(s.joints().begin(), s.joints().end(), m.begin());
+      measured_ = m;
+      wrong_size_.reset();
+    } else {
+      wrong_size_ = s.joints().size();
+    }
+  }
+
+  /// Publishes nothing before the hand's measured motors are known: the first command is
+  /// where the hand is, so starting the tool never moves the hand.
+  void on_tick(double dt_s) {
+    std::optional<Motors> measured;
+    {
+      const std::lock_guard lock(mutex_);
+      measured = measured_;
+    }
+    if (!started_) {
+      if (!measured) return;
+      editor_.start_from(*measured);
+      started_ = true;
+    }
+    const Motors& out = editor_.tick(dt_s);
+    HandCommand c;
+    c.header().seq(seq_++);
+    c.header().stamp_ns(realtime_ns());
+    c.header().origin_stamp_ns(c.header().stamp_ns());
+    c.header().source(name_);
+    c.mode(mode_);
+    c.grasp_type(static_cast<std::int32_t>(editor_.gesture_index() + 1));
+    c.progress(editor_.preview_p().value_or(editor_.level_p()));
+    c.joints(std::vector<double>(out.begin(), out.end()));
+    if (!writer_.write(c)) notice_ = "a hand command write failed";
+  }
+
+  void write_table() {
+    if (const std::string missing = editor_.missing(); !missing.empty()) {
+      notice_ = "not written: missing " + missing + " (capture them first)";
+      return;
+    }
+    try {
+      write_file_atomic(out_file_,
+                        config::waypoints_file_text(
+                            editor_.table(),
+                            "Waypoints of hand '" + profile_.name + "' for paper 2's gesture "
+                            "mapping, written by teleop-waypoints (docs/waypoints.md).\n"
+                            "Per gesture, the 12 motor commands at p = 0, 0.2, ..., 1. A mapping "
+                            "config uses them with\n  gesture: {waypoints_file: THIS_FILE}   "
+                            "(relative to the mapping config's folder)"));
+      (void)config::load_waypoints_file(out_file_);  // what the mapper will read
+      editor_.mark_written();
+      written_ = out_file_;
+      notice_ = "written " + out_file_ + " (18 waypoints)";
+    } catch (const Error& e) {
+      notice_ = std::string("not written: ") + e.what();
+    }
+  }
+
+  waypoints::HandView view() {
+    waypoints::HandView v;
+    {
+      const std::lock_guard lock(mutex_);
+      v.measured = measured_;
+      v.status = state_status_;
+      v.command_source = state_source_;
+      v.command_writers = state_writers_;
+      const double age_s = static_cast<double>(monotonic_ns() - last_state_ns_) * 1e-9;
+      if (!v.status.empty() && age_s > 0.5) {
+        v.status += " (no state for " + format_double(std::round(age_s * 10.0) / 10.0) + " s)";
+      }
+      if (wrong_size_) {
+        v.status += " (the hand reports " + std::to_string(*wrong_size_) +
+                    " joints, not 12 motors: not publishing)";
+      }
+    }
+    v.obeys_us = v.command_source == name_;
+    v.publishing = started_;
+    v.published = seq_;
+    v.hand = profile_.describe();
+    v.out_file = out_file_;
+    v.notice = notice_;
+    return v;
+  }
+
+  Outcome outcome() const { return {seq_, written_, editor_.unsaved()}; }
+
+  waypoints::WaypointEditor editor_;
+  waypoints::KeyDecoder keys_;
+  hand::HandProfile profile_;
+  Settings settings_;
+  std::string out_file_;
+  std::string name_;
+  MappingMode mode_;
+  bool started_ = false;
+  std::uint64_t seq_ = 0;
+  std::string notice_, written_;
+  std::mutex mutex_;  // guards the hand state below, written by the reader's thread
+  std::optional<Motors> measured_;
+  std::optional<std::size_t> wrong_size_;
+  std::int64_t last_state_ns_ = 0;  // CLOCK_MONOTONIC, ns
+  std::string state_status_, state_source_;
+  unsigned state_writers_ = 0;
+  // DDS entities last: the reader calls back into the members above, and is destroyed first.
+  dds::Participant participant_;
+  dds::Writer<HandCommandPubSubType> writer_;
+  dds::Reader<HandStatePubSubType> state_reader_;
+};
+
+}  // namespace
+}  // namespace teleop::waypoints_tool
+
+int main(int argc, char** argv) {
+  using namespace teleop;
+  using namespace teleop::waypoints_tool;
+  CLI::App cli{
+      "teleop-waypoints: record a hand's 18 waypoints for paper 2's gesture mapping, live on "
+      "the hand (teleop/hand/command to teleop-hand-server --hand adapt); docs/waypoints.md"};
+  app::CommonOptions common;
+  app::add_common_options(cli, common);
+  std::string hand_profile = "adapt";
+  cli.add_option("--hand", hand_profile,
+                 "the hand: adapt (default) or a profile file of 12 motors taking gesture "
+                 "commands (docs/hands.md)")
+      ->capture_default_str();
+  std::string from;
+  cli.add_option("--from", from,
+                 "where the waypoints start: a mapping config (its gesture.waypoints or "
+                 "gesture.waypoints_file; config/mapping/adapt_manus.yaml) or a waypoint file; "
+                 "default: the built-in ADAPT waypoints");
+  bool blank = false;
+  cli.add_flag("--blank", blank,
+               "start with no waypoint: all 18 must be captured before the file is written");
+  std::string out;
+  cli.add_option("--out", out, "the waypoint file `s` writes (atomically)")->required();
+  std::optional<double> fine, coarse, speed, preview, rate;
+  cli.add_option("--fine-step", fine, "motor units per fine step (default 0.01)")
+      ->check(CLI::Range(0.0001, 0.2));
+  cli.add_option("--coarse-step", coarse,
+                 "motor units per coarse step, also the largest change between two commands "
+                 "(default 0.05)")
+      ->check(CLI::Range(0.0001, 0.2));
+  cli.add_option("--max-speed", speed, "motor units/s the commands may move (default 0.5)")
+      ->check(CLI::Range(0.01, 2.0));
+  cli.add_option("--preview-s", preview, "s of one preview sweep p 0 -> 1 -> 0 (default 4)")
+      ->check(CLI::Range(0.5, 60.0));
+  cli.add_option("--rate", rate, "commands per second (default 50)")->check(CLI::Range(20.0, 200.0));
+  return app::run(cli, argc, argv, "waypoints", common, [&] {
+    Settings settings = load_settings(common.config);
+    if (fine) settings.fine_step = *fine;
+    if (coarse) settings.coarse_step = *coarse;
+    if (speed) settings.max_speed = *speed;
+    if (preview) settings.preview_s = *preview;
+    if (rate) settings.rate_hz = *rate;
+    if (settings.fine_step > settings.coarse_step) {
+      throw ConfigError("command line", "--fine-step", format_double(settings.fine_step),
+                        "at most the coarse step (" + format_double(settings.coarse_step) + ")");
+    }
+    const hand::HandProfile profile = config::resolve_hand_profile(hand_profile);
+    if (profile.joint_count() != waypoints::kMotors || profile.units != hand::JointUnits::kMotor ||
+        !(profile.accepts(hand::CommandMode::kGesture) ||
+          profile.accepts(hand::CommandMode::kDirect))) {
+      throw ConfigError("command line", "--hand", profile.describe(),
+                        "a hand of 12 motors (motor units) taking gesture commands, as paper 2's "
+                        "gesture mapping drives");
+    }
+    const gesture::Waypoints source =
+        from.empty() ? gesture::default_adapt_waypoints()
+                     : config::load_mapping_config(from).learned.waypoints;
+    waypoints::EditorConfig editor;
+    for (std::size_t m = 0; m < waypoints::kMotors; ++m) {
+      editor.min[m] = profile.joints[m].range.min;
+      editor.max[m] = profile.joints[m].range.max;
+      editor.names[m] = profile.joints[m].name;
+    }
+    editor.fine_step = settings.fine_step;
+    editor.coarse_step = settings.coarse_step;
+    editor.max_speed = settings.max_speed;
+    editor.preview_s = settings.preview_s;
+    if (isatty(STDIN_FILENO) == 0) {
+      throw Error("standard input is not a terminal: teleop-waypoints is interactive, run it "
+                  "in a terminal (docs/waypoints.md)");
+    }
+    WaypointsComponent tool(editor, source, blank, profile, settings, out,
+                            {common.domain, common.qos, app::instance_name(common, "waypoints")});
+    (void)shutdown_requested();  // from here a signal ends the loop, which restores the terminal
+    Outcome outcome;
+    {
+      const waypoints::RawTerminal terminal(STDIN_FILENO, STDOUT_FILENO);
+      outcome = tool.run(terminal);
+    }
+    log::info("stopped publishing teleop/hand/command after ", outcome.published,
+              " commands: the hand server holds the last one for its command_timeout_ms "
+              "(200 ms by default), then ramps the hand to its safe pose (safe_pose_after_ms, "
+              "1 s, later)");
+    if (!outcome.written.empty()) log::info("waypoints written to ", outcome.written);
+    if (outcome.unsaved) {
+      log::warn("captures not written: ", out, " keeps what it held");
+    } else if (outcome.written.empty()) {
+      log::info("nothing written");
+    }
+    return app::kExitOk;
+  });
+}
