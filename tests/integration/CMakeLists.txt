@@ -8,6 +8,7 @@ target_link_libraries(teleop_test_support PUBLIC GTest::gtest PRIVATE teleop::wa
 set(components teleop-glove teleop-tracker teleop-mapper teleop-hand-server teleop-hand-sim
                teleop-arm-server teleop-map teleop-monitor teleop-record
                teleop-calibrate teleop-train teleop-eval)
+list(APPEND components teleop-waypoints)
 
 # integration_test(NAME SOURCE TIMEOUT LIBS...): a test that starts the executables, so it
 # depends on all of them being built. Its COST (the ctest -j order) is its timeout: the
@@ -49,3 +50,6 @@ integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::
 integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)
 # Two command sources on one domain: exclusive ownership of the command topics (docs/qos.md).
 integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)
+# teleop-waypoints under a pseudo-terminal against the SIMULATED ADAPT hand (docs/waypoints.md).
+integration_test(integration_waypoints waypoints_test.cpp 120 teleop::dds teleop::config teleop::gesture
+                 teleop::synthetic teleop::waypoints util)

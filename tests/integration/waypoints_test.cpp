@@ -1,0 +1,481 @@
+// teleop-waypoints under a pseudo-terminal, as a lab types at it: against the SIMULATED ADAPT
+// hand (teleop-hand-sim --hand adapt behind teleop-hand-server --hand adapt) on a domain of
+// the test's own. The keys move motors (the hand's measured motors follow), capture the 18
+// waypoints and write the file; teleop-map's gesture mapping then plays them back from a
+// mapping config that names the file. And: writing refused while waypoints are missing, a bad
+// starting file refused with its name, the terminal's settings restored on every way out,
+// and Ctrl-C or SIGTERM leaving the old file as it was.
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <pty.h>
+#include <sys/wait.h>
+#include <termios.h>
+#include <unistd.h>
+#include <utmp.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "support/process.hpp"
+#include "teleop/config/learned_config.hpp"
+#include "teleop/config/mapping_config.hpp"
+#include "teleop/dds/participant.hpp"
+#include "teleop/gesture/gesture.hpp"
+#include "teleop/synthetic/synthetic_gesture.hpp"
+#include "teleop/waypoints/editor.hpp"
+
+namespace teleop::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// A child process on a pseudo-terminal: its standard input and output are the terminal
+/// (stderr goes to a file, so that the terminal holds only the screen). A thread reads the
+/// terminal all along, so that the child never blocks on a full one.
+class PtyProcess {
+ public:
+  PtyProcess(const std::string& executable, std::vector<std::string> args) {
+    static int counter = 0;
+    err_path_ = temp_path(executable + "-pty-" + std::to_string(counter++) + ".err");
+    winsize size{};
+    size.ws_row = 40;
+    size.ws_col = 120;
+    if (openpty(&master_, &slave_, nullptr, nullptr, &size) != 0) {
+      throw std::runtime_error("openpty failed");
+    }
+    const std::string path = bin_dir() + "/" + executable;
+    args.insert(args.begin(), path);
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(master_);
+      if (login_tty(slave_) != 0) _exit(126);  // a session of its own, the pty its terminal
+      const int err = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(err, STDERR_FILENO);
+      execv(path.c_str(), argv.data());
+      _exit(127);
+    }
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    // The parent keeps the slave open: the terminal, and its settings, outlive the child.
+    reader_ = std::thread([this] { read_all(); });
+  }
+  ~PtyProcess() {
+    if (running()) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    stop_ = true;
+    reader_.join();
+    close(master_);
+    close(slave_);
+  }
+  PtyProcess(const PtyProcess&) = delete;
+  PtyProcess& operator=(const PtyProcess&) = delete;
+
+  /// The terminal's settings as the child left them (or has them now).
+  termios settings() const {
+    termios t{};
+    EXPECT_EQ(tcgetattr(slave_, &t), 0);
+    return t;
+  }
+  void type(const std::string& keys) {
+    ASSERT_EQ(write(master_, keys.data(), keys.size()), static_cast<ssize_t>(keys.size()));
+  }
+  /// Everything the child wrote to the terminal so far.
+  std::string output() const {
+    const std::lock_guard lock(mutex_);
+    return out_;
+  }
+  std::size_t mark() const { return output().size(); }
+  /// Waits until `text` appears on the terminal after `from` (a mark()).
+  bool wait_for(const std::string& text, std::chrono::milliseconds timeout, std::size_t from = 0) {
+    return eventually([&] { return output().find(text, from) != std::string::npos; }, timeout);
+  }
+  bool running() {
+    if (exit_code_) return false;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == 0) return true;
+    exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return false;
+  }
+  std::optional<int> wait(std::chrono::milliseconds timeout) {
+    if (!eventually([&] { return !running(); }, timeout)) return std::nullopt;
+    return exit_code_;
+  }
+  pid_t pid() const { return pid_; }
+  std::string stderr_text() const {
+    std::ifstream in(err_path_);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+
+ private:
+  void read_all() {
+    char buf[4096];
+    while (!stop_) {
+      pollfd p{master_, POLLIN, 0};
+      if (poll(&p, 1, 20) <= 0 || (p.revents & POLLIN) == 0) continue;
+      const ssize_t n = read(master_, buf, sizeof buf);
+      if (n <= 0) continue;
+      const std::lock_guard lock(mutex_);
+      out_.append(buf, static_cast<std::size_t>(n));
+    }
+  }
+
+  int master_ = -1, slave_ = -1;
+  pid_t pid_ = -1;
+  std::optional<int> exit_code_;
+  std::string err_path_;
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::string out_;
+  std::thread reader_;
+};
+
+bool same_settings(const termios& a, const termios& b) {
+  return a.c_iflag == b.c_iflag && a.c_oflag == b.c_oflag && a.c_cflag == b.c_cflag &&
+         a.c_lflag == b.c_lflag && std::memcmp(a.c_cc, b.c_cc, sizeof a.c_cc) == 0;
+}
+
+/// A fresh terminal's settings, to compare the child's terminal with after it exits.
+termios fresh_terminal_settings() {
+  int master = -1, slave = -1;
+  EXPECT_EQ(openpty(&master, &slave, nullptr, nullptr, nullptr), 0);
+  termios t{};
+  EXPECT_EQ(tcgetattr(slave, &t), 0);
+  close(master);
+  close(slave);
+  return t;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream s(line);
+  for (std::string f; std::getline(s, f, ',');) out.push_back(f);
+  return out;
+}
+
+waypoints::EditorConfig adapt_editor() {
+  waypoints::EditorConfig c;
+  c.min.fill(0.0);
+  c.max.fill(1.0);
+  return c;
+}
+
+struct CommandRecord {
+  std::uint64_t seq;
+  std::int64_t stamp_ns, origin_stamp_ns;
+  std::string source;
+  MappingMode mode;
+  std::vector<double> joints;
+};
+
+/// A domain of its own, and a record of the hand states and hand commands on it.
+class Waypoints : public ::testing::Test {
+ protected:
+  Waypoints()
+      : participant_({domain_.id(), "", "waypoints-test"}),
+        state_reader_(participant_, dds::kHandState,
+                      [this](const HandState& s, const dds::SampleMeta&) {
+                        const std::lock_guard lock(mutex_);
+                        states_.push_back(s);
+                      }),
+        command_reader_(participant_, dds::kHandCommand,
+                        [this](const HandCommand& c, const dds::SampleMeta&) {
+                          const std::lock_guard lock(mutex_);
+                          commands_.push_back({c.header().seq(), c.header().stamp_ns(),
+                                               c.header().origin_stamp_ns(),
+                                               c.header().source().c_str(), c.mode(),
+                                               std::vector<double>(c.joints().begin(),
+                                                                   c.joints().end())});
+                        }) {}
+
+  std::vector<std::string> with(std::vector<std::string> extra) const {
+    extra.insert(extra.end(), {"--domain", domain_.str()});
+    return extra;
+  }
+  /// The CAN section of both ends: SocketCAN when the environment names a device.
+  std::string can_config(const std::string& name) const {
+    const std::string path = temp_path(name);
+    std::ofstream out(path);
+    if (const char* device = std::getenv("TELEOP_TEST_CAN_DEVICE")) {
+      out << "can: {interface: socketcan, device: " << device << "}\n";
+    }
+    return path;
+  }
+  std::optional<HandState> last_state() {
+    const std::lock_guard lock(mutex_);
+    if (states_.empty()) return std::nullopt;
+    return states_.back();
+  }
+  std::vector<CommandRecord> commands() {
+    const std::lock_guard lock(mutex_);
+    return commands_;
+  }
+
+  TestDomain domain_;
+  dds::Participant participant_;
+  std::mutex mutex_;
+  std::vector<HandState> states_;
+  std::vector<CommandRecord> commands_;
+  dds::Reader<HandStatePubSubType> state_reader_;
+  dds::Reader<HandCommandPubSubType> command_reader_;
+};
+
+/// The keys that capture all 18 waypoints: at each, one motor more by a coarse step.
+std::string capture_all_keys() {
+  std::string keys;
+  for (std::size_t g = 0; g < gesture::kGestures; ++g) {
+    for (std::size_t l = 0; l < gesture::kWaypoints; ++l) {
+      keys += "0123456789ab"[(g * gesture::kWaypoints + l) % gesture::kMotors];
+      keys += "]c";
+      keys += 'w';
+    }
+    keys += 'g';
+  }
+  return keys;
+}
+
+TEST_F(Waypoints, RecordsTheWaypointsOnTheSimulatedHandAndTheMappingPlaysThemBack) {
+  Process sim("teleop-hand-sim", with({"--hand", "adapt", "--config", can_config("sim.yaml")}));
+  Process server("teleop-hand-server",
+                 with({"--hand", "adapt", "--config", can_config("server.yaml")}));
+  ASSERT_TRUE(eventually([&] { return state_reader_.matched() >= 1 && last_state(); }, 10s))
+      << server.stderr_text();
+  const std::string out = temp_path("hand_waypoints.yaml");
+  const termios before = fresh_terminal_settings();
+  PtyProcess tool("teleop-waypoints", with({"--blank", "--out", out, "--name", "waypoints-lab"}));
+  ASSERT_TRUE(tool.wait_for("publishing teleop/hand/command", 10s)) << tool.stderr_text();
+  ASSERT_TRUE(eventually([&] { return !commands().empty(); }, 10s)) << tool.stderr_text();
+  EXPECT_EQ(tool.settings().c_lflag & (ICANON | ECHO), 0u) << "not in raw mode while running";
+
+  // Where the hand was: the tool's first commands, before any key.
+  const std::vector<double> base = commands().front().joints;
+  ASSERT_EQ(base.size(), 12u);
+  waypoints::WaypointEditor expected(adapt_editor(), gesture::default_adapt_waypoints(), true);
+  waypoints::KeyDecoder decoder;
+  gesture::Motors start{};
+  std::copy(base.begin(), base.end(), start.begin());
+  expected.start_from(start);
+  const auto both = [&](const std::string& keys) {
+    tool.type(keys);
+    for (const auto k : decoder.feed(keys.data(), keys.size())) expected.handle(k);
+  };
+
+  // Motor 3 up by 8 coarse steps, motor 11 (finger spread) by 4 and one fine step down: the
+  // hand's measured motors get there.
+  both("3]]]]]]]]b]]]]-");
+  const double m3 = expected.target()[3], m11 = expected.target()[11];
+  EXPECT_NEAR(m3, std::min(1.0, base[3] + 0.4), 1e-9);
+  EXPECT_NEAR(m11, std::min(1.0, base[11] + 0.19), 1e-9);
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto s = last_state();
+        return s && s->status() == HAND_OK && s->joints().size() == 12 &&
+               std::abs(s->joints()[3] - m3) < 0.002 && std::abs(s->joints()[11] - m11) < 0.002;
+      },
+      10s))
+      << "the hand's motors 3 and 11: " << last_state()->joints()[3] << ", "
+      << last_state()->joints()[11] << "; expected " << m3 << ", " << m11;
+  EXPECT_EQ(std::string(last_state()->command_source().c_str()), "waypoints-lab");
+
+  // All 18 waypoints, then the file.
+  both(capture_all_keys());
+  ASSERT_EQ(expected.missing(), "");
+  const std::size_t at = tool.mark();
+  both("s");
+  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at)) << tool.output().substr(at);
+  both("q");
+  ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
+  EXPECT_TRUE(same_settings(tool.settings(), before)) << "the terminal is not as it was";
+  EXPECT_NE(tool.output().rfind("\x1b[?25h\x1b[?1049l"), std::string::npos)
+      << "the cursor and the screen are not given back";
+
+  // It stopped publishing: the server goes stale, then to its safe pose.
+  ASSERT_TRUE(eventually([&] { return last_state()->status() == HAND_SAFE_POSE; }, 5s))
+      << "last status " << last_state()->status();
+  EXPECT_EQ(sim.stop(scaled(5s)), 0);
+  EXPECT_EQ(server.stop(scaled(5s)), 0);
+
+  // The commands: one source, gesture mode, seq +1 each, stamps rising, 12 values in [0, 1]
+  // that never change by more than the coarse step (0.05) from one command to the next.
+  const auto cmds = commands();
+  ASSERT_GT(cmds.size(), 50u);
+  for (std::size_t i = 0; i < cmds.size(); ++i) {
+    const CommandRecord& c = cmds[i];
+    EXPECT_EQ(c.source, "waypoints-lab");
+    EXPECT_EQ(c.mode, MODE_GESTURE);
+    EXPECT_EQ(c.origin_stamp_ns, c.stamp_ns);
+    ASSERT_EQ(c.joints.size(), 12u);
+    for (double v : c.joints) {
+      EXPECT_GE(v, 0.0);
+      EXPECT_LE(v, 1.0);
+    }
+    if (i == 0) continue;
+    EXPECT_EQ(c.seq, cmds[i - 1].seq + 1) << "a command lost or repeated";
+    EXPECT_GT(c.stamp_ns, cmds[i - 1].stamp_ns);
+    for (std::size_t m = 0; m < 12; ++m) {
+      EXPECT_LE(std::abs(c.joints[m] - cmds[i - 1].joints[m]), 0.05 + 1e-9)
+          << "seq " << c.seq << " motor " << m;
+    }
+  }
+
+  // The file holds what the keys captured, and a mapping config that names it uses it.
+  EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
+  EXPECT_EQ(config::load_waypoints_file(out), expected.table());
+  EXPECT_EQ(expected.table()[0][0][0], std::min(1.0, base[0] + 0.05));
+  const std::string mapping = temp_path("lab_mapping.yaml");
+  std::ofstream(mapping) << "gesture:\n  model: " << source_dir()
+                         << "/config/models/gesture_manus.model\n  waypoints_file: "
+                         << std::filesystem::path(out).filename().string() << "\n";
+  const config::MappingConfig loaded = config::load_mapping_config(mapping);
+  ASSERT_EQ(loaded.learned.waypoints, expected.table());
+  for (std::size_t g = 0; g < gesture::kGestures; ++g) {
+    for (std::size_t l = 0; l < gesture::kWaypoints; ++l) {
+      EXPECT_EQ(gesture::playback(loaded.learned.waypoints, gesture::gesture_at(g),
+                                  static_cast<double>(l) / 5.0),
+                expected.table()[g][l]);
+    }
+  }
+
+  // teleop-map's gesture mapping (the mapper's code) on the synthetic operator: every command
+  // is the playback of the captured waypoints, none of the shipped ones.
+  synthetic::GestureScript script(synthetic::GestureScriptConfig{});
+  const std::string in = temp_path("angles.csv");
+  {
+    std::ofstream csv(in);
+    csv << "stamp_ns";
+    for (int c = 0; c < 20; ++c) csv << ",v" << c;
+    csv << "\n";
+    csv.precision(17);
+    for (int i = 0; i < 300; ++i) {
+      csv << 1000 + i;
+      for (double v : script.sample(i * 0.05).angles) csv << "," << v;
+      csv << "\n";
+    }
+  }
+  const std::string commands_csv = temp_path("commands.csv");
+  Process map("teleop-map",
+              {"--mapping", "gesture", "--config", mapping, "--in", in, "--out", commands_csv});
+  ASSERT_EQ(map.wait(scaled(30s)), 0) << map.stderr_text();
+  const auto lines = lines_of(slurp(commands_csv));
+  ASSERT_EQ(lines.size(), 301u);
+  std::size_t at_levels = 0, differing = 0;
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    const auto f = split(lines[i]);
+    ASSERT_EQ(f.size(), 25u);
+    const int g = std::stoi(f[2]);
+    ASSERT_GE(g, 1);
+    ASSERT_LE(g, 3);
+    const double p = std::stod(f[12]);
+    const gesture::Motors want =
+        gesture::playback(expected.table(), static_cast<gesture::Gesture>(g), p);
+    const gesture::Motors shipped =
+        gesture::playback(gesture::default_adapt_waypoints(), static_cast<gesture::Gesture>(g), p);
+    for (std::size_t m = 0; m < 12; ++m) EXPECT_EQ(std::stod(f[13 + m]), want[m]) << lines[i];
+    if (want != shipped) ++differing;
+    for (std::size_t l = 0; l < gesture::kWaypoints; ++l) {
+      if (p != static_cast<double>(l) / 5.0) continue;
+      ++at_levels;
+      for (std::size_t m = 0; m < 12; ++m) {
+        EXPECT_EQ(std::stod(f[13 + m]), expected.table()[static_cast<std::size_t>(g - 1)][l][m]);
+      }
+    }
+  }
+  EXPECT_GT(at_levels, 0u) << "no command at a waypoint level (p = 0 or 1 when clamped)";
+  EXPECT_EQ(differing, lines.size() - 1);
+}
+
+TEST_F(Waypoints, RefusesToWriteWhileWaypointsAreMissingAndAsksBeforeQuitting) {
+  const std::string out = temp_path("never.yaml");
+  const termios before = fresh_terminal_settings();
+  PtyProcess tool("teleop-waypoints", with({"--blank", "--out", out}));
+  ASSERT_TRUE(tool.wait_for("NOT publishing (waiting for the hand's state)", 10s))
+      << tool.stderr_text();
+  std::size_t at = tool.mark();
+  tool.type("cs");
+  ASSERT_TRUE(tool.wait_for("not written: missing power p=0.2, power p=0.4", 5s, at))
+      << tool.output().substr(at);
+  EXPECT_FALSE(std::filesystem::exists(out));
+  at = tool.mark();
+  tool.type("q");
+  ASSERT_TRUE(tool.wait_for("unsaved captures: q again quits without writing", 5s, at));
+  EXPECT_TRUE(tool.running());
+  tool.type("q");
+  ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
+  EXPECT_TRUE(same_settings(tool.settings(), before));
+  EXPECT_NE(tool.stderr_text().find("captures not written"), std::string::npos)
+      << tool.stderr_text();
+}
+
+TEST_F(Waypoints, RefusesABadStartingFileWithItsNameAndLeavesTheTerminalAlone) {
+  const std::string bad = temp_path("bad_source.yaml");
+  std::ofstream(bad) << "gesture:\n  waypoints:\n    power: [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]]\n";
+  const std::string out = temp_path("out.yaml");
+  const termios before = fresh_terminal_settings();
+  PtyProcess tool("teleop-waypoints", with({"--from", bad, "--out", out}));
+  ASSERT_EQ(tool.wait(scaled(10s)), 2) << tool.stderr_text();
+  EXPECT_NE(tool.stderr_text().find(
+                bad + ": gesture.waypoints.power: got a list of 1, expected a list of 6 lists"),
+            std::string::npos)
+      << tool.stderr_text();
+  EXPECT_TRUE(same_settings(tool.settings(), before));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+/// Ctrl-C on the terminal, or SIGTERM: the tool ends, the terminal is as it was, and the
+/// waypoint file it would have written keeps its old contents, with no half-written copy.
+class WaypointsInterrupted : public Waypoints, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(WaypointsInterrupted, LeavesTheOldFileWholeAndTheTerminalAsItWas) {
+  const std::string out = temp_path("kept.yaml");
+  const std::string old = config::waypoints_file_text(gesture::default_adapt_waypoints(), "old");
+  std::ofstream(out) << old;
+  const termios before = fresh_terminal_settings();
+  PtyProcess tool("teleop-waypoints", with({"--out", out}));
+  ASSERT_TRUE(tool.wait_for("all 18 waypoints present", 10s)) << tool.stderr_text();
+  const std::size_t at = tool.mark();
+  tool.type("5]]c");
+  ASSERT_TRUE(tool.wait_for("captured power p=0", 5s, at));
+  if (std::string(GetParam()) == "ctrl-c") {
+    tool.type("\x03");
+  } else {
+    ASSERT_EQ(kill(tool.pid(), SIGTERM), 0);
+  }
+  ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
+  EXPECT_TRUE(same_settings(tool.settings(), before));
+  EXPECT_EQ(slurp(out), old);
+  EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
+  EXPECT_NE(tool.stderr_text().find("captures not written"), std::string::npos)
+      << tool.stderr_text();
+  EXPECT_NE(tool.stderr_text().find("stopped publishing teleop/hand/command"), std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, WaypointsInterrupted, ::testing::Values("ctrl-c", "sigterm"),
+                         [](const auto& param_info) {
+                           return std::string(param_info.param) == "ctrl-c" ? "CtrlC" : "Sigterm";
+                         });
+
+}  // namespace
+}  // namespace teleop::testing
