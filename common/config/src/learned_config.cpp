@@ -61,7 +61,13 @@ void read_learned_sections(ConfigNode& root, LearnedMappingConfig& out) {
     g.get<std::string>("waypoints_file", file);
     if (file.empty()) g.fail("waypoints_file", "''", "a waypoint file's path");
     out.waypoints_file = resolve(g, file);
-    out.waypoints = load_waypoints_file(out.waypoints_file);
+    try {
+      out.waypoints = load_waypoints_file(out.waypoints_file);
+    } catch (const ConfigError& e) {
+      // Named as this file's key, with the waypoint file's own error: the mapping file is
+      // what the user gave.
+      g.fail("waypoints_file", "'" + file + "'", std::string("a waypoint file: ") + e.what());
+    }
   } else {
     ConfigNode wp = g.child("waypoints");
     read_waypoint_rows(wp, out.waypoints, false);

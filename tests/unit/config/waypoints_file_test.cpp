@@ -88,9 +88,17 @@ TEST_F(WaypointsFile, AnEmptyPathIsRefused) {
             "mapping.yaml: gesture.waypoints_file: got '', expected a waypoint file's path");
 }
 
-TEST_F(WaypointsFile, AMissingFileIsNamed) {
-  const std::string e = error_of("gesture: {waypoints_file: nowhere.yaml}\n");
-  EXPECT_EQ(e.rfind("nowhere.yaml: ", 0), 0u) << e;
+TEST_F(WaypointsFile, AMissingFileIsNamedAsTheMappingFilesKey) {
+  EXPECT_EQ(error_of("gesture: {waypoints_file: nowhere.yaml}\n"),
+            "mapping.yaml: gesture.waypoints_file: got 'nowhere.yaml', expected a waypoint file: " +
+                (dir_ / "nowhere.yaml").string() + ": cannot open the file");
+}
+
+TEST_F(WaypointsFile, AWaypointFileDoesNotNameAnother) {
+  write_file("other.yaml", waypoints_file_text(odd_waypoints(), ""));
+  EXPECT_EQ(waypoint_error_of("gesture: {waypoints_file: other.yaml}\n"),
+            "wp.yaml: gesture.waypoints: got nothing, expected a mapping of power, semi-power and "
+            "precision");
 }
 
 TEST_F(WaypointsFile, AFileMissingAGestureIsRefused) {
@@ -125,8 +133,9 @@ TEST_F(WaypointsFile, AValueOutsideZeroToOneIsNamedInTheWaypointFile) {
   text.replace(text.find("0.357]   # p = 1\n"), 5, "1.357");
   write_file("hand_wp.yaml", text);
   EXPECT_EQ(error_of("gesture: {waypoints_file: hand_wp.yaml}\n"),
-            "hand_wp.yaml: gesture.waypoints.precision[5][11]: got '1.357', expected a number in "
-            "[0, 1]");
+            "mapping.yaml: gesture.waypoints_file: got 'hand_wp.yaml', expected a waypoint file: " +
+                (dir_ / "hand_wp.yaml").string() +
+                ": gesture.waypoints.precision[5][11]: got '1.357', expected a number in [0, 1]");
 }
 
 }  // namespace

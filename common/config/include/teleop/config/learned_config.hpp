@@ -33,7 +33,8 @@ struct LearnedMappingConfig {
 
 /// Reads the `gesture` and `direct` sections of `root` (absent keys keep their defaults).
 /// @throws ConfigError naming file, key, value and expectation; also when both
-/// `gesture.waypoints` and `gesture.waypoints_file` are given, or the waypoint file is bad.
+/// `gesture.waypoints` and `gesture.waypoints_file` are given, or the waypoint file is bad
+/// (then the error names `gesture.waypoints_file` of this file, and the waypoint file's error).
 void read_learned_sections(ConfigNode& root, LearnedMappingConfig& out);
 
 /// Reads a waypoint file: exactly `gesture.waypoints` with all three gestures, 6 rows of 12
