@@ -220,7 +220,7 @@ class WaypointsComponent {
     v.obeys_us = v.command_source == name_;
     v.publishing = started_;
     v.published = seq_;
-    v.hand = profile_.describe();
+    v.hand = "'" + profile_.name + "', 12 motors";
     v.out_file = out_file_;
     v.notice = notice_;
     return v;

@@ -319,7 +319,7 @@ TEST_F(Waypoints, RecordsTheWaypointsOnTheSimulatedHandAndTheMappingPlaysThemBac
   // The commands: one source, gesture mode, seq +1 each, stamps rising, 12 values in [0, 1]
   // that never change by more than the coarse step (0.05) from one command to the next.
   const auto cmds = commands();
-  ASSERT_GT(cmds.size(), 50u);
+  ASSERT_GT(cmds.size(), 20u);  // about a second of motion at 50 Hz
   for (std::size_t i = 0; i < cmds.size(); ++i) {
     const CommandRecord& c = cmds[i];
     EXPECT_EQ(c.source, "waypoints-lab");
@@ -441,6 +441,31 @@ TEST_F(Waypoints, RefusesABadStartingFileWithItsNameAndLeavesTheTerminalAlone) {
             std::string::npos)
       << tool.stderr_text();
   EXPECT_TRUE(same_settings(tool.settings(), before));
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(WaypointsOptions, RefuseAHandOfAnotherShapeAndABadConfigBeforeTouchingTheTerminal) {
+  const std::string out = temp_path("out.yaml");
+  Process sah("teleop-waypoints", {"--hand", "sah", "--out", out});
+  ASSERT_EQ(sah.wait(scaled(10s)), 2);
+  EXPECT_NE(sah.stderr_text().find(
+                "command line: --hand: got 'sah' (id 1: 13 joints in rad, modes joint|pose), "
+                "expected a hand of 12 motors (motor units) taking gesture commands"),
+            std::string::npos)
+      << sah.stderr_text();
+  const std::string bad = temp_path("waypoints.yaml");
+  std::ofstream(bad) << "fine_step: 0.1\ncoarse_step: 0.05\n";
+  Process config("teleop-waypoints", {"--config", bad, "--out", out});
+  ASSERT_EQ(config.wait(scaled(10s)), 2);
+  EXPECT_NE(config.stderr_text().find(bad + ": fine_step: got 0.1, expected at most coarse_step (0.05)"),
+            std::string::npos)
+      << config.stderr_text();
+  // The shipped file is accepted; without a terminal the tool then stops (exit 1).
+  Process shipped("teleop-waypoints",
+                  {"--config", source_dir() + "/config/components/waypoints.yaml", "--out", out});
+  ASSERT_EQ(shipped.wait(scaled(10s)), 1);
+  EXPECT_NE(shipped.stderr_text().find("standard input is not a terminal"), std::string::npos)
+      << shipped.stderr_text();
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

@@ -34,7 +34,9 @@ constexpr const char* kMotorKeys = "0123456789ab";
 }  // namespace
 
 std::string render(const WaypointEditor& e, const HandView& v) {
-  std::string s = "\x1b[H\x1b[2J";  // home, clear
+  // Home, then every line overwritten and cleared to its end, and the rest of the screen
+  // cleared: no blank frame between two screens, so no flicker.
+  std::string s = "\x1b[H";
   const auto line = [&s](const std::string& text) { s += text + "\x1b[K\r\n"; };
   const EditorConfig& c = e.config();
   const std::string gesture_name(gesture::gesture_name(gesture::gesture_at(e.gesture_index())));
@@ -95,6 +97,7 @@ std::string render(const WaypointEditor& e, const HandView& v) {
   line("keys: 0-9 a b, left/right: motor   up/down + -: fine step   PgUp/PgDn ] [: coarse step");
   line("      g G: gesture   w W: waypoint   l: go to the waypoint   c Enter: capture it");
   line("      p: preview the gesture   u: undo   r: redo   s: write the file   q: quit");
+  s += "\x1b[J";
   return s;
 }
 

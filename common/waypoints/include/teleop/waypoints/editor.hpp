@@ -170,8 +170,8 @@ struct HandView {
   std::string notice;              // a line from the caller ("written FILE", ...)
 };
 
-/// The whole screen, for a terminal of at least 80 x 30: ANSI "clear and home", then lines
-/// ending in "\r\n".
+/// The whole screen, for a terminal of at least 96 x 32: ANSI "home", then lines each ending
+/// in "erase to the end of the line" and "\r\n", then "erase below".
 std::string render(const WaypointEditor& editor, const HandView& view);
 
 }  // namespace teleop::waypoints
