@@ -10,7 +10,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <exception>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -97,6 +99,10 @@ class WaypointsComponent {
   WaypointsComponent(const WaypointsComponent&) = delete;
   WaypointsComponent& operator=(const WaypointsComponent&) = delete;
 
+  /// Commands published so far.
+  std::uint64_t published() const { return seq_; }
+
+  /// Runs the session until `q`, Ctrl-C or SIGINT/SIGTERM. @throws on a terminal or DDS error.
   Outcome run(const waypoints::RawTerminal& terminal) {
     const std::int64_t period = static_cast<std::int64_t>(1e9 / settings_.rate_hz);
     std::int64_t last = monotonic_ns();
@@ -107,9 +113,18 @@ class WaypointsComponent {
       const std::int64_t now = monotonic_ns();
       const int wait_ms = static_cast<int>(std::clamp<std::int64_t>((next - now) / kNsPerMs, 0, 100));
       pollfd in{STDIN_FILENO, POLLIN, 0};
-      if (poll(&in, 1, wait_ms) > 0 && (in.revents & POLLIN) != 0) {
+      const int ready = poll(&in, 1, wait_ms);
+      if (ready > 0 && (in.revents & POLLIN) == 0 && (in.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+        log::warn("the terminal is gone: ending the session");
+        return outcome();
+      }
+      if (ready > 0 && (in.revents & POLLIN) != 0) {
         char buf[64];
         const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
+        if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) {
+          log::warn("the terminal is gone: ending the session");
+          return outcome();
+        }
         if (n > 0) {
           for (const waypoints::Key key : keys_.feed(buf, static_cast<std::size_t>(n))) {
             const waypoints::Request r = editor_.handle(key);
@@ -327,15 +342,19 @@ int main(int argc, char** argv) {
     WaypointsComponent tool(editor, source, blank, profile, settings, out,
                             {common.domain, common.qos, app::instance_name(common, "waypoints")});
     (void)shutdown_requested();  // from here a signal ends the loop, which restores the terminal
+    constexpr const char* kStopped =
+        " commands: the hand server holds the last one for its command_timeout_ms (200 ms by "
+        "default), then ramps the hand to its safe pose (safe_pose_after_ms, 1 s, later)";
     Outcome outcome;
-    {
+    try {
       const waypoints::RawTerminal terminal(STDIN_FILENO, STDOUT_FILENO);
       outcome = tool.run(terminal);
+    } catch (const std::exception&) {
+      // The terminal is back (its guard is gone); say what the hand does before the error.
+      log::warn("stopped publishing teleop/hand/command after ", tool.published(), kStopped);
+      throw;
     }
-    log::info("stopped publishing teleop/hand/command after ", outcome.published,
-              " commands: the hand server holds the last one for its command_timeout_ms "
-              "(200 ms by default), then ramps the hand to its safe pose (safe_pose_after_ms, "
-              "1 s, later)");
+    log::info("stopped publishing teleop/hand/command after ", outcome.published, kStopped);
     if (!outcome.written.empty()) log::info("waypoints written to ", outcome.written);
     if (outcome.unsaved) {
       log::warn("captures not written: ", out, " keeps what it held");
