@@ -86,11 +86,12 @@ void WaypointEditor::step(double delta) {
 Request WaypointEditor::handle(Key key) {
   if (key == Key::kNone) return Request::kNone;
   if (preview_t_) {
-    // Any key ends a preview; the hand returns (speed-limited) to where it was.
+    // Any key ends a preview and does nothing else (Ctrl-C still quits); the hand returns
+    // (speed-limited) to where it was.
     preview_t_.reset();
     target_ = before_preview_;
     message_ = "preview stopped";
-    if (key == Key::kPreview || key == Key::kEscape || key == Key::kOther) return Request::kNone;
+    if (key != Key::kInterrupt) return Request::kNone;
   }
   if (key != Key::kQuit) quit_pending_ = false;
   const auto k = static_cast<int>(key);

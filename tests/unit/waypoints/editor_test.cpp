@@ -195,14 +195,19 @@ TEST(WaypointEditor, PreviewPlaysTheGestureZeroToOneToZeroAndReturns) {
   EXPECT_EQ(e.message(), "preview done");
 }
 
-TEST(WaypointEditor, AnyKeyStopsAPreview) {
+TEST(WaypointEditor, AnyKeyStopsAPreviewAndDoesNothingElse) {
   WaypointEditor e(adapt_like(), gesture::default_adapt_waypoints(), false);
   e.start_from(filled(0.1));
+  for (const Key k : {Key::kOther, Key::kCapture, Key::kQuit, Key::kCoarseUp}) {
+    e.handle(Key::kPreview);
+    e.tick(1.0);
+    EXPECT_EQ(e.handle(k), Request::kNone);
+    EXPECT_FALSE(e.previewing());
+    EXPECT_EQ(e.target(), filled(0.1));
+    EXPECT_EQ(e.origin(0, 0), Origin::kSource);
+  }
   e.handle(Key::kPreview);
-  e.tick(1.0);
-  e.handle(Key::kOther);
-  EXPECT_FALSE(e.previewing());
-  EXPECT_EQ(e.target(), filled(0.1));
+  EXPECT_EQ(e.handle(Key::kInterrupt), Request::kQuit);
 }
 
 TEST(WaypointEditor, RefusesToPreviewAGestureWithMissingWaypoints) {

@@ -53,7 +53,8 @@ enum class Key {
   kNextWaypoint, kPrevWaypoint,  // 'w', 'W'
   kGoToWaypoint,             // 'l': the target becomes the selected waypoint's values
   kCapture,                  // 'c', Enter: the target becomes the selected waypoint
-  kPreview,                  // 'p': sweep the gesture's playback p 0 -> 1 -> 0
+  kPreview,                  // 'p': sweep the gesture's playback p 0 -> 1 -> 0; any key
+                             // then stops it and does nothing else (but Ctrl-C)
   kUndo, kRedo,              // 'u', 'r'
   kWrite,                    // 's'
   kQuit,                     // 'q'
