@@ -186,6 +186,8 @@ struct CommandRecord {
   std::int64_t stamp_ns, origin_stamp_ns;
   std::string source;
   MappingMode mode;
+  std::int32_t gesture;
+  double progress;
   std::vector<double> joints;
 };
 
@@ -205,6 +207,7 @@ class Waypoints : public ::testing::Test {
                           commands_.push_back({c.header().seq(), c.header().stamp_ns(),
                                                c.header().origin_stamp_ns(),
                                                c.header().source().c_str(), c.mode(),
+                                               c.grasp_type(), c.progress(),
                                                std::vector<double>(c.joints().begin(),
                                                                    c.joints().end())});
                         }) {}
@@ -403,6 +406,59 @@ TEST_F(Waypoints, RecordsTheWaypointsOnTheSimulatedHandAndTheMappingPlaysThemBac
   }
   EXPECT_GT(at_levels, 0u) << "no command at a waypoint level (p = 0 or 1 when clamped)";
   EXPECT_EQ(differing, lines.size() - 1);
+}
+
+TEST_F(Waypoints, PreviewsAGesturesPlaybackOnTheHand) {
+  Process sim("teleop-hand-sim", with({"--hand", "adapt", "--config", can_config("sim.yaml")}));
+  Process server("teleop-hand-server",
+                 with({"--hand", "adapt", "--config", can_config("server.yaml")}));
+  ASSERT_TRUE(eventually([&] { return state_reader_.matched() >= 1 && last_state(); }, 10s))
+      << server.stderr_text();
+  // Fast enough that the speed and step limits do not bind: the playback itself is published.
+  PtyProcess tool("teleop-waypoints",
+                  with({"--out", temp_path("unused.yaml"), "--preview-s", "2", "--max-speed", "2",
+                        "--coarse-step", "0.2"}));
+  ASSERT_TRUE(tool.wait_for("publishing teleop/hand/command", 10s)) << tool.stderr_text();
+  const gesture::Waypoints& w = gesture::default_adapt_waypoints();
+  tool.type("Gl");  // precision p = 0, and the hand there
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto s = last_state();
+        return s && std::abs(s->joints()[0] - w[2][0][0]) < 0.002 &&
+               std::abs(s->joints()[11] - w[2][0][11]) < 0.002;
+      },
+      10s));
+  const std::size_t at = tool.mark();
+  tool.type("p");
+  ASSERT_TRUE(tool.wait_for("preview done", 10s, at)) << tool.stderr_text();
+  tool.type("q");
+  ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
+
+  double highest = 0.0, rising_max = 0.0;
+  std::size_t in_preview = 0;
+  bool fell = false;
+  for (const CommandRecord& c : commands()) {
+    if (c.progress <= 0.0 || c.progress >= 1.0) continue;  // the waypoint's own p is 0
+    ++in_preview;
+    EXPECT_EQ(c.gesture, 3);
+    const gesture::Motors want = gesture::playback(w, gesture::Gesture::kPrecision, c.progress);
+    for (std::size_t m = 0; m < 12; ++m) {
+      EXPECT_NEAR(c.joints[m], std::round(want[m] * 10000.0) / 10000.0, 1e-12)
+          << "p " << c.progress << " motor " << m;
+    }
+    if (c.progress < rising_max) fell = true;
+    rising_max = std::max(rising_max, c.progress);
+  }
+  EXPECT_GT(in_preview, 50u) << "2 s of preview at 50 Hz";
+  EXPECT_GT(rising_max, 0.95);
+  EXPECT_TRUE(fell) << "the preview goes 0 -> 1 -> 0";
+  {
+    const std::lock_guard lock(mutex_);
+    for (const HandState& s : states_) {
+      if (s.joints().size() == 12) highest = std::max(highest, s.joints()[0]);
+    }
+  }
+  EXPECT_GT(highest, w[2][5][0] - 0.1) << "the hand follows the preview toward precision p = 1";
 }
 
 TEST_F(Waypoints, RefusesToWriteWhileWaypointsAreMissingAndAsksBeforeQuitting) {
