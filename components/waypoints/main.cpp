@@ -10,12 +10,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cerrno>
 #include <cmath>
 #include <exception>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/config_node.hpp"
@@ -100,56 +103,76 @@ class WaypointsComponent {
   WaypointsComponent& operator=(const WaypointsComponent&) = delete;
 
   /// Commands published so far.
-  std::uint64_t published() const { return seq_; }
+  std::uint64_t published() const { return seq_.load(); }
 
-  /// Runs the session until `q`, Ctrl-C or SIGINT/SIGTERM. @throws on a terminal or DDS error.
+  /// Runs the session until `q`, Ctrl-C or SIGINT/SIGTERM: this thread reads the keys and
+  /// draws the screen, a thread of its own publishes the commands at rate_hz, so that a slow
+  /// or stalled terminal never stalls the command stream. @throws on a terminal or DDS error
+  /// (the publishing thread is stopped first).
   Outcome run(const waypoints::RawTerminal& terminal) {
-    const std::int64_t period = static_cast<std::int64_t>(1e9 / settings_.rate_hz);
-    std::int64_t last = monotonic_ns();
-    std::int64_t next = last;
-    std::int64_t next_draw = last;
+    std::atomic<bool> stop{false};
+    std::thread publisher([this, &stop] { publish_loop(stop); });
+    // Stops and joins the publisher on every way out of this scope.
+    struct Joiner {
+      std::atomic<bool>& stop;
+      std::thread& thread;
+      ~Joiner() {
+        stop = true;
+        thread.join();
+      }
+    } joiner{stop, publisher};
+    std::int64_t next_draw = monotonic_ns();
     bool dirty = true;
     while (!shutdown_requested()) {
-      const std::int64_t now = monotonic_ns();
-      const int wait_ms = static_cast<int>(std::clamp<std::int64_t>((next - now) / kNsPerMs, 0, 100));
       pollfd in{STDIN_FILENO, POLLIN, 0};
-      const int ready = poll(&in, 1, wait_ms);
-      if (ready > 0 && (in.revents & POLLIN) == 0 && (in.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
+      const int ready = poll(&in, 1, 20);
+      if (ready > 0 && (in.revents & POLLIN) == 0 &&
+          (in.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
         log::warn("the terminal is gone: ending the session");
-        return outcome();
+        break;
       }
       if (ready > 0 && (in.revents & POLLIN) != 0) {
         char buf[64];
         const ssize_t n = read(STDIN_FILENO, buf, sizeof buf);
         if (n == 0 || (n < 0 && errno != EINTR && errno != EAGAIN)) {
           log::warn("the terminal is gone: ending the session");
-          return outcome();
+          break;
         }
-        if (n > 0) {
-          for (const waypoints::Key key : keys_.feed(buf, static_cast<std::size_t>(n))) {
-            const waypoints::Request r = editor_.handle(key);
-            dirty = true;
-            if (r == waypoints::Request::kWrite) write_table();
-            if (r == waypoints::Request::kQuit) return outcome();
-          }
-        }
+        if (n > 0 && !on_bytes(buf, static_cast<std::size_t>(n))) break;
+        dirty = true;
       }
       const std::int64_t t = monotonic_ns();
-      if (t >= next) {
-        on_tick(static_cast<double>(t - last) * 1e-9);
-        last = t;
-        next = std::max(next + period, t);
-      }
       if (dirty || t >= next_draw) {
-        (void)terminal.write(waypoints::render(editor_, view()));
+        std::string screen;
+        {
+          const waypoints::HandView v = view();
+          const std::lock_guard lock(editor_mutex_);
+          screen = waypoints::render(editor_, v);
+        }
+        (void)terminal.write(screen);
         dirty = false;
         next_draw = t + 100 * kNsPerMs;
       }
     }
-    return outcome();
+    const std::lock_guard lock(editor_mutex_);
+    return {seq_.load(), written_, editor_.unsaved()};
   }
 
  private:
+  /// The keys in `bytes`; false when one of them ends the session.
+  bool on_bytes(const char* bytes, std::size_t n) {
+    for (const waypoints::Key key : keys_.feed(bytes, n)) {
+      waypoints::Request r;
+      {
+        const std::lock_guard lock(editor_mutex_);
+        r = editor_.handle(key);
+      }
+      if (r == waypoints::Request::kWrite) write_table();
+      if (r == waypoints::Request::kQuit) return false;
+    }
+    return true;
+  }
+
   void on_state(const HandState& s) {
     const std::lock_guard lock(mutex_);
     last_state_ns_ = monotonic_ns();
@@ -166,6 +189,21 @@ class WaypointsComponent {
     }
   }
 
+  void publish_loop(const std::atomic<bool>& stop) {
+    const std::int64_t period = static_cast<std::int64_t>(1e9 / settings_.rate_hz);
+    std::int64_t last = monotonic_ns();
+    std::int64_t next = last;
+    while (!stop) {
+      next += period;
+      const std::int64_t now = monotonic_ns();
+      if (next > now) std::this_thread::sleep_for(std::chrono::nanoseconds(next - now));
+      const std::int64_t t = monotonic_ns();
+      if (next < t - period) next = t;  // after a stall: no burst of commands to catch up
+      on_tick(static_cast<double>(t - last) * 1e-9);
+      last = t;
+    }
+  }
+
   /// Publishes nothing before the hand's measured motors are known: the first command is
   /// where the hand is, so starting the tool never moves the hand.
   void on_tick(double dt_s) {
@@ -174,44 +212,63 @@ class WaypointsComponent {
       const std::lock_guard lock(mutex_);
       measured = measured_;
     }
-    if (!started_) {
-      if (!measured) return;
-      editor_.start_from(*measured);
-      started_ = true;
-    }
-    const Motors& out = editor_.tick(dt_s);
     HandCommand c;
-    c.header().seq(seq_++);
+    {
+      const std::lock_guard lock(editor_mutex_);
+      if (!started_) {
+        if (!measured) return;
+        editor_.start_from(*measured);
+        started_ = true;
+      }
+      const Motors& out = editor_.tick(dt_s);
+      c.grasp_type(static_cast<std::int32_t>(editor_.gesture_index() + 1));
+      c.progress(editor_.preview_p().value_or(editor_.level_p()));
+      c.joints(std::vector<double>(out.begin(), out.end()));
+    }
+    c.header().seq(seq_.load());
     c.header().stamp_ns(realtime_ns());
     c.header().origin_stamp_ns(c.header().stamp_ns());
     c.header().source(name_);
     c.mode(mode_);
-    c.grasp_type(static_cast<std::int32_t>(editor_.gesture_index() + 1));
-    c.progress(editor_.preview_p().value_or(editor_.level_p()));
-    c.joints(std::vector<double>(out.begin(), out.end()));
-    if (!writer_.write(c)) notice_ = "a hand command write failed";
+    if (!writer_.write(c)) {
+      const std::lock_guard lock(editor_mutex_);
+      notice_ = "a hand command write failed";
+    }
+    ++seq_;
   }
 
+  /// Writes the table (copied under the lock: the file's fsync never holds up a command).
   void write_table() {
-    if (const std::string missing = editor_.missing(); !missing.empty()) {
-      notice_ = "not written: missing " + missing + " (capture them first)";
-      return;
+    gesture::Waypoints table;
+    {
+      const std::lock_guard lock(editor_mutex_);
+      if (const std::string missing = editor_.missing(); !missing.empty()) {
+        notice_ = "not written: missing " + missing + " (capture them first)";
+        return;
+      }
+      table = editor_.table();
     }
+    std::string notice;
     try {
       write_file_atomic(out_file_,
                         config::waypoints_file_text(
-                            editor_.table(),
+                            table,
                             "Waypoints of hand '" + profile_.name + "' for paper 2's gesture "
                             "mapping, written by teleop-waypoints (docs/waypoints.md).\n"
                             "Per gesture, the 12 motor commands at p = 0, 0.2, ..., 1. A mapping "
                             "config uses them with\n  gesture: {waypoints_file: THIS_FILE}   "
                             "(relative to the mapping config's folder)"));
       (void)config::load_waypoints_file(out_file_);  // what the mapper will read
+      notice = "written " + out_file_ + " (18 waypoints)";
+    } catch (const Error& e) {
+      notice = std::string("not written: ") + e.what();
+    }
+    const std::lock_guard lock(editor_mutex_);
+    notice_ = notice;
+    if (notice.rfind("written ", 0) == 0) {
+      // Keys are handled on this thread only: the table is still the one written.
       editor_.mark_written();
       written_ = out_file_;
-      notice_ = "written " + out_file_ + " (18 waypoints)";
-    } catch (const Error& e) {
-      notice_ = std::string("not written: ") + e.what();
     }
   }
 
@@ -233,26 +290,26 @@ class WaypointsComponent {
       }
     }
     v.obeys_us = v.command_source == name_;
-    v.publishing = started_;
-    v.published = seq_;
+    v.published = seq_.load();
     v.hand = "'" + profile_.name + "', 12 motors";
     v.out_file = out_file_;
+    const std::lock_guard lock(editor_mutex_);
+    v.publishing = started_;
     v.notice = notice_;
     return v;
   }
 
-  Outcome outcome() const { return {seq_, written_, editor_.unsaved()}; }
-
+  std::mutex editor_mutex_;  // guards the editor, started_ and the two strings below
   waypoints::WaypointEditor editor_;
-  waypoints::KeyDecoder keys_;
+  bool started_ = false;
+  std::string notice_, written_;
+  waypoints::KeyDecoder keys_;  // the key thread's only
   hand::HandProfile profile_;
   Settings settings_;
   std::string out_file_;
   std::string name_;
   MappingMode mode_;
-  bool started_ = false;
-  std::uint64_t seq_ = 0;
-  std::string notice_, written_;
+  std::atomic<std::uint64_t> seq_{0};  // commands published
   std::mutex mutex_;  // guards the hand state below, written by the reader's thread
   std::optional<Motors> measured_;
   std::optional<std::size_t> wrong_size_;
