@@ -31,4 +31,4 @@ teleop_component(teleop-train SOURCES train/main.cpp
 teleop_component(teleop-eval SOURCES eval/main.cpp
   LIBS teleop::config teleop::gesture teleop::synthetic)
 teleop_component(teleop-waypoints SOURCES waypoints/main.cpp
-  LIBS teleop::dds teleop::config teleop::waypoints)
+  LIBS teleop::dds teleop::config teleop::session teleop::waypoints)

@@ -31,6 +31,7 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/session/session.hpp"
 #include "teleop/waypoints/editor.hpp"
 #include "teleop/waypoints/terminal.hpp"
 
@@ -62,19 +63,6 @@ Settings load_settings(const std::string& path) {
   }
   root.finish();
   return s;
-}
-
-const char* status_name(HandStatus s) {
-  switch (s) {
-    case HAND_NO_COMMAND: return "NO_COMMAND";
-    case HAND_OK: return "OK";
-    case HAND_STALE_COMMAND: return "STALE_COMMAND";
-    case HAND_SAFE_POSE: return "SAFE_POSE";
-    case HAND_FAULT: return "FAULT";
-    case HAND_BUS_OFF: return "BUS_OFF";
-    case HAND_UNCONFIRMED: return "UNCONFIRMED";
-  }
-  return "?";
 }
 
 /// How a session ended, for the lines printed once the terminal is back.
@@ -176,7 +164,7 @@ class WaypointsComponent {
   void on_state(const HandState& s) {
     const std::lock_guard lock(mutex_);
     last_state_ns_ = monotonic_ns();
-    state_status_ = status_name(s.status());
+    state_status_ = session::hand_status_name(s.status());
     state_source_ = s.command_source().c_str();
     state_writers_ = s.command_writers();
     if (s.joints().size() == waypoints::kMotors) {
