@@ -27,6 +27,10 @@ RawTerminal::RawTerminal(int in_fd, int out_fd) : in_fd_(in_fd), out_fd_(out_fd)
   raw.c_iflag &= ~static_cast<tcflag_t>(IXON | ICRNL);
   raw.c_cc[VMIN] = 0;
   raw.c_cc[VTIME] = 0;
+  // Ctrl-Z would stop the tool with the terminal raw (and the shell would not give it back
+  // raw on fg), Ctrl-\ would dump core without restoring it: both become plain keys.
+  raw.c_cc[VSUSP] = _POSIX_VDISABLE;
+  raw.c_cc[VQUIT] = _POSIX_VDISABLE;
   if (tcsetattr(fd, TCSAFLUSH, &raw) != 0) {
     throw Error(std::string("cannot set the terminal to raw mode: ") + std::strerror(errno));
   }

@@ -43,6 +43,9 @@ TEST_F(Pty, IsRawWhileItLivesAndRestoredAfter) {
     EXPECT_EQ(during.c_lflag & (ICANON | ECHO), 0u);
     EXPECT_NE(during.c_lflag & ISIG, 0u) << "Ctrl-C must still signal";
     EXPECT_EQ(during.c_cc[VMIN], 0);
+    EXPECT_EQ(during.c_cc[VSUSP], _POSIX_VDISABLE) << "Ctrl-Z would stop it raw";
+    EXPECT_EQ(during.c_cc[VQUIT], _POSIX_VDISABLE) << "Ctrl-\\ would dump core raw";
+    EXPECT_EQ(during.c_cc[VINTR], before.c_cc[VINTR]);
     EXPECT_TRUE(raw.write("screen"));
   }
   EXPECT_TRUE(same(settings(), before));

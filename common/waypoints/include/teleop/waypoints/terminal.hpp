@@ -9,7 +9,8 @@
 namespace teleop::waypoints {
 
 /// Switches `in_fd` (a terminal) to non-canonical input without echo, reads returning at once
-/// (VMIN 0, VTIME 0); output processing and signal keys (Ctrl-C: SIGINT) stay as they were.
+/// (VMIN 0, VTIME 0); output processing and Ctrl-C (SIGINT) stay as they were, Ctrl-Z and
+/// Ctrl-\ are plain keys (no SIGTSTP, no SIGQUIT: neither would restore the terminal).
 /// Enters the alternate screen and hides the cursor; the destructor shows the cursor, leaves
 /// the alternate screen and puts back the settings found. The screen is written to `out_fd`.
 /// Not copyable or movable.
