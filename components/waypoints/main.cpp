@@ -237,6 +237,7 @@ class WaypointsComponent {
       table = editor_.table();
     }
     std::string notice;
+    bool written = false;
     try {
       write_file_atomic(out_file_,
                         config::waypoints_file_text(
@@ -248,12 +249,13 @@ class WaypointsComponent {
                             "(relative to the mapping config's folder)"));
       (void)config::load_waypoints_file(out_file_);  // what the mapper will read
       notice = "written " + out_file_ + " (18 waypoints)";
+      written = true;
     } catch (const Error& e) {
       notice = std::string("not written: ") + e.what();
     }
     const std::lock_guard lock(editor_mutex_);
     notice_ = notice;
-    if (notice.rfind("written ", 0) == 0) {
+    if (written) {
       // Keys are handled on this thread only: the table is still the one written.
       editor_.mark_written();
       written_ = out_file_;
