@@ -321,6 +321,13 @@ int main(int argc, char** argv) {
   CLI::App cli{
       "teleop-waypoints: record a hand's 18 waypoints for paper 2's gesture mapping, live on "
       "the hand (teleop/hand/command to teleop-hand-server --hand adapt); docs/waypoints.md"};
+  cli.footer(
+      "Keys: 0-9 a b or left/right select a motor; up/down or + - a fine step, PgUp/PgDn or ] [ "
+      "a coarse step; g G the gesture, w W the waypoint (p = 0, 0.2, ..., 1); l go to the "
+      "waypoint; c or Enter capture it; p preview the gesture (p 0 -> 1 -> 0); u undo, r redo; "
+      "s write the file; q quit (twice with captures not written); Ctrl-C quit writing nothing.\n"
+      "Stop teleop-mapper first: the hand obeys one command writer (docs/waypoints.md). On exit "
+      "the tool stops publishing: the hand server holds, then goes to its safe pose.");
   app::CommonOptions common;
   app::add_common_options(cli, common);
   std::string hand_profile = "adapt";

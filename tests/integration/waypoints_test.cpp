@@ -506,6 +506,14 @@ TEST_F(Waypoints, RefusesABadStartingFileWithItsNameAndLeavesTheTerminalAlone) {
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
+TEST(WaypointsOptions, HelpListsTheKeys) {
+  Process help("teleop-waypoints", {"--help"});
+  ASSERT_EQ(help.wait(scaled(10s)), 0);
+  EXPECT_NE(help.stdout_text().find("--out TEXT REQUIRED"), std::string::npos) << help.stdout_text();
+  EXPECT_NE(help.stdout_text().find("Keys: 0-9 a b or left/right select a motor"), std::string::npos)
+      << help.stdout_text();
+}
+
 TEST(WaypointsOptions, RefuseAHandOfAnotherShapeAndABadConfigBeforeTouchingTheTerminal) {
   const std::string out = temp_path("out.yaml");
   Process sah("teleop-waypoints", {"--hand", "sah", "--out", out});
