@@ -28,6 +28,7 @@
 #include "support/process.hpp"
 #include "teleop/config/learned_config.hpp"
 #include "teleop/config/mapping_config.hpp"
+#include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/gesture/gesture.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
@@ -465,6 +466,76 @@ TEST_F(Waypoints, PreviewsAGesturesPlaybackOnTheHand) {
     }
   }
   EXPECT_GT(highest, w[2][0][0] + 0.2) << "the hand follows the preview toward precision p = 1";
+}
+
+TEST_F(Waypoints, WithASupervisorsStrengthTakesTheHandFromAMapperAndGivesItBack) {
+  Process sim("teleop-hand-sim", with({"--hand", "adapt", "--config", can_config("sim.yaml")}));
+  Process server("teleop-hand-server",
+                 with({"--hand", "adapt", "--config", can_config("server.yaml")}));
+  // A mapper stand-in: this test's writer, strength 100 as in every shipped QoS file.
+  dds::Writer<HandCommandPubSubType> mapper(participant_, dds::kHandCommand);
+  std::atomic<bool> stop{false};
+  std::thread mapping([&] {
+    for (std::uint64_t seq = 0; !stop; ++seq) {
+      HandCommand c;
+      c.header().seq(seq);
+      c.header().stamp_ns(realtime_ns());
+      c.header().origin_stamp_ns(c.header().stamp_ns());
+      c.header().source("mapper-stand-in");
+      c.mode(MODE_GESTURE);
+      c.joints(std::vector<double>(12, 0.2));
+      (void)mapper.write(c);
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  struct Join {
+    std::atomic<bool>& stop;
+    std::thread& t;
+    ~Join() {
+      stop = true;
+      t.join();
+    }
+  } join{stop, mapping};
+  const auto source = [&] {
+    const auto s = last_state();
+    return s ? std::string(s->command_source().c_str()) : std::string();
+  };
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto s = last_state();
+        return source() == "mapper-stand-in" && std::abs(s->joints()[3] - 0.2) < 0.001;
+      },
+      20s))
+      << server.stderr_text();
+
+  // docs/waypoints.md: a copy of the QoS file whose hand command writer has strength 200.
+  std::string qos = slurp(source_dir() + "/config/qos/default.xml");
+  const std::string from = "<ownershipStrength><value>100</value></ownershipStrength>";
+  const std::size_t at_strength = qos.find(from, qos.find("profile_name=\"teleop/hand/command\""));
+  ASSERT_NE(at_strength, std::string::npos);
+  qos.replace(at_strength, from.size(), "<ownershipStrength><value>200</value></ownershipStrength>");
+  const std::string strong = temp_path("supervisor.xml");
+  std::ofstream(strong) << qos;
+  PtyProcess tool("teleop-waypoints", with({"--out", temp_path("unused.yaml"), "--qos", strong,
+                                            "--name", "waypoints-supervisor"}));
+  ASSERT_TRUE(eventually([&] { return source() == "waypoints-supervisor"; }, 20s))
+      << tool.stderr_text();
+  ASSERT_TRUE(tool.wait_for("commands applied from 'waypoints-supervisor'", 5s));
+  // It started where the mapper had put the hand, and moves it from there.
+  tool.type("3]]");
+  ASSERT_TRUE(eventually(
+      [&] {
+        const auto s = last_state();
+        return s && source() == "waypoints-supervisor" && std::abs(s->joints()[3] - 0.3) < 0.002 &&
+               std::abs(s->joints()[4] - 0.2) < 0.002;
+      },
+      10s))
+      << "source " << source() << ", motors 3 and 4 at " << last_state()->joints()[3] << ", "
+      << last_state()->joints()[4];
+  tool.type("q");
+  ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
+  // The tool gone, the server obeys the mapper again.
+  EXPECT_TRUE(eventually([&] { return source() == "mapper-stand-in"; }, 10s)) << source();
 }
 
 TEST_F(Waypoints, RefusesToWriteWhileWaypointsAreMissingAndAsksBeforeQuitting) {
