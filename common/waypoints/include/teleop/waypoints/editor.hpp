@@ -83,6 +83,8 @@ enum class Request {
   kQuit,   // end the session
 };
 
+/// Not thread-safe: one caller at a time (teleop-waypoints' key and command threads share
+/// it under a mutex).
 class WaypointEditor {
  public:
   /// Starts from `source` (each waypoint kSource), or with every waypoint kMissing when
@@ -95,8 +97,10 @@ class WaypointEditor {
   /// equals where the hand is. Call once, before the first tick that is published.
   void start_from(const Motors& measured);
 
+  /// What `key` does (the table in docs/waypoints.md); message() says so.
   Request handle(Key key);
-  /// Advances the preview and the output by `dt_s` (s, >= 0) and returns the output.
+  /// Advances the preview and the output by `dt_s` (s; a negative or non-finite one counts as
+  /// 0) and returns the output: the command to publish now.
   const Motors& tick(double dt_s);
 
   /// "power p=0.2, precision p=1" for the waypoints still kMissing; "" when none.
@@ -117,7 +121,7 @@ class WaypointEditor {
   bool previewing() const { return preview_t_.has_value(); }
   /// The preview's p now (0..1); nullopt when not previewing.
   std::optional<double> preview_p() const;
-  /// Captures since the last write (undone ones not counted).
+  /// The table changed (a capture, an undo, a redo) since it was last written.
   bool unsaved() const { return unsaved_; }
   /// One line about what the last key did ("captured power p=0.4"); "" when nothing.
   const std::string& message() const { return message_; }
