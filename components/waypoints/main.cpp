@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -239,14 +239,12 @@ class WaypointsComponent {
     std::string notice;
     bool written = false;
     try {
-      write_file_atomic(out_file_,
-                        config::waypoints_file_text(
-                            table,
-                            "Waypoints of hand '" + profile_.name + "' for paper 2's gesture "
-                            "mapping, written by teleop-waypoints (docs/waypoints.md).\n"
-                            "Per gesture, the 12 motor commands at p = 0, 0.2, ..., 1. A mapping "
-                            "config uses them with\n  gesture: {waypoints_file: THIS_FILE}   "
-                            "(relative to the mapping config's folder)"));
+      const std::string comment =
+          "Waypoints of hand '" + profile_.name +
+          "' for paper 2's gesture mapping, written by teleop-waypoints (docs/waypoints.md).\n"
+          "Per gesture, the 12 motor commands at p = 0, 0.2, ..., 1. A mapping config uses them\n"
+          "with  gesture: {waypoints_file: THIS_FILE}  (relative to the mapping config's folder)";
+      write_file_atomic(out_file_, config::waypoints_file_text(table, comment));
       (void)config::load_waypoints_file(out_file_);  // what the mapper will read
       notice = "written " + out_file_ + " (18 waypoints)";
       written = true;
@@ -356,7 +354,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.01, 2.0));
   cli.add_option("--preview-s", preview, "s of one preview sweep p 0 -> 1 -> 0 (default 4)")
       ->check(CLI::Range(0.5, 60.0));
-  cli.add_option("--rate", rate, "commands per second (default 50)")->check(CLI::Range(20.0, 200.0));
+  cli.add_option("--rate", rate, "commands per second (default 50)")
+      ->check(CLI::Range(20.0, 200.0));
   return app::run(cli, argc, argv, "waypoints", common, [&] {
     Settings settings = load_settings(common.config);
     if (fine) settings.fine_step = *fine;
@@ -376,9 +375,9 @@ int main(int argc, char** argv) {
                         "a hand of 12 motors (motor units) taking gesture commands, as paper 2's "
                         "gesture mapping drives");
     }
-    const gesture::Waypoints source =
-        from.empty() ? gesture::default_adapt_waypoints()
-                     : config::load_mapping_config(from).learned.waypoints;
+    const gesture::Waypoints source = from.empty()
+                                          ? gesture::default_adapt_waypoints()
+                                          : config::load_mapping_config(from).learned.waypoints;
     waypoints::EditorConfig editor;
     for (std::size_t m = 0; m < waypoints::kMotors; ++m) {
       editor.min[m] = profile.joints[m].range.min;
@@ -390,8 +389,9 @@ int main(int argc, char** argv) {
     editor.max_speed = settings.max_speed;
     editor.preview_s = settings.preview_s;
     if (isatty(STDIN_FILENO) == 0) {
-      throw Error("standard input is not a terminal: teleop-waypoints is interactive, run it "
-                  "in a terminal (docs/waypoints.md)");
+      throw Error(
+          "standard input is not a terminal: teleop-waypoints is interactive, run it "
+          "in a terminal (docs/waypoints.md)");
     }
     WaypointsComponent tool(editor, source, blank, profile, settings, out,
                             {common.domain, common.qos, app::instance_name(common, "waypoints")});

@@ -202,16 +202,14 @@ class Waypoints : public ::testing::Test {
                         const std::lock_guard lock(mutex_);
                         states_.push_back(s);
                       }),
-        command_reader_(participant_, dds::kHandCommand,
-                        [this](const HandCommand& c, const dds::SampleMeta&) {
-                          const std::lock_guard lock(mutex_);
-                          commands_.push_back({c.header().seq(), c.header().stamp_ns(),
-                                               c.header().origin_stamp_ns(),
-                                               c.header().source().c_str(), c.mode(),
-                                               c.grasp_type(), c.progress(),
-                                               std::vector<double>(c.joints().begin(),
-                                                                   c.joints().end())});
-                        }) {}
+        command_reader_(
+            participant_, dds::kHandCommand, [this](const HandCommand& c, const dds::SampleMeta&) {
+              const std::lock_guard lock(mutex_);
+              commands_.push_back({c.header().seq(), c.header().stamp_ns(),
+                                   c.header().origin_stamp_ns(), c.header().source().c_str(),
+                                   c.mode(), c.grasp_type(), c.progress(),
+                                   std::vector<double>(c.joints().begin(), c.joints().end())});
+            }) {}
 
   std::vector<std::string> with(std::vector<std::string> extra) const {
     extra.insert(extra.end(), {"--domain", domain_.str()});
@@ -307,7 +305,8 @@ TEST_F(Waypoints, RecordsTheWaypointsOnTheSimulatedHandAndTheMappingPlaysThemBac
   ASSERT_EQ(expected.missing(), "");
   const std::size_t at = tool.mark();
   both("s");
-  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at)) << tool.output().substr(at);
+  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at))
+      << tool.output().substr(at);
   both("q");
   ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
   EXPECT_TRUE(same_settings(tool.settings(), before)) << "the terminal is not as it was";
@@ -417,9 +416,8 @@ TEST_F(Waypoints, PreviewsAGesturesPlaybackOnTheHand) {
       << server.stderr_text();
   // Slow enough that the speed and step limits do not bind (the playback moves at most 1/s
   // here): the playback itself is published.
-  PtyProcess tool("teleop-waypoints",
-                  with({"--out", temp_path("unused.yaml"), "--preview-s", "3", "--max-speed", "2",
-                        "--coarse-step", "0.2"}));
+  PtyProcess tool("teleop-waypoints", with({"--out", temp_path("unused.yaml"), "--preview-s", "3",
+                                            "--max-speed", "2", "--coarse-step", "0.2"}));
   ASSERT_TRUE(tool.wait_for("publishing teleop/hand/command", 20s)) << tool.stderr_text();
   const gesture::Waypoints& w = gesture::default_adapt_waypoints();
   tool.type("Gl");  // precision p = 0, and the hand there
@@ -456,8 +454,8 @@ TEST_F(Waypoints, PreviewsAGesturesPlaybackOnTheHand) {
   // the tool, or of this test's reader (KEEP_LAST 20), costs some or most of them; the sweep
   // itself, 0 -> 1 -> 0 in time, is the editor's unit test.
   EXPECT_GT(in_preview, 10u);
-  EXPECT_GT(exact, in_preview * 3 / 4) << exact << " of " << in_preview
-                                       << " preview commands are the playback at their p";
+  EXPECT_GT(exact, in_preview * 3 / 4)
+      << exact << " of " << in_preview << " preview commands are the playback at their p";
   EXPECT_GT(rising_max, 0.5);
   {
     const std::lock_guard lock(mutex_);
@@ -513,7 +511,8 @@ TEST_F(Waypoints, WithASupervisorsStrengthTakesTheHandFromAMapperAndGivesItBack)
   const std::string from = "<ownershipStrength><value>100</value></ownershipStrength>";
   const std::size_t at_strength = qos.find(from, qos.find("profile_name=\"teleop/hand/command\""));
   ASSERT_NE(at_strength, std::string::npos);
-  qos.replace(at_strength, from.size(), "<ownershipStrength><value>200</value></ownershipStrength>");
+  qos.replace(at_strength, from.size(),
+              "<ownershipStrength><value>200</value></ownershipStrength>");
   const std::string strong = temp_path("supervisor.xml");
   std::ofstream(strong) << qos;
   PtyProcess tool("teleop-waypoints", with({"--out", temp_path("unused.yaml"), "--qos", strong,
@@ -564,7 +563,8 @@ TEST_F(Waypoints, RefusesToWriteWhileWaypointsAreMissingAndAsksBeforeQuitting) {
 
 TEST_F(Waypoints, RefusesABadStartingFileWithItsNameAndLeavesTheTerminalAlone) {
   const std::string bad = temp_path("bad_source.yaml");
-  std::ofstream(bad) << "gesture:\n  waypoints:\n    power: [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]]\n";
+  std::ofstream(bad)
+      << "gesture:\n  waypoints:\n    power: [[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]]\n";
   const std::string out = temp_path("out.yaml");
   const termios before = fresh_terminal_settings();
   PtyProcess tool("teleop-waypoints", with({"--from", bad, "--out", out}));
@@ -580,8 +580,10 @@ TEST_F(Waypoints, RefusesABadStartingFileWithItsNameAndLeavesTheTerminalAlone) {
 TEST(WaypointsOptions, HelpListsTheKeys) {
   Process help("teleop-waypoints", {"--help"});
   ASSERT_EQ(help.wait(scaled(10s)), 0);
-  EXPECT_NE(help.stdout_text().find("--out TEXT REQUIRED"), std::string::npos) << help.stdout_text();
-  EXPECT_NE(help.stdout_text().find("Keys: 0-9 a b or left/right select a motor"), std::string::npos)
+  EXPECT_NE(help.stdout_text().find("--out TEXT REQUIRED"), std::string::npos)
+      << help.stdout_text();
+  EXPECT_NE(help.stdout_text().find("Keys: 0-9 a b or left/right select a motor"),
+            std::string::npos)
       << help.stdout_text();
 }
 
@@ -598,8 +600,9 @@ TEST(WaypointsOptions, RefuseAHandOfAnotherShapeAndABadConfigBeforeTouchingTheTe
   std::ofstream(bad) << "fine_step: 0.1\ncoarse_step: 0.05\n";
   Process config("teleop-waypoints", {"--config", bad, "--out", out});
   ASSERT_EQ(config.wait(scaled(10s)), 2);
-  EXPECT_NE(config.stderr_text().find(bad + ": fine_step: got 0.1, expected at most coarse_step (0.05)"),
-            std::string::npos)
+  EXPECT_NE(
+      config.stderr_text().find(bad + ": fine_step: got 0.1, expected at most coarse_step (0.05)"),
+      std::string::npos)
       << config.stderr_text();
   // The shipped file is accepted; without a terminal the tool then stops (exit 1).
   Process shipped("teleop-waypoints",

@@ -11,14 +11,28 @@ namespace {
 
 // Divided by the grid's count, not multiplied by kQuantum: k / 10000 is the double nearest
 // the decimal, which format_double() then writes as that decimal.
-double quantise(double v) {
-  return std::round(v * kGridPerUnit) / kGridPerUnit;
-}
+double quantise(double v) { return std::round(v * kGridPerUnit) / kGridPerUnit; }
 
 std::string level_name(std::size_t g, std::size_t level) {
-  return std::string(gesture::gesture_name(gesture::gesture_at(g))) + " p=" +
-         format_double(static_cast<double>(level) / (kWaypoints - 1), 2);
+  return std::string(gesture::gesture_name(gesture::gesture_at(g))) +
+         " p=" + format_double(static_cast<double>(level) / (kWaypoints - 1), 2);
 }
+
+struct CharacterKey {
+  char c;
+  Key key;
+};
+// Enter arrives as '\r' (ICRNL off) or '\n'; Ctrl-C as a byte only when it does not signal.
+constexpr CharacterKey kCharacterKeys[] = {
+    {'a', Key::kMotor10},      {'b', Key::kMotor11},      {'+', Key::kFineUp},
+    {'=', Key::kFineUp},       {'-', Key::kFineDown},     {'_', Key::kFineDown},
+    {']', Key::kCoarseUp},     {'[', Key::kCoarseDown},   {'g', Key::kNextGesture},
+    {'G', Key::kPrevGesture},  {'w', Key::kNextWaypoint}, {'W', Key::kPrevWaypoint},
+    {'l', Key::kGoToWaypoint}, {'c', Key::kCapture},      {'\r', Key::kCapture},
+    {'\n', Key::kCapture},     {'p', Key::kPreview},      {'u', Key::kUndo},
+    {'r', Key::kRedo},         {'s', Key::kWrite},        {'q', Key::kQuit},
+    {'\x03', Key::kInterrupt},
+};
 
 }  // namespace
 
@@ -146,8 +160,12 @@ Request WaypointEditor::handle(Key key) {
       }
       break;
     case Key::kCapture: {
-      Edit e{gesture_, level_, table_[gesture_][level_], target_, origin_[gesture_][level_],
-             Origin::kCaptured};
+      const Edit e{.gesture = gesture_,
+                   .level = level_,
+                   .before = table_[gesture_][level_],
+                   .after = target_,
+                   .before_origin = origin_[gesture_][level_],
+                   .after_origin = Origin::kCaptured};
       table_[gesture_][level_] = target_;
       origin_[gesture_][level_] = Origin::kCaptured;
       undo_.push_back(e);
@@ -273,7 +291,9 @@ std::vector<Key> KeyDecoder::feed(const char* bytes, std::size_t n) {
       }
       // ESC [ then parameters (digits, ';') then a final byte in @..~.
       std::size_t j = i + 2;
-      while (j < pending_.size() && ((pending_[j] >= '0' && pending_[j] <= '9') || pending_[j] == ';')) ++j;
+      while (j < pending_.size() &&
+             ((pending_[j] >= '0' && pending_[j] <= '9') || pending_[j] == ';'))
+        ++j;
       if (j >= pending_.size()) break;  // the rest of the sequence comes with the next feed
       const std::string params = pending_.substr(i + 2, j - i - 2);
       const char final = pending_[j];
@@ -296,26 +316,8 @@ std::vector<Key> KeyDecoder::feed(const char* bytes, std::size_t n) {
     if (c >= '0' && c <= '9') {
       k = static_cast<Key>(static_cast<int>(Key::kMotor0) + (c - '0'));
     } else {
-      switch (c) {
-        case 'a': k = Key::kMotor10; break;
-        case 'b': k = Key::kMotor11; break;
-        case '+': case '=': k = Key::kFineUp; break;
-        case '-': case '_': k = Key::kFineDown; break;
-        case ']': k = Key::kCoarseUp; break;
-        case '[': k = Key::kCoarseDown; break;
-        case 'g': k = Key::kNextGesture; break;
-        case 'G': k = Key::kPrevGesture; break;
-        case 'w': k = Key::kNextWaypoint; break;
-        case 'W': k = Key::kPrevWaypoint; break;
-        case 'l': k = Key::kGoToWaypoint; break;
-        case 'c': case '\r': case '\n': k = Key::kCapture; break;
-        case 'p': k = Key::kPreview; break;
-        case 'u': k = Key::kUndo; break;
-        case 'r': k = Key::kRedo; break;
-        case 's': k = Key::kWrite; break;
-        case 'q': k = Key::kQuit; break;
-        case '\x03': k = Key::kInterrupt; break;
-        default: break;
+      for (const auto& [ch, key] : kCharacterKeys) {
+        if (ch == c) k = key;
       }
     }
     keys.push_back(k);

@@ -53,13 +53,14 @@ std::string render(const WaypointEditor& e, const HandView& v) {
   line(link);
   line(std::string(v.publishing ? "publishing" : "NOT publishing (waiting for the hand's state)") +
        " teleop/hand/command, " + std::to_string(v.published) + " sent; fine step " +
-       format_double(c.fine_step) + ", coarse " + format_double(c.coarse_step) + ", speed <= " +
-       format_double(c.max_speed) + "/s");
-  std::string sel = "selected: " + gesture_name + " p=" + format_double(e.level_p(), 2) + " (" +
-                    (e.origin(e.gesture_index(), e.level()) == Origin::kMissing ? "missing"
-                     : e.origin(e.gesture_index(), e.level()) == Origin::kSource ? "kept from the source"
-                                                                                 : "captured") +
-                    ")";
+       format_double(c.fine_step) + ", coarse " + format_double(c.coarse_step) +
+       ", speed <= " + format_double(c.max_speed) + "/s");
+  std::string sel =
+      "selected: " + gesture_name + " p=" + format_double(e.level_p(), 2) + " (" +
+      (e.origin(e.gesture_index(), e.level()) == Origin::kMissing  ? "missing"
+       : e.origin(e.gesture_index(), e.level()) == Origin::kSource ? "kept from the source"
+                                                                   : "captured") +
+      ")";
   if (const auto p = e.preview_p()) sel += "   PREVIEW p=" + fixed(*p, 2);
   line(sel);
   line("");

@@ -56,8 +56,9 @@ TEST_F(WaypointsFile, WrittenTextReadsBackAsTheSameDoubles) {
 
 TEST_F(WaypointsFile, TextStartsWithTheCommentAndNamesEachLevel) {
   const std::string text = waypoints_file_text(gesture::default_adapt_waypoints(), "one\n\ntwo");
-  EXPECT_EQ(text.rfind("# one\n#\n# two\ngesture:\n  waypoints:\n    power:\n      - [0.1, 0.125,", 0),
-            0u)
+  EXPECT_EQ(
+      text.rfind("# one\n#\n# two\ngesture:\n  waypoints:\n    power:\n      - [0.1, 0.125,", 0),
+      0u)
       << text;
   EXPECT_NE(text.find("0.357]   # p = 1\n"), std::string::npos) << text;
   EXPECT_NE(text.find("]   # p = 0.6\n"), std::string::npos) << text;
@@ -65,7 +66,8 @@ TEST_F(WaypointsFile, TextStartsWithTheCommentAndNamesEachLevel) {
 
 TEST_F(WaypointsFile, AMappingConfigUsesTheFileItNamesRelativeToItsFolder) {
   write_file("hand_wp.yaml", waypoints_file_text(odd_waypoints(), ""));
-  const std::string mapping = write_file("mapping.yaml", "gesture: {waypoints_file: hand_wp.yaml}\n");
+  const std::string mapping =
+      write_file("mapping.yaml", "gesture: {waypoints_file: hand_wp.yaml}\n");
   const MappingConfig c = load_mapping_config(mapping);
   EXPECT_EQ(c.learned.waypoints, odd_waypoints());
   EXPECT_EQ(c.learned.waypoints_file, (dir_ / "hand_wp.yaml").string());
@@ -124,8 +126,9 @@ TEST_F(WaypointsFile, OtherKeysAreRefused) {
   const std::string text = waypoints_file_text(odd_waypoints(), "");
   EXPECT_EQ(waypoint_error_of(text + "hand: adapt\n"),
             "wp.yaml: hand: got an unknown key, expected one of the documented keys");
-  EXPECT_EQ(waypoint_error_of("gesture:\n  model: x.model\n" + text.substr(text.find("  waypoints:"))),
-            "wp.yaml: gesture.model: got an unknown key, expected one of the documented keys");
+  EXPECT_EQ(
+      waypoint_error_of("gesture:\n  model: x.model\n" + text.substr(text.find("  waypoints:"))),
+      "wp.yaml: gesture.model: got an unknown key, expected one of the documented keys");
 }
 
 TEST_F(WaypointsFile, AValueOutsideZeroToOneIsNamedInTheWaypointFile) {

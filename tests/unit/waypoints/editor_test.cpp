@@ -97,9 +97,9 @@ TEST(WaypointEditor, ThePublishedCommandNeverJumpsMoreThanTheCoarseStep) {
   WaypointEditor e(c, gesture::default_adapt_waypoints(), false);
   e.start_from(filled(0.0));
   Motors last = e.output();
-  const Key keys[] = {Key::kCoarseUp, Key::kCoarseDown, Key::kFineUp, Key::kNextMotor,
+  const Key keys[] = {Key::kCoarseUp,    Key::kCoarseDown,   Key::kFineUp,       Key::kNextMotor,
                       Key::kNextGesture, Key::kNextWaypoint, Key::kGoToWaypoint, Key::kPreview,
-                      Key::kCapture, Key::kUndo, Key::kRedo, Key::kMotor11};
+                      Key::kCapture,     Key::kUndo,         Key::kRedo,         Key::kMotor11};
   std::uniform_int_distribution<std::size_t> pick(0, std::size(keys) - 1);
   std::uniform_real_distribution<double> dt(0.0, 0.2);
   for (int i = 0; i < 5000; ++i) {
@@ -132,9 +132,9 @@ TEST(WaypointEditor, TheOutputFollowsTheTargetAtTheSpeedLimit) {
 TEST(WaypointEditor, CapturesTheCommandAsTheSelectedWaypointAndUndoesAndRedoes) {
   WaypointEditor e(adapt_like(), gesture::default_adapt_waypoints(), false);
   e.start_from(filled(0.3));
-  e.handle(Key::kNextGesture);    // semi-power
-  e.handle(Key::kNextWaypoint);   // p = 0.2
-  e.handle(Key::kNextWaypoint);   // p = 0.4
+  e.handle(Key::kNextGesture);   // semi-power
+  e.handle(Key::kNextWaypoint);  // p = 0.2
+  e.handle(Key::kNextWaypoint);  // p = 0.4
   e.handle(Key::kMotor11);
   e.handle(Key::kCoarseUp);
   EXPECT_EQ(e.handle(Key::kCapture), Request::kNone);
@@ -174,7 +174,7 @@ TEST(WaypointEditor, PreviewPlaysTheGestureZeroToOneToZeroAndReturns) {
   c.coarse_step = 0.2;
   const Waypoints& w = gesture::default_adapt_waypoints();
   WaypointEditor e(c, w, false);
-  e.start_from(w[2][0]);  // precision p = 0
+  e.start_from(w[2][0]);        // precision p = 0
   e.handle(Key::kPrevGesture);  // precision
   ASSERT_EQ(e.gesture_index(), 2u);
   const Motors before = e.target();

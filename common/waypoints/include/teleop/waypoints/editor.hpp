@@ -41,7 +41,8 @@ enum class Origin {
   kCaptured,  // captured in this session
 };
 
-/// A key, as KeyDecoder makes them from the terminal's bytes.
+/// A key, as KeyDecoder makes them from the terminal's bytes (one line per binding).
+// clang-format off
 enum class Key {
   kNone,
   kMotor0, kMotor1, kMotor2, kMotor3, kMotor4, kMotor5,  // '0'..'9', 'a', 'b'
@@ -62,6 +63,7 @@ enum class Key {
   kEscape,                   // Esc: stops a preview, cancels a pending quit
   kOther,                    // any other key
 };
+// clang-format on
 
 struct EditorConfig {
   Motors min{};  // the hand's limits per motor, motor units; min < max
@@ -169,10 +171,10 @@ struct HandView {
   unsigned command_writers = 0;    // command writers the server sees
   bool obeys_us = false;           // command_source is this tool
   bool publishing = false;
-  std::uint64_t published = 0;     // commands published so far
-  std::string hand;                // the hand profile, for the title
-  std::string out_file;            // where `s` writes
-  std::string notice;              // a line from the caller ("written FILE", ...)
+  std::uint64_t published = 0;  // commands published so far
+  std::string hand;             // the hand profile, for the title
+  std::string out_file;         // where `s` writes
+  std::string notice;           // a line from the caller ("written FILE", ...)
 };
 
 /// The whole screen, for a terminal of at least 96 x 32: ANSI "home", then lines each ending
