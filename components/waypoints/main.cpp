@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -366,6 +367,14 @@ int main(int argc, char** argv) {
     if (settings.fine_step > settings.coarse_step) {
       throw ConfigError("command line", "--fine-step", format_double(settings.fine_step),
                         "at most the coarse step (" + format_double(settings.coarse_step) + ")");
+    }
+    // Found out now, not after a session of captures.
+    const std::filesystem::path out_dir = std::filesystem::path(out).parent_path();
+    const std::string folder = out_dir.empty() ? "." : out_dir.string();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(folder, ec) || access(folder.c_str(), W_OK) != 0) {
+      throw ConfigError("command line", "--out", "'" + out + "'",
+                        "a file in an existing folder this user may write (" + folder + ")");
     }
     const hand::HandProfile profile = config::resolve_hand_profile(hand_profile);
     if (profile.joint_count() != waypoints::kMotors || profile.units != hand::JointUnits::kMotor ||

@@ -587,7 +587,8 @@ TEST(WaypointsOptions, HelpListsTheKeys) {
       << help.stdout_text();
 }
 
-TEST(WaypointsOptions, RefuseAHandOfAnotherShapeAndABadConfigBeforeTouchingTheTerminal) {
+TEST(WaypointsOptions,
+     RefuseAHandOfAnotherShapeAnOutputNowhereAndABadConfigBeforeTouchingTheTerminal) {
   const std::string out = temp_path("out.yaml");
   Process sah("teleop-waypoints", {"--hand", "sah", "--out", out});
   ASSERT_EQ(sah.wait(scaled(10s)), 2);
@@ -596,6 +597,14 @@ TEST(WaypointsOptions, RefuseAHandOfAnotherShapeAndABadConfigBeforeTouchingTheTe
                 "expected a hand of 12 motors (motor units) taking gesture commands"),
             std::string::npos)
       << sah.stderr_text();
+  const std::string nowhere = temp_path("no_such_folder") + "/out.yaml";
+  Process folder("teleop-waypoints", {"--out", nowhere});
+  ASSERT_EQ(folder.wait(scaled(10s)), 2);
+  EXPECT_NE(folder.stderr_text().find("command line: --out: got '" + nowhere +
+                                      "', expected a file in an existing folder this user may "
+                                      "write"),
+            std::string::npos)
+      << folder.stderr_text();
   const std::string bad = temp_path("waypoints.yaml");
   std::ofstream(bad) << "fine_step: 0.1\ncoarse_step: 0.05\n";
   Process config("teleop-waypoints", {"--config", bad, "--out", out});
