@@ -32,3 +32,5 @@ teleop_component(teleop-eval SOURCES eval/main.cpp
   LIBS teleop::config teleop::gesture teleop::synthetic teleop::dataset teleop::evaluation)
 teleop_component(teleop-dataset SOURCES dataset/main.cpp
   LIBS teleop::dataset)
+teleop_component(teleop-waypoints SOURCES waypoints/main.cpp
+  LIBS teleop::dds teleop::config teleop::session teleop::waypoints)

@@ -8,6 +8,7 @@ target_link_libraries(teleop_test_support PUBLIC GTest::gtest PRIVATE teleop::wa
 set(components teleop-glove teleop-tracker teleop-mapper teleop-hand-server teleop-hand-sim
                teleop-arm-server teleop-map teleop-monitor teleop-record
                teleop-calibrate teleop-train teleop-eval)
+list(APPEND components teleop-waypoints)
 
 # integration_test(NAME SOURCE TIMEOUT LIBS...): a test that starts the executables, so it
 # depends on all of them being built. Its COST (the ctest -j order) is its timeout: the
@@ -52,3 +53,6 @@ integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)
 # Paper 2 on labelled data sets (docs/dataset.md): teleop-dataset, teleop-train --data, teleop-eval --data.
 integration_test(integration_dataset dataset_test.cpp 120 teleop::gesture)
 add_dependencies(integration_dataset teleop-dataset)
+# teleop-waypoints under a pseudo-terminal against the SIMULATED ADAPT hand (docs/waypoints.md).
+integration_test(integration_waypoints waypoints_test.cpp 120 teleop::dds teleop::config teleop::gesture
+                 teleop::synthetic teleop::waypoints util)

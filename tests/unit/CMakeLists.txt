@@ -103,3 +103,8 @@ teleop_test(unit_dataset_dataset SOURCES dataset/dataset_test.cpp
             LIBS teleop::dataset teleop::session)
 teleop_test(unit_evaluation_evaluation SOURCES evaluation/evaluation_test.cpp
             LIBS teleop::evaluation teleop::dataset teleop::gesture)
+
+# waypoints
+teleop_test(unit_config_waypoints_file SOURCES config/waypoints_file_test.cpp LIBS teleop::config)
+teleop_test(unit_waypoints_editor SOURCES waypoints/editor_test.cpp LIBS teleop::waypoints)
+teleop_test(unit_waypoints_terminal SOURCES waypoints/terminal_test.cpp LIBS teleop::waypoints util)
