@@ -77,9 +77,13 @@ if [ "$sanitize" = 1 ]; then
   fi
 fi
 
-# The sanitizer build starts beside the tests, at the lowest CPU priority: the tests wait on
-# DDS, the VMs and their own clocks much of the time, and the build takes what they leave
-# (the suite passed 809/809 at a load of 6 on 2 cores). It goes on alone after them.
+echo "=== tests ==="
+tests_rc=0
+# First, alone: the two-host test (seven processes, a link taken down and up, latencies).
+(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -L netns "$@") || tests_rc=$?
+# The sanitizer build then starts beside the other tests, at the lowest CPU priority: they
+# wait on DDS, the VMs and their own clocks much of the time, and the build takes what they
+# leave (the suite passed 809/809 at a load of 6 on 2 cores). It goes on alone after them.
 asan_pid=""
 asan_log="$TELEOP_ROOT/build-asan.build.log"
 stop_asan_build() { [ -z "$asan_pid" ] || kill -- "-$asan_pid" 2>/dev/null || true; }
@@ -91,9 +95,7 @@ if [ "$sanitize" = 1 ]; then
   set +m
   trap 'stop_asan_build; print_phases' EXIT
 fi
-echo "=== tests ==="
-tests_rc=0
-(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@") || tests_rc=$?
+(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" -LE netns "$@") || tests_rc=$?
 phase_done "tests (sanitizer build beside)"
 [ "$tests_rc" = 0 ] || exit "$tests_rc"
 

@@ -185,7 +185,8 @@ class ArmFailSafe : public ::testing::Test {
   }
   void TearDown() override {
     if (server_) {
-      EXPECT_EQ(server_->stop(2s), 0) << server_->stderr_text();
+      // Generous: on a loaded machine Fast DDS's participant teardown alone took over 2 s.
+      EXPECT_EQ(server_->stop(scaled(5s)), 0) << server_->stderr_text();
     }
   }
   /// Sends `n` commands at 100 Hz: home's pose moved by `offset`.

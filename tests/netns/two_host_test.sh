@@ -4,7 +4,7 @@
 # other, each with the deploy scripts' own configuration, and a teleop-monitor on the robot
 # side. Checks, from the monitor's --report JSON of one short run per phase:
 #   flow   samples flow end to end over unicast_peers.xml: hand and arm states carry origin stamps
-#   down   the veth link down: both servers report STALE_COMMAND (their command timeout is
+#   down   the veth link down: both servers report STALE_COMMAND (the hand then SAFE_POSE; command timeout
 #          200 ms), the robot-side monitor still receives their states; down for longer than
 #          the participants' 5 s lease, so the link's return needs rediscovery
 #   up     the link up again: OK / TRACKING again, with nothing restarted
@@ -188,7 +188,10 @@ sleep 0.25  # the servers' command timeout (200 ms) and a margin
 monitor down main 1.5
 load down
 check "down: hand states still arrive on the robot host" ge "$(v hand/state:samples)" 20
-check "down: hand status STALE_COMMAND" ge "$(v hand/state:status.STALE_COMMAND)" 20
+# Stale from 200 ms after the last command, SAFE_POSE from 1200 ms: a monitor that took long
+# to discover the robot's participants (a loaded machine) sees only the latter.
+check "down: hand status STALE_COMMAND or SAFE_POSE" \
+  ge "$(( $(v hand/state:status.STALE_COMMAND) + $(v hand/state:status.SAFE_POSE) ))" 20
 check "down: no hand status OK" [ "$(v hand/state:status.OK)" -eq 0 ]
 check "down: no hand FAULT (the hand is on the robot host)" [ "$(v hand/state:status.FAULT)" -eq 0 ]
 check "down: arm status STALE_COMMAND" ge "$(v arm/state:status.STALE_COMMAND)" 20
