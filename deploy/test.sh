@@ -78,38 +78,15 @@ if [ "$sanitize" = 1 ]; then
 fi
 
 echo "=== tests ==="
-tests_rc=0
-# First, alone: the two-host test (seven processes, a link taken down and up, latencies).
-(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -L netns "$@") || tests_rc=$?
-# The sanitizer build then starts beside the other tests, at the lowest CPU priority: they
-# wait on DDS, the VMs and their own clocks much of the time, and the build takes what they
-# leave (the suite passed 809/809 at a load of 6 on 2 cores). It goes on alone after them.
-asan_pid=""
-asan_log="$TELEOP_ROOT/build-asan.build.log"
-stop_asan_build() { [ -z "$asan_pid" ] || kill -- "-$asan_pid" 2>/dev/null || true; }
-if [ "$sanitize" = 1 ]; then
-  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}), beside the tests at nice 19; log $asan_log ==="
-  set -m  # its own process group, so that a failed run stops all of it
-  nice -n 19 cmake --build "$TELEOP_ROOT/build-asan" "${asan_targets[@]}" >"$asan_log" 2>&1 &
-  asan_pid=$!
-  set +m
-  trap 'stop_asan_build; print_phases' EXIT
-fi
-(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" -LE netns "$@") || tests_rc=$?
-phase_done "tests (sanitizer build beside)"
-[ "$tests_rc" = 0 ] || exit "$tests_rc"
+(cd "$TELEOP_ROOT/build" && ctest --output-on-failure -j "$jobs" "$@")
+phase_done tests
 
 if [ "$sanitize" = 1 ]; then
-  echo "=== build: $TELEOP_ROOT/build-asan: the rest ==="
-  asan_rc=0
-  wait "$asan_pid" || asan_rc=$?
-  asan_pid=""
-  tail -n 3 "$asan_log"
-  if [ "$asan_rc" != 0 ]; then
-    tail -n 60 "$asan_log" >&2
-    echo "test.sh: FAILED: the sanitizer build (log: $asan_log)" >&2
-    exit 1
-  fi
+  # After the tests, not beside them: a sanitizer build at nice 19 beside the suite saved
+  # about 2 minutes but made its timing checks fail now and then (a monitor discovering the
+  # robot late, a tool's keystrokes taken late, an exit waiting on acknowledgments).
+  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}) ==="
+  cmake --build "$TELEOP_ROOT/build-asan" "${asan_targets[@]}"
   phase_done "build (sanitizers)"
   echo "=== tests under sanitizers ==="
   # new_delete_type_mismatch=0: Debian's libfastrtps 2.9.1 itself deletes an RTPSWriter

@@ -246,8 +246,10 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   EXPECT_LE(n, 2u) << "arm server sources: " << arm_changes;
   EXPECT_NE(hand_server.stderr_text().find("hand-over"), std::string::npos);
 
-  EXPECT_EQ(glove.stop(2s), 0);
-  EXPECT_EQ(tracker.stop(2s), 0);
+  // 5 s: the glove and the tracker wait up to 2 s at exit for their readers' acknowledgments,
+  // and a SIGKILLed mapper's reader stays matched until its lease runs out.
+  EXPECT_EQ(glove.stop(scaled(5s)), 0) << glove.stderr_text();
+  EXPECT_EQ(tracker.stop(scaled(5s)), 0) << tracker.stderr_text();
   EXPECT_EQ(supervisor->stop(2s), 0) << supervisor->stderr_text();
   EXPECT_EQ(survivor->stop(2s), 0) << survivor->stderr_text();
   EXPECT_EQ(arm_server.stop(2s), 0) << arm_server.stderr_text();
