@@ -19,6 +19,13 @@ namespace teleop::testing {
 
 std::string bin_dir() { return TELEOP_BIN_DIR; }
 
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
   const char* s = std::getenv("TELEOP_TEST_TIMEOUT_SCALE");
   const double k = s != nullptr ? std::max(1.0, std::atof(s)) : 1.0;

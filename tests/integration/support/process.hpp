@@ -17,6 +17,8 @@ std::string bin_dir();
 std::string source_dir();
 /// A path for a file of this test, under a fresh per-test directory.
 std::string temp_path(const std::string& name);
+/// The whole file at `path` (empty when it cannot be read).
+std::string slurp(const std::string& path);
 /// The non-empty lines of `text` (a process's stderr, say), without their line breaks.
 std::vector<std::string> lines_of(const std::string& text);
 
