@@ -215,6 +215,29 @@ TEST_F(CyberGlove, AbsentAtStartItIsWaitedForAndAPathThatIsNoTerminalIsRefusedIn
   EXPECT_NE(q.stderr_text().find("published 0 samples"), std::string::npos) << q.stderr_text();
 }
 
+TEST_F(CyberGlove, ASecondReaderOfThePortIsKeptOutUntilTheFirstLetsGo) {
+  // Two drivers on one port would each read half the glove's bytes: records cut short on
+  // both. The second waits, saying why, and takes over when the first ends.
+  SimulatedCyberGlove glove(link, 22);
+  GloveLog log(domain.id());
+  Process first(bin("teleop-glove"), {"--domain", domain.str(), "--device", link});
+  ASSERT_TRUE(eventually([&] { return log.count() >= 20; }, 10s)) << first.stderr_text();
+  Process second(bin("teleop-glove"), {"--domain", domain.str(), "--device", link});
+  ASSERT_TRUE(eventually([&] {
+    return second.stderr_text().find(link + ": in use: another program holds its lock") != std::string::npos;
+  }, 5s)) << second.stderr_text();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(second.stderr_text().find("connected to the CyberGlove"), std::string::npos) << second.stderr_text();
+  ASSERT_EQ(first.stop(5s), 0) << first.stderr_text();
+  const std::size_t before = log.count();
+  ASSERT_TRUE(eventually([&] { return log.count() >= before + 20; }, 10s)) << second.stderr_text();
+  EXPECT_NE(second.stderr_text().find("connected to the CyberGlove on " + link), std::string::npos)
+      << second.stderr_text();
+  ASSERT_EQ(second.stop(5s), 0) << second.stderr_text();
+  // Whatever either published is a whole record the glove sent, in order.
+  EXPECT_GT(expect_samples_are_sent_records(log.copy(), glove.sent(), 22), 40u);
+}
+
 TEST_F(CyberGlove, AGloveOfAnotherSensorCountIsRefusedNamingItAndNothingIsPublished) {
   SimulatedCyberGlove glove(link, 20);
   GloveLog log(domain.id());

@@ -2,6 +2,8 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/file.h>
+#include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -40,6 +42,7 @@ SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
     const int e = errno;
     std::string why = std::strerror(e);
     if (e == EACCES) why += " (is this user in the dialout group?)";
+    if (e == EBUSY) why += " (another program opened it for itself)";
     throw ResourceError(path + ": cannot open: " + why);
   }
   termios t{};
@@ -49,6 +52,18 @@ SerialPort::SerialPort(const std::string& path, int baud) : path_(path) {
     fd_ = -1;
     throw ResourceError(path + ": not a serial port (" + why + ")");
   }
+  // One reader a port: two would split the glove's bytes between them, each seeing records
+  // cut short. The lock is the one other serial programs take (flock on the device, e.g.
+  // picocom's); TIOCEXCL also keeps out programs that take none (root passes it anyway).
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int e = errno;
+    ::close(fd_);
+    fd_ = -1;
+    throw ResourceError(e == EWOULDBLOCK
+                            ? path + ": in use: another program holds its lock (one reader a glove)"
+                            : path + ": cannot lock: " + std::strerror(e));
+  }
+  ::ioctl(fd_, TIOCEXCL);
   ::cfmakeraw(&t);
   t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS | CSIZE);
   t.c_cflag |= CS8 | CLOCAL | CREAD;
