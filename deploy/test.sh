@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the tests: every test in a normal build with
 # warnings as errors (g++), then the sanitizer pass: AddressSanitizer + UndefinedBehaviorSanitizer
-# (clang++-14) over the unit tests, in a tree whose libFuzzer targets then run 5 s each from
-# their seed corpus with a fixed seed (deploy/fuzz.sh). This is what CI runs (.ci/run): 23 min
-# from a clean clone on 2 cores, packages present (README, "CI time"; the goal is 20).
+# (clang++-14) over the unit tests, in a tree (built beside the normal tests, at idle
+# priority) whose libFuzzer targets then run 5 s each from their seed corpus with a fixed
+# seed (deploy/fuzz.sh). This is what CI runs (.ci/run); README, "CI time", says how long it
+# takes from a clean clone on 2 cores.
 #   deploy/test.sh [--no-sanitize | --full] [ctest args...]
 #     --no-sanitize   the normal build and its tests only
 #     --full          the sanitizer pass over every test (integration, VM and two-host tests
@@ -77,6 +78,23 @@ if [ "$sanitize" = 1 ]; then
   fi
 fi
 
+asan_pid=""
+asan_log="$TELEOP_ROOT/build-asan.build.log"
+if [ "$sanitize" = 1 ]; then
+  # The sanitizer build runs beside the tests at SCHED_IDLE: it gets a core only while no test
+  # process wants one (a waking test preempts it at once, where a nice 19 build only yields
+  # most of its share; beside one at nice 19 the suite's timing checks failed now and then).
+  # The tests sleep most of their time (waiting for discovery, deadlines, the processes they
+  # drive: about a fifth of their wall time on CPU), so the build takes the idle cycles.
+  idle=(chrt --idle 0)
+  "${idle[@]}" true 2>/dev/null || idle=(nice -n 19)
+  echo "=== build beside the tests (${idle[*]}): $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}); log: $asan_log ==="
+  setsid -w "${idle[@]}" cmake --build "$TELEOP_ROOT/build-asan" "${asan_targets[@]}" >"$asan_log" 2>&1 &
+  asan_pid=$!
+  # A failing test ends this script: the build beside it ends with it.
+  trap 'kill -- -"$asan_pid" 2>/dev/null || true; print_phases' EXIT
+fi
+
 echo "=== tests ==="
 # One test a core. Two a core (ctest -j4 here) took the suite from 332 s to 181 s on a quiet
 # machine, but in CI the timing checks of tests that share a core with a busy neighbour (the
@@ -88,12 +106,15 @@ test_jobs="${TELEOP_TEST_JOBS:-$jobs}"
 phase_done tests
 
 if [ "$sanitize" = 1 ]; then
-  # After the tests, not beside them: a sanitizer build at nice 19 beside the suite saved
-  # about 2 minutes but made its timing checks fail now and then (a monitor discovering the
-  # robot late, a tool's keystrokes taken late, an exit waiting on acknowledgments).
-  echo "=== build: $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}) ==="
-  cmake --build "$TELEOP_ROOT/build-asan" "${asan_targets[@]}"
-  phase_done "build (sanitizers)"
+  echo "=== build: $TELEOP_ROOT/build-asan: waiting for what is left of it ==="
+  if ! wait "$asan_pid"; then
+    tail -n 40 "$asan_log" >&2
+    echo "test.sh: FAILED: the sanitizer build (log: $asan_log)" >&2
+    exit 1
+  fi
+  trap print_phases EXIT
+  tail -n 1 "$asan_log"
+  phase_done "build (sanitizers), rest"
   echo "=== tests under sanitizers ==="
   # new_delete_type_mismatch=0: Debian's libfastrtps 2.9.1 itself deletes an RTPSWriter
   # through a base of another size (RTPSWriter::~RTPSWriter, on every delete_datawriter);
