@@ -144,6 +144,20 @@ Histogram::Summary Histogram::summary() const {
   return s;
 }
 
+std::vector<std::uint64_t> Histogram::counts_in(const std::vector<double>& edges) const {
+  if (edges.empty()) return {};
+  std::vector<std::uint64_t> out(edges.size() + 1, 0);
+  for (std::size_t i = 0; i < bins_.size(); ++i) {
+    if (bins_[i] == 0) continue;
+    const double r = representative(i);
+    // upper_bound: the first edge above r, so [e_j-1, e_j) holds r in out[j].
+    const auto j =
+        static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), r) - edges.begin());
+    out[j] += bins_[i];
+  }
+  return out;
+}
+
 std::size_t Histogram::memory_bytes() const {
   return sizeof(*this) + bins_.capacity() * sizeof(std::uint64_t);
 }

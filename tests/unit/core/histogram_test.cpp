@@ -218,6 +218,43 @@ TEST(Histogram, RefusesBinsThatCannotHoldTheBound) {
   }
 }
 
+TEST(Histogram, RebinsOntoCoarseEdgesWithEveryCountKeptAndValuesNearTheirBin) {
+  Histogram h;
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> latency(0.0, 1.5);
+  std::vector<double> values;
+  for (int i = 0; i < 20000; ++i) values.push_back(latency(rng));
+  values.push_back(0.0);   // the zero bin: below the first edge
+  values.push_back(-3.0);  // negative: below the first edge
+  values.push_back(5e6);   // overflow: the last coarse bin
+  for (double v : values) h.add(v);
+  const std::vector<double> edges{0.01, 0.1, 1.0, 10.0, 100.0};
+  const auto counts = h.counts_in(edges);
+  ASSERT_EQ(counts.size(), edges.size() + 1);
+  EXPECT_EQ(std::accumulate(counts.begin(), counts.end(), std::uint64_t{0}), h.count());
+  // Against the exact counts: a value moves to a neighbour only within 1 % of an edge.
+  std::vector<std::uint64_t> exact_counts(edges.size() + 1, 0), near_edge(edges.size() + 1, 0);
+  for (double v : values) {
+    const auto j =
+        static_cast<std::size_t>(std::upper_bound(edges.begin(), edges.end(), v) - edges.begin());
+    ++exact_counts[j];
+    for (double e : edges) {
+      if (std::abs(v - e) <= 0.011 * e) ++near_edge[j];
+    }
+  }
+  for (std::size_t j = 0; j < counts.size(); ++j) {
+    const auto diff =
+        counts[j] > exact_counts[j] ? counts[j] - exact_counts[j] : exact_counts[j] - counts[j];
+    const std::uint64_t slack = near_edge[j] + (j > 0 ? near_edge[j - 1] : 0) +
+                                (j + 1 < counts.size() ? near_edge[j + 1] : 0);
+    EXPECT_LE(diff, slack) << "coarse bin " << j << ": " << counts[j] << " vs " << exact_counts[j];
+  }
+  EXPECT_GE(counts.front(), 2u);  // 0 and -3
+  EXPECT_GE(counts.back(), 1u);   // 5e6
+  EXPECT_TRUE(h.counts_in({}).empty());
+  EXPECT_EQ(Histogram().counts_in(edges), std::vector<std::uint64_t>(edges.size() + 1, 0));
+}
+
 TEST(Histogram, SaysInItsSummaryThatPercentilesAreBoundedEstimates) {
   Histogram h;
   h.add(1.0);

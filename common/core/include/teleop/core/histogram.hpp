@@ -73,6 +73,12 @@ class Histogram {
   double relative_error() const { return options_.relative_error; }
   const Options& options() const { return options_; }
   Summary summary() const;
+  /// The counts re-binned onto coarser bins for a plot: for ascending `edges` e_0 < .. < e_k,
+  /// k + 2 counts: below e_0 (the zero and negative bins too), [e_0, e_1), .., [e_k-1, e_k),
+  /// then e_k and beyond. Each fixed bin goes whole to the coarse bin holding its
+  /// representative, so the counts add up to count() exactly and a value within
+  /// relative_error of an edge may land beside it. Empty when `edges` is.
+  std::vector<std::uint64_t> counts_in(const std::vector<double>& edges) const;
   /// The bytes this object holds, itself and its bins: the same after any number of add().
   std::size_t memory_bytes() const;
 
