@@ -13,7 +13,9 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,11 +24,14 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
 #include "teleop/app/app.hpp"
+#include "teleop/config/arm_config.hpp"
 #include "teleop/config/config_node.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/file.hpp"
@@ -37,8 +42,10 @@
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/gesture/gesture.hpp"
+#include "teleop/kinematics/models.hpp"
 #include "teleop/mapping/fuzzy.hpp"
 #include "teleop/session/session.hpp"
+#include "teleop/webview/live.hpp"
 #include "teleop/webview/web_server.hpp"
 
 namespace teleop::monitor {
@@ -95,6 +102,11 @@ class TopicStats {
   nlohmann::json report(double duration_s) const {
     const std::lock_guard lock(mutex_);
     nlohmann::json j = counts_json(total_, duration_s);
+    // The whole run's latencies on the web view's coarse bins, for the demo's plot: 32
+    // counts that add up to latency_ms.count (docs/webview.md).
+    j["latency_histogram"] = {
+        {"edges_ms", webview::latency_bin_edges_ms()},
+        {"counts", total_.latency_ms.counts_in(webview::latency_bin_edges_ms())}};
     j["out_of_order"] = out_of_order_;
     j["publishers"] = publishers_.size();
     if (!statuses_.empty()) j["status"] = statuses_;
@@ -112,6 +124,8 @@ class TopicStats {
     j["lost"] = total_.lost;
     j["publishers"] = publishers_.size();
     j["latency_count"] = l.count;
+    // 32 counts on latency_bin_edges_ms (the snapshot's), a copy of fixed bins: bounded.
+    j["latency_bins"] = total_.latency_ms.counts_in(webview::latency_bin_edges_ms());
     if (l.count > 0) {
       j["latency_p50_ms"] = l.p50;
       j["latency_p99_ms"] = l.p99;
@@ -371,6 +385,38 @@ class LiveState {
     arm_.update(session::arm_status_name(s.status()), s.header().stamp_ns(),
                 s.header().source().to_string());
     arm_joints_.assign(s.joints().begin(), s.joints().end());
+    arm_stamp_ns_ = s.header().stamp_ns();
+    arm_ee_ = pose_of(s.ee_pose());
+    arm_target_ = pose_of(s.target());
+  }
+
+  /// One row of --trace: `t_s`, then the hand's commanded and measured joints (`joints`
+  /// columns each, empty where the message has fewer), then the arm's target and flange
+  /// positions (m). Nothing before a hand command and a hand state came.
+  std::optional<std::string> trace_row(double t_s, std::size_t joints) const {
+    const std::lock_guard lock(mutex_);
+    if (!command_.seen || hand_joints_.empty()) return std::nullopt;
+    std::ostringstream row;
+    row.precision(9);
+    row << t_s;
+    for (const auto* v : {&command_.joints, &hand_joints_}) {
+      for (std::size_t i = 0; i < joints; ++i) {
+        row << ',';
+        if (i < v->size()) row << (*v)[i];
+      }
+    }
+    for (const auto* p : {&arm_target_, &arm_ee_}) {
+      for (std::size_t i = 0; i < 3; ++i) {
+        row << ',';
+        if (arm_stamp_ns_ != 0) row << (*p)[i];
+      }
+    }
+    return row.str();
+  }
+  /// The joints of the latest hand command (0 before any): --trace's column count.
+  std::size_t commanded_joints() const {
+    const std::lock_guard lock(mutex_);
+    return command_.joints.size();
   }
 
   /// {"hand": {...}, "arm": {...}, "servers": {...}} as the snapshot's parts.
@@ -395,16 +441,36 @@ class LiveState {
       hand["memberships"] = any ? nlohmann::json(command_.alpha) : nlohmann::json(nullptr);
     }
     j["hand"] = hand;
-    j["arm"] = {{"joints", arm_joints_}};
+    nlohmann::json arm;
+    arm["joints"] = arm_joints_;
+    if (arm_stamp_ns_ != 0) {
+      // The arm server's own flange pose (its forward kinematics) and the target it follows:
+      // the page draws the target and checks its kinematics against ee_pose.
+      arm["stamp_ns"] = arm_stamp_ns_;
+      arm["ee_pose"] = pose_json(arm_ee_);
+      arm["target"] = pose_json(arm_target_);
+    }
+    j["arm"] = arm;
     j["servers"] = {{"hand", hand_.json(now)}, {"arm", arm_.json(now)}};
+    j["timeline_window_s"] = hand_.timeline.window_s();
   }
 
  private:
+  using Pose7 = std::array<double, 7>;  // x y z (m), w x y z
+  static Pose7 pose_of(const Pose& p) {
+    return {p.position().x(),    p.position().y(),    p.position().z(),   p.orientation().w(),
+            p.orientation().x(), p.orientation().y(), p.orientation().z()};
+  }
+  static nlohmann::json pose_json(const Pose7& p) {
+    return {{"position", {p[0], p[1], p[2]}}, {"orientation", {p[3], p[4], p[5], p[6]}}};
+  }
   struct Server {
     std::string status, source;
     std::int64_t since_ns = 0, last_ns = 0;
     std::uint64_t changes = 0;
+    webview::StatusTimeline timeline{60.0, 240};  // the last 60 s, at most 240 segments
     void update(const char* s, std::int64_t stamp, std::string from) {
+      timeline.add(s, stamp);
       if (status != s) {
         if (!status.empty()) ++changes;
         status = s;
@@ -420,7 +486,8 @@ class LiveState {
               {"since_ns", since_ns},
               {"since_s", static_cast<double>(now - since_ns) * 1e-9},
               {"last_state_age_s", static_cast<double>(now - last_ns) * 1e-9},
-              {"changes", changes}};
+              {"changes", changes},
+              {"timeline", nlohmann::json::parse(timeline.json(now))}};
     }
   };
   struct Command {
@@ -436,6 +503,8 @@ class LiveState {
   mutable std::mutex mutex_;
   Command command_;
   std::vector<double> hand_joints_, arm_joints_;
+  std::int64_t arm_stamp_ns_ = 0;  // 0: no arm state yet
+  Pose7 arm_ee_{}, arm_target_{};
   Server hand_, arm_;
 };
 
@@ -572,6 +641,7 @@ class MonitorComponent {
     j["qos"] = qos_source_;
     j["secured"] = participant_.secured();
     j["security"] = participant_.security();
+    j["latency_bin_edges_ms"] = webview::latency_bin_edges_ms();
     j["topics"] = nlohmann::json::array();
     const bool roll = mono - rate_.window_start >= kNsPerS;
     std::size_t i = 0;
@@ -592,6 +662,22 @@ class MonitorComponent {
     j["recognition_modes"] = recognition_.modes();
     j["statistics_bytes"] = statistics_bytes();
     return j.dump();
+  }
+
+  /// --trace's header (its columns: LiveState::trace_row) once a hand command came, with
+  /// its joint count; nullopt before.
+  std::optional<std::pair<std::string, std::size_t>> trace_header() const {
+    const std::size_t n = live_.commanded_joints();
+    if (n == 0) return std::nullopt;
+    std::string h = "t_s";
+    for (const char* kind : {"commanded_", "measured_"}) {
+      for (std::size_t i = 0; i < n; ++i) h += "," + std::string(kind) + std::to_string(i);
+    }
+    h += ",arm_target_x,arm_target_y,arm_target_z,arm_ee_x,arm_ee_y,arm_ee_z";
+    return std::make_pair(h, n);
+  }
+  std::optional<std::string> trace_row(std::size_t joints) const {
+    return live_.trace_row(static_cast<double>(monotonic_ns() - started_) * 1e-9, joints);
   }
 
  private:
@@ -628,6 +714,75 @@ class MonitorComponent {
   dds::Reader<ArmCommandPubSubType> arm_cmd_;
   dds::Reader<HandStatePubSubType> hand_state_;
   dds::Reader<ArmStatePubSubType> arm_state_;
+};
+
+/// --trace FILE: a row of MonitorComponent::trace_row() every 50 ms on its own thread, into
+/// FILE.partial, renamed to FILE by finish(). Bounded: at most an hour of rows (72000), then
+/// it stops writing and says so once.
+class Trace {
+ public:
+  Trace(std::string path, const MonitorComponent& monitor)
+      : path_(std::move(path)), partial_(path_ + ".partial"), monitor_(monitor) {
+    out_.open(partial_, std::ios::trunc);
+    if (!out_) throw ConfigError(partial_, "cannot open it for writing (--trace)");
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Trace() { stop(); }
+  Trace(const Trace&) = delete;
+  Trace& operator=(const Trace&) = delete;
+
+  /// Stops the thread, closes the file and puts it in place; @throws Error when it fails.
+  void finish() {
+    stop();
+    out_.close();
+    if (!out_) throw Error("--trace: writing " + partial_ + " failed");
+    std::filesystem::rename(partial_, path_);
+    log::info("trace: ", rows_, " rows in ", path_);
+  }
+
+ private:
+  static constexpr std::uint64_t kMaxRows = 20 * 3600;
+  void stop() {
+    {
+      const std::lock_guard lock(mutex_);
+      stopping_ = true;
+    }
+    wake_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  void loop() {
+    std::unique_lock lock(mutex_);
+    auto next = std::chrono::steady_clock::now();
+    std::size_t joints = 0;
+    while (!stopping_) {
+      next += std::chrono::milliseconds(50);
+      if (wake_.wait_until(lock, next, [this] { return stopping_; })) break;
+      if (joints == 0) {
+        const auto header = monitor_.trace_header();
+        if (!header) continue;
+        joints = header->second;
+        out_ << header->first << '\n';
+      }
+      if (rows_ >= kMaxRows) {
+        if (rows_++ == kMaxRows) log::warn("trace: ", kMaxRows, " rows (an hour): no more written");
+        continue;
+      }
+      if (const auto row = monitor_.trace_row(joints)) {
+        out_ << *row << '\n';
+        ++rows_;
+      }
+    }
+    out_.flush();
+  }
+
+  std::string path_, partial_;
+  const MonitorComponent& monitor_;
+  std::ofstream out_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool stopping_ = false;
+  std::uint64_t rows_ = 0;
+  std::thread thread_;
 };
 
 void print_summary(const nlohmann::json& r) {
@@ -778,6 +933,17 @@ int main(int argc, char** argv) {
                  "is read-only but shows the rig to whoever reaches it, so bind another "
                  "address only on a trusted network)")
       ->needs(http);
+  std::string arm_model = "fr3";
+  cli.add_option("--arm-model", arm_model,
+                 "the arm the web view draws in 3-D: fr3 (default, as teleop-arm-server), tx90, "
+                 "or the arm server's config FILE (config/arm/*.yaml); the page computes the "
+                 "arm's forward kinematics from it")
+      ->needs(http);
+  std::string trace_path;
+  cli.add_option("--trace", trace_path,
+                 "write a CSV of the hand's joints commanded and measured and the arm's target "
+                 "and flange positions, 20 rows a second, at most one hour (deploy/demo.sh "
+                 "plots it); written as FILE.partial, renamed at the end");
   return app::run(cli, argc, argv, "monitor", common, [&]() -> int {
     // The monitor has no settings of its own yet: a config file may only be empty.
     if (!common.config.empty()) config::ConfigNode::load_file(common.config).finish();
@@ -788,14 +954,42 @@ int main(int argc, char** argv) {
                         "missing: --http serves Chart.js from Debian's libjs-chart.js "
                         "(apt-get install libjs-chart.js; deploy/setup.sh installs it)");
     }
+    if (http->count() > 0 && !std::filesystem::is_regular_file(webview::kDebianThreeJs)) {
+      throw ConfigError(webview::kDebianThreeJs,
+                        "missing: --http serves three.js from Debian's libjs-three "
+                        "(apt-get install libjs-three; deploy/setup.sh installs it)");
+    }
+    // The arm the page draws: a built-in model by name, or the arm server's config file
+    // (loaded and checked as the arm server loads it).
+    std::string model_json = "null";
+    if (http->count() > 0) {
+      kinematics::ArmModel model;
+      std::string source;
+      if (arm_model == "fr3") {
+        model = kinematics::franka_fr3();
+        source = "built-in fr3 (config/arm/fr3.yaml)";
+      } else if (arm_model == "tx90") {
+        model = kinematics::staubli_tx90();
+        source = "built-in tx90 (config/arm/tx90.yaml)";
+      } else if (std::filesystem::is_regular_file(arm_model)) {
+        model = config::load_arm_server_config(arm_model).arm;
+        source = arm_model;
+      } else {
+        throw ConfigError("command line", "--arm-model", "'" + arm_model + "'",
+                          "fr3, tx90 or an arm server config file (config/arm/*.yaml)");
+      }
+      model_json = webview::arm_model_json(model, source);
+    }
     nlohmann::json report;
     {
       MonitorComponent monitor({common.domain, common.qos, app::instance_name(common, "monitor")});
       // Declared after the monitor, so destroyed first: no snapshot of a half-destroyed one.
       std::optional<webview::WebServer> web;
       if (http->count() > 0) {
-        web.emplace(webview::WebServerOptions{.bind = http_bind, .port = http_port},
-                    [&monitor] { return monitor.snapshot(); });
+        web.emplace(
+            webview::WebServerOptions{
+                .bind = http_bind, .port = http_port, .model_json = model_json},
+            [&monitor] { return monitor.snapshot(); });
         log::info("web view on http://", http_bind, ":", web->port(), "/ (read-only)");
       }
       std::ofstream lines;
@@ -804,8 +998,11 @@ int main(int argc, char** argv) {
         lines.open(interval_path, std::ios::app);
         if (!lines) throw ConfigError(interval_path, "cannot open it for appending");
       }
+      std::optional<Trace> trace;
+      if (!trace_path.empty()) trace.emplace(trace_path, monitor);
       report = monitor.run(duration, interval_path.empty() ? 0.0 : interval,
                            [&](const nlohmann::json& j) { lines << j.dump() << std::endl; });
+      if (trace) trace->finish();
     }
     print_summary(report);
     print_command_sources(report);

@@ -4,6 +4,11 @@ opens teleop-monitor --http's page while a short real pipeline runs (hand-sim, h
 mapper, glove, arm-server, tracker), waits until the page's displayed sample count changes,
 checks displayed values against /snapshot, and saves a screenshot.
 
+The arm in 3-D: the WebGL canvas exists and really drew (pixels read back from it), and the
+page's own forward kinematics (JavaScript, from /model and the joints) puts the flange
+within 1 mm of the ee_pose the arm server computed (C++) for the same state, as /snapshot
+serves it. The latency histogram and the status timeline hold data and change.
+
   webview_browser_test.py BIN_DIR SCREENSHOT.png
 
 Exits 0 when every check holds, 1 when one fails, 77 (ctest: skipped, never passed) when
@@ -90,8 +95,8 @@ def main():
         if port is None:
             fail("teleop-monitor never logged its web view's port")
         url = f"http://127.0.0.1:{port}"
-        start("teleop-glove", "--rate", "100", "--duration", "25")
-        start("teleop-tracker", "--rate", "100", "--duration", "25")
+        start("teleop-glove", "--rate", "100", "--duration", "70")
+        start("teleop-tracker", "--rate", "100", "--duration", "70")
 
         def snapshot():
             with urllib.request.urlopen(url + "/snapshot", timeout=5) as r:
@@ -106,14 +111,20 @@ def main():
 
         options = webdriver.ChromeOptions()
         options.binary_location = CHROMIUM
-        for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+        # WebGL without a GPU: SwiftShader, Chromium's software renderer.
+        for flag in ("--headless", "--no-sandbox", "--use-angle=swiftshader",
+                     "--enable-unsafe-swiftshader", "--disable-quic",
                      "--no-first-run", "--disable-background-networking",
                      "--disable-component-update", "--disable-sync",
-                     "--disable-dev-shm-usage", "--window-size=1280,1250",
+                     "--disable-dev-shm-usage", "--window-size=1280,1900",
                      f"--user-data-dir={os.path.join(work, 'chromium-profile')}"):
             options.add_argument(flag)
+        # Not waiting for the load in get(): on a loaded machine three.js takes seconds to
+        # parse, past chromedriver's own timeout; the waits below wait for what they need.
+        options.page_load_strategy = "none"
         driver = webdriver.Chrome(service=Service(DRIVER), options=options)
-        driver.set_page_load_timeout(15)
+        driver.set_page_load_timeout(60)
+        driver.set_script_timeout(30)
         driver.get(url + "/")
 
         def text(element_id):
@@ -130,7 +141,7 @@ def main():
             fail(f"timed out waiting for {what}")
 
         first = wait_for(lambda: text("samples-teleop-hand-state").isdigit() and
-                         text("samples-teleop-hand-state"), 10, "the hand state's sample count")
+                         text("samples-teleop-hand-state"), 40, "the hand state's sample count")
         second = wait_for(lambda: text("samples-teleop-hand-state") != first and
                           text("samples-teleop-hand-state"), 5, "the sample count to change")
         if int(second) <= int(first):
@@ -155,14 +166,89 @@ def main():
         conn = text("conn")
         if conn != "live":
             fail(f"the page's connection says '{conn}'")
-        time.sleep(4)  # a few seconds of history in the charts for the picture
+
+        # The arm in 3-D: a WebGL canvas that drew the arm (not only the background).
+        wait_for(lambda: driver.execute_script("return window.teleopView.frames()") > 5, 10,
+                 "the 3-D view's first frames")
+        webgl = driver.execute_script(
+            "const c = document.getElementById('arm3d-canvas');"
+            "return !!c && !!(c.getContext('webgl') || c.getContext('webgl2'));")
+        if not webgl:
+            fail("no WebGL canvas for the arm")
+        px = driver.execute_script("return window.teleopView.drawnPixels()")
+        if not px or px["drawn"] < 0.01 * px["width"] * px["height"] or px["colours"] < 8:
+            fail(f"the 3-D view drew nothing but its background: {px}")
+        model = driver.execute_script("return window.teleopView.model")
+        if model["name"] != "fr3" or model["dof"] != 7:
+            fail(f"the page's arm model: {model}")
+
+        # Its forward kinematics against the arm server's, for the same states: a /snapshot
+        # fetched here and the page's record of the snapshot it drew with those joints.
+        matched, worst, positions = 0, 0.0, []
+        end = time.monotonic() + 20
+        while matched < 8 and time.monotonic() < end:
+            s = snapshot()
+            arm = s["arm"]
+            if "ee_pose" not in arm:
+                time.sleep(0.2)
+                continue
+            time.sleep(0.5)  # the page gets the same snapshot over /events
+            history = driver.execute_script("return window.teleopView.armHistory")
+            for h in history:
+                # stamp_ns is beyond 2^53 in JavaScript: match on the joints as well.
+                if abs(h["stamp_ns"] - arm["stamp_ns"]) < 2000 and h["joints"] == arm["joints"]:
+                    e = arm["ee_pose"]["position"]
+                    d = max(abs(a - b) for a, b in zip(h["fk_position"], e))
+                    worst = max(worst, d)
+                    positions.append(e)
+                    matched += 1
+                    break
+            time.sleep(0.2)
+        if matched < 5:
+            fail(f"only {matched} arm states found both in /snapshot and on the page")
+        if worst > 1e-3:
+            fail(f"the page's forward kinematics is {worst * 1e3:.3f} mm from the arm server's ee_pose")
+        spread = max(max(p[i] for p in positions) - min(p[i] for p in positions) for i in range(3))
+
+        # The latency histogram and the status timeline: data, and it changes.
+        def hist_total():
+            h = driver.execute_script("return window.teleopView.histogram")
+            return sum(h["topics"]["teleop/hand/state"]) if h else 0
+        def timeline():
+            t = driver.execute_script("return window.teleopView.timeline")
+            return t if t and t["hand"] else None
+        h1, t1 = hist_total(), timeline()
+        if not h1 or t1 is None:
+            fail(f"the histogram ({h1}) or the timeline ({t1}) holds no data")
+        time.sleep(2)
+        h2, t2 = hist_total(), timeline()
+        if not h2 > h1:
+            fail(f"the histogram did not change: {h1} -> {h2} hand-state samples")
+        # It moves: every stretch lies further back (or, if the status flapped past the
+        # timeline's 240 stretches, the oldest were dropped), and the newest ends now.
+        if t2 is None or t2 == t1 or not t2["hand"][-1]["to_s"] > -1.0:
+            fail(f"the timeline did not move: {t1} -> {t2}")
+        moved = t1["hand"][0]["from_s"] - t2["hand"][0]["from_s"]
+        shown = t2
+        if shown["hand"][-1]["status"] != snapshot()["servers"]["hand"]["status"]:
+            fail(f"the timeline ends {shown['hand'][-1]['status']}, the hand is "
+                 f"{snapshot()['servers']['hand']['status']}")
+        if not shown["arm"]:
+            fail("no arm timeline")
+
+        time.sleep(2)  # a few seconds of history in the charts for the picture
         errors = [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"]
         if errors:
             fail(f"the page logged errors: {errors}")
         if not driver.save_screenshot(screenshot):
             fail("no screenshot")
         print(f"hand-state samples shown {first} -> {second}, hand {hand}, arm "
-              f"{text('arm-status')}; screenshot {screenshot}")
+              f"{text('arm-status')}; 3-D view: {px['drawn']} of {px['width']}x{px['height']} "
+              f"pixels drawn, {px['colours']} colours; forward kinematics vs ee_pose: "
+              f"{matched} states, worst {worst * 1e3:.6f} mm, the flange moved over "
+              f"{spread * 1e3:.1f} mm; histogram {h1} -> {h2} hand-state samples, timeline "
+              f"{len(t1['hand'])} -> {len(t2['hand'])} hand stretches, the first moved back "
+              f"{moved:.1f} s; screenshot {screenshot}")
         print("1 passed, 0 failed")
         return 0
     finally:

@@ -1,7 +1,8 @@
 // teleop-monitor --http (docs/webview.md) on a short real pipeline (hand-sim, hand-server,
-// mapper, glove): /snapshot changes and matches the pipeline, /events streams snapshots,
-// anything but GET is 405, an unknown path 404, a ninth event stream 503, and an address
-// that is not this host's is refused.
+// mapper, glove): /snapshot changes and matches the pipeline (latency histograms, status
+// timelines), /events streams snapshots, anything but GET is 405, an unknown path 404, a
+// ninth event stream 503, and an address that is not this host's is refused; /model is the
+// arm --arm-model names, and the snapshot carries the arm server's joints, flange and target.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -211,6 +212,36 @@ TEST(WebView, SnapshotAndEventsFollowTheRunningPipeline) {
   expect_recognition(b["hand"]);
   EXPECT_NE(a["hand"]["commanded"], b["hand"]["commanded"]) << "the synthetic operator moves";
 
+  // Latency histograms: 32 counts per topic on the snapshot's 31 edges, adding up to the
+  // topic's latency count, and growing with it.
+  ASSERT_EQ(b["latency_bin_edges_ms"].size(), 31u);
+  for (const auto& t : b["topics"]) {
+    SCOPED_TRACE(t["topic"].get<std::string>());
+    ASSERT_EQ(t["latency_bins"].size(), 32u);
+    std::uint64_t sum = 0;
+    for (const auto& c : t["latency_bins"]) sum += c.get<std::uint64_t>();
+    EXPECT_EQ(sum, t["latency_count"].get<std::uint64_t>());
+  }
+  const auto binned = [](const nlohmann::json& t) {
+    std::uint64_t sum = 0;
+    for (const auto& c : t["latency_bins"]) sum += c.get<std::uint64_t>();
+    return sum;
+  };
+  EXPECT_GT(binned(topic(b, "teleop/hand/state")), binned(topic(a, "teleop/hand/state")) + 30);
+  // Status timelines: the hand's ends OK now and lies within the window; no arm server, no
+  // arm timeline.
+  EXPECT_EQ(b["timeline_window_s"].get<double>(), 60.0);
+  const auto& tl = hand["timeline"];
+  ASSERT_GE(tl.size(), 1u) << hand.dump();
+  EXPECT_EQ(tl.back()["status"], "OK");
+  EXPECT_GT(tl.back()["to_s"].get<double>(), -1.0);
+  EXPECT_LE(tl.back()["to_s"].get<double>(), 0.0);
+  EXPECT_GE(tl.front()["from_s"].get<double>(), -60.0);
+  EXPECT_LT(tl.front()["from_s"].get<double>(),
+            a["servers"]["hand"]["timeline"].front()["from_s"].get<double>() - 1.0)
+      << "1.2 s later, the same start lies 1.2 s further back";
+  EXPECT_FALSE(b["servers"]["arm"].contains("timeline"));
+
   // /events: a stream of snapshots at about 20 Hz.
   {
     Connection c(port);
@@ -258,6 +289,14 @@ TEST(WebView, SnapshotAndEventsFollowTheRunningPipeline) {
   EXPECT_EQ(chart.status, 200);
   EXPECT_NE(chart.body.find("Chart.js v"), std::string::npos) << "Debian's libjs-chart.js";
   EXPECT_EQ(request(port, "GET", "/app.js").status, 200);
+  EXPECT_EQ(request(port, "GET", "/arm3d.js").status, 200);
+  const Response three = request(port, "GET", "/three.js");
+  EXPECT_EQ(three.status, 200);
+  EXPECT_NE(three.body.find("REVISION=\"111\""), std::string::npos) << "Debian's libjs-three";
+  EXPECT_NE(page.body.find("<script src=\"/three.js\">"), std::string::npos);
+  const auto model = nlohmann::json::parse(request(port, "GET", "/model").body, nullptr, false);
+  EXPECT_EQ(model["name"], "fr3") << "the arm server's default";
+  EXPECT_EQ(model["dof"], 7);
   // Bound to loopback, it answers to a loopback Host only (DNS rebinding).
   EXPECT_EQ(request(port, "GET", "/snapshot", "localhost:" + std::to_string(port)).status, 200);
   EXPECT_EQ(request(port, "GET", "/snapshot", "127.0.0.1:" + std::to_string(port)).status, 200);
@@ -428,9 +467,84 @@ TEST(WebView, WithoutDebiansChartJsItIsRefusedAtStart) {
   EXPECT_NE(lines[0].find("libjs-chart.js"), std::string::npos) << lines[0];
 }
 
+TEST(WebView, ServesTheArmModelItIsToldAndTheArmServersStateToDrawIt) {
+  TestDomain domain;
+  const std::string tx90 = source_dir() + "/config/arm/tx90.yaml";
+  Process arm("teleop-arm-server", {"--domain", domain.str(), "--config", tx90});
+  Process monitor("teleop-monitor", {"--domain", domain.str(), "--http", "0", "--arm-model", tx90});
+  int port = 0;
+  ASSERT_TRUE(eventually([&] { return (port = logged_port(monitor)) > 0; }, 10s))
+      << monitor.stderr_text();
+  const auto model = nlohmann::json::parse(request(port, "GET", "/model").body, nullptr, false);
+  ASSERT_TRUE(model.is_object());
+  EXPECT_EQ(model["name"], "tx90");
+  EXPECT_EQ(model["convention"], "standard");
+  EXPECT_EQ(model["dof"], 6);
+  EXPECT_EQ(model["source"], tx90);
+  EXPECT_EQ(model["joints"][0]["d_m"].get<double>(), 0.478);  // the file's shoulder height
+  EXPECT_EQ(model["flange"].size(), 16u);
+  // The idle arm server's states: six joints, the flange it computed, the target (its own
+  // pose before any command), a NO_COMMAND timeline.
+  nlohmann::json s;
+  ASSERT_TRUE(eventually(
+      [&] {
+        s = snapshot(port);
+        return s.is_object() && s["arm"].contains("ee_pose") &&
+               s["servers"]["arm"]["status"] == "NO_COMMAND";
+      },
+      15s))
+      << s.dump();
+  ASSERT_EQ(s["arm"]["joints"].size(), 6u);
+  EXPECT_GT(s["arm"]["stamp_ns"].get<std::int64_t>(), 0);
+  const auto& p = s["arm"]["ee_pose"]["position"];
+  ASSERT_EQ(p.size(), 3u);
+  // Home: the forearm level, the flange pointing down at (0.475, 0.05, 0.803) m.
+  EXPECT_NEAR(p[0].get<double>(), 0.475, 1e-6);
+  EXPECT_NEAR(p[1].get<double>(), 0.05, 1e-6);
+  EXPECT_NEAR(p[2].get<double>(), 0.803, 1e-6);
+  EXPECT_EQ(s["arm"]["ee_pose"]["orientation"].size(), 4u);
+  EXPECT_EQ(s["arm"]["target"]["position"], s["arm"]["ee_pose"]["position"]);
+  ASSERT_GE(s["servers"]["arm"]["timeline"].size(), 1u);
+  EXPECT_EQ(s["servers"]["arm"]["timeline"].back()["status"], "NO_COMMAND");
+  EXPECT_EQ(monitor.stop(5s), 0) << monitor.stderr_text();
+  EXPECT_EQ(arm.stop(2s), 0) << arm.stderr_text();
+
+  // By name: the built-in models.
+  Process named("teleop-monitor", {"--domain", domain.str(), "--http", "0", "--arm-model", "tx90",
+                                   "--duration", "30"});
+  ASSERT_TRUE(eventually([&] { return (port = logged_port(named)) > 0; }, 10s))
+      << named.stderr_text();
+  const auto builtin = nlohmann::json::parse(request(port, "GET", "/model").body, nullptr, false);
+  EXPECT_EQ(builtin["name"], "tx90");
+  EXPECT_EQ(builtin["joints"], model["joints"]) << "config/arm/tx90.yaml equals the built-in";
+  EXPECT_EQ(named.stop(5s), 0) << named.stderr_text();
+}
+
+TEST(WebView, WithoutDebiansThreeJsItIsRefusedAtStart) {
+  Process probe("/usr/bin/unshare", {"--mount", "true"});
+  if (probe.wait(5s) != 0) GTEST_SKIP() << "no mount namespace here (not root)";
+  TestDomain domain;
+  Process monitor("/usr/bin/unshare",
+                  {"--mount", "sh", "-c",
+                   "mount -t tmpfs none /usr/share/javascript/three && exec \"$0\" \"$@\"",
+                   bin_dir() + "/teleop-monitor", "--domain", domain.str(), "--http", "0"});
+  const auto code = monitor.wait(10s);
+  ASSERT_TRUE(code.has_value()) << "still running without three.js";
+  EXPECT_EQ(*code, 2) << monitor.stderr_text();
+  const auto lines = lines_of(monitor.stderr_text());
+  ASSERT_EQ(lines.size(), 1u) << monitor.stderr_text();
+  EXPECT_NE(lines[0].find("/usr/share/javascript/three/three.min.js"), std::string::npos);
+  EXPECT_NE(lines[0].find("libjs-three"), std::string::npos) << lines[0];
+}
+
 TEST(WebView, OptionsAreChecked) {
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--http", "70000"}, {"--http", "-1"}, {"--http-bind", "::1"}}) {
+       {std::vector<std::string>{"--http", "70000"},
+        {"--http", "-1"},
+        {"--http-bind", "::1"},
+        {"--arm-model", "fr3"},
+        {"--http", "0", "--arm-model", "/nonexistent/arm.yaml"},
+        {"--http", "0", "--arm-model", "ur5"}}) {
     Process monitor("teleop-monitor", args);
     const auto code = monitor.wait(10s);
     ASSERT_TRUE(code.has_value());

@@ -129,3 +129,6 @@ teleop_test(unit_camera_frame_source SOURCES camera/frame_source_test.cpp LIBS t
 # webview
 teleop_test(unit_webview_web_server SOURCES webview/web_server_test.cpp LIBS teleop::webview
             TIMEOUT 60)
+teleop_test(unit_webview_live SOURCES webview/live_test.cpp
+            LIBS teleop::webview teleop::config nlohmann_json::nlohmann_json)
+target_compile_definitions(unit_webview_live PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

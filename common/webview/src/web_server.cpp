@@ -1,8 +1,8 @@
 #include "teleop/webview/web_server.hpp"
 
 #include <arpa/inet.h>
-#include <sys/socket.h>
 #include <httplib.h>
+#include <sys/socket.h>
 
 #include <atomic>
 #include <chrono>
@@ -39,7 +39,7 @@ bool is_loopback(const std::string& name) {
 struct WebServer::Impl {
   WebServerOptions options;
   std::function<std::string()> snapshot;
-  std::string chart_js;
+  std::string chart_js, three_js;
   httplib::Server server;
   int port = 0;
 
@@ -106,15 +106,19 @@ struct WebServer::Impl {
         return httplib::Server::HandlerResponse::Handled;
       }
       // Read-only: any method but GET (and HEAD, which httplib answers as GET) is refused.
-      if (req.method == "GET" || req.method == "HEAD") return httplib::Server::HandlerResponse::Unhandled;
+      if (req.method == "GET" || req.method == "HEAD")
+        return httplib::Server::HandlerResponse::Unhandled;
       res.status = 405;
       res.set_header("Allow", "GET, HEAD");
-      res.set_content("405 method not allowed: the web view is read-only (GET only)\n", "text/plain");
+      res.set_content("405 method not allowed: the web view is read-only (GET only)\n",
+                      "text/plain");
       return httplib::Server::HandlerResponse::Handled;
     });
     server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (res.status == 404 && res.body.empty()) {
-        res.set_content("404 not found: /, /app.js, /chart.js, /snapshot, /events\n", "text/plain");
+        res.set_content(
+            "404 not found: /, /app.js, /arm3d.js, /chart.js, /three.js, /model, /snapshot, /events\n",
+            "text/plain");
       }
     });
     server.Get("/", [](const httplib::Request&, httplib::Response& res) {
@@ -125,9 +129,21 @@ struct WebServer::Impl {
       no_store(res);
       res.set_content(app_js(), "text/javascript; charset=utf-8");
     });
+    server.Get("/arm3d.js", [](const httplib::Request&, httplib::Response& res) {
+      no_store(res);
+      res.set_content(arm3d_js(), "text/javascript; charset=utf-8");
+    });
     server.Get("/chart.js", [this](const httplib::Request&, httplib::Response& res) {
       res.set_header("X-Content-Type-Options", "nosniff");
       res.set_content(chart_js, "text/javascript; charset=utf-8");
+    });
+    server.Get("/three.js", [this](const httplib::Request&, httplib::Response& res) {
+      res.set_header("X-Content-Type-Options", "nosniff");
+      res.set_content(three_js, "text/javascript; charset=utf-8");
+    });
+    server.Get("/model", [this](const httplib::Request&, httplib::Response& res) {
+      no_store(res);
+      res.set_content(options.model_json, "application/json");
     });
     server.Get("/snapshot", [this](const httplib::Request&, httplib::Response& res) {
       no_store(res);
@@ -182,15 +198,17 @@ WebServer::WebServer(WebServerOptions options, std::function<std::string()> snap
   if (!(d.options.rate_hz > 0) || d.options.max_clients < 1) {
     throw Error("web view: rate and client limit must be positive");
   }
-  {
-    std::ifstream in(d.options.chart_js, std::ios::binary);
+  const auto read = [](const std::string& path, const char* what, const char* package) {
+    std::ifstream in(path, std::ios::binary);
     if (!in) {
-      throw ResourceError("web view: cannot read " + d.options.chart_js +
-                          ": the page's charts are Debian's libjs-chart.js (apt-get install "
-                          "libjs-chart.js; deploy/setup.sh installs it)");
+      throw ResourceError("web view: cannot read " + path + ": the page's " + what +
+                          " are Debian's " + package + " (apt-get install " + package +
+                          "; deploy/setup.sh installs it)");
     }
-    d.chart_js.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  d.chart_js = read(d.options.chart_js, "charts", "libjs-chart.js");
+  d.three_js = read(d.options.three_js, "3-D graphics", "libjs-three");
   d.publish(d.snapshot());
   // Each event stream holds a thread while it is open: room for all of them and a few
   // more for the page, /snapshot and a refused stream's 503.

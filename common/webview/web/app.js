@@ -1,5 +1,7 @@
 // The live view's script (docs/webview.md): reads /events (server-sent events, one JSON
 // snapshot each) and draws. The history lives here, in the page: the last 10 s of joints.
+// The arm in 3-D is arm3d.js's, from the model at /model; the page's state for scripts and
+// tests is window.teleopView.
 'use strict';
 
 const HISTORY_S = 10;
@@ -18,6 +20,23 @@ let memberships = null;
 let latency = null;
 let lastDraw = 0;
 let latestT = 0;  // the latest snapshot's time, s: the charts' x axis counts back from it
+let histogram = null;
+let arm3d = null;
+const COLOURS = ['#8e24aa', '#00897b', '#1e88e5', '#f4511e', '#3949ab', '#c0ca33'];
+const STATUS_COLOURS = { ok: '#2e7d32', warn: '#ef8f00', bad: '#c62828', none: '#9e9e9e' };
+const statusClass = (s) => !s ? 'none' : GOOD.includes(s) ? 'ok' : WARN.includes(s) ? 'warn' : 'bad';
+
+// What the page shows, for scripts and tests (docs/webview.md): bounded like the charts.
+window.teleopView = {
+  model: null,
+  arm: null,           // the latest: {stamp_ns, joints, fk_position, ee_pose_position}
+  armHistory: [],      // the last 100 of those
+  histogram: null,     // {labels, topics: {topic: counts}}
+  timeline: null,      // {hand: [...], arm: [...]} as drawn
+  snapshots: 0,
+  drawnPixels: () => arm3d ? arm3d.drawnPixels() : null,
+  frames: () => arm3d ? arm3d.frames() : 0,
+};
 
 function jointChart(i) {
   const div = document.createElement('div');
@@ -49,8 +68,110 @@ function barChart(canvas, labels, datasets, yTitle) {
 
 function badge(el, status) {
   el.textContent = status || 'no state';
-  el.className = 'badge ' + (!status ? 'none' : GOOD.includes(status) ? 'ok'
-                             : WARN.includes(status) ? 'warn' : 'bad');
+  el.className = 'badge ' + statusClass(status);
+}
+
+// Each server's status over the last window_s seconds: one row per server, a bar per
+// segment, coloured like the badges.
+function timeline(servers, windowS) {
+  const canvas = $('timeline');
+  if (canvas.clientWidth > 0 && canvas.width !== canvas.clientWidth) canvas.width = canvas.clientWidth;
+  const ctx = canvas.getContext('2d');
+  const w = canvas.width, h = canvas.height, left = 44, top = 4, row = 26;
+  ctx.clearRect(0, 0, w, h);
+  ctx.font = '11px sans-serif';
+  ctx.textBaseline = 'middle';
+  const x = (t) => left + (w - left - 4) * (1 + t / windowS);
+  const drawn = {};
+  ['hand', 'arm'].forEach((name, i) => {
+    const y = top + i * row;
+    ctx.fillStyle = '#222';
+    ctx.fillText(name, 2, y + row / 2 - 2);
+    ctx.fillStyle = '#eceff1';
+    ctx.fillRect(left, y, w - left - 4, row - 6);
+    const segments = (servers[name] && servers[name].timeline) || [];
+    for (const s of segments) {
+      const x0 = x(s.from_s), x1 = Math.max(x(s.to_s), x0 + 1);
+      ctx.fillStyle = STATUS_COLOURS[statusClass(s.status)];
+      ctx.fillRect(x0, y, x1 - x0, row - 6);
+      if (x1 - x0 > 8 * s.status.length) {
+        ctx.fillStyle = '#fff';
+        ctx.fillText(s.status, x0 + 3, y + row / 2 - 3);
+      }
+    }
+    drawn[name] = segments;
+  });
+  ctx.fillStyle = '#666';
+  for (let t = -windowS; t <= 0; t += windowS / 6) {
+    const label = t.toFixed(0) + ' s';
+    ctx.fillText(label, Math.min(x(t), w - 4 - ctx.measureText(label).width), top + 2 * row + 6);
+  }
+  window.teleopView.timeline = drawn;
+}
+
+// The whole run's latencies per topic on the snapshot's bins, as shares of the samples;
+// only the bins from the first to the last that holds any.
+function latencyHistogram(s) {
+  const edges = s.latency_bin_edges_ms || [];
+  const label = (i) => i === 0 ? '< ' + edges[0] : i === edges.length ? '>= ' + edges[edges.length - 1]
+                                 : Number(edges[i - 1].toPrecision(2)).toString();
+  const topics = s.topics.filter((t) => t.latency_count > 0 && t.latency_bins);
+  let lo = edges.length, hi = 0;
+  for (const t of topics)
+    t.latency_bins.forEach((c, i) => { if (c > 0) { lo = Math.min(lo, i); hi = Math.max(hi, i); } });
+  if (lo > hi) return;
+  if (!histogram) {
+    histogram = new Chart($('histogram'), {
+      type: 'bar',
+      data: { labels: [], datasets: [] },
+      options: { maintainAspectRatio: false, plugins: { legend: { labels: { boxWidth: 10 } } },
+        scales: { x: { title: { display: true, text: 'latency from the operator sample, ms (bin start)' } },
+                  y: { beginAtZero: true, title: { display: true, text: '% of samples' } } } }
+    });
+  }
+  const labels = [];
+  for (let i = lo; i <= hi; ++i) labels.push(label(i));
+  histogram.data.labels = labels;
+  const shown = {};
+  topics.forEach((t, k) => {
+    let ds = histogram.data.datasets.find((d) => d.label === t.topic);
+    if (!ds) {
+      ds = { label: t.topic, data: [], backgroundColor: COLOURS[histogram.data.datasets.length % COLOURS.length] };
+      histogram.data.datasets.push(ds);
+    }
+    ds.data = t.latency_bins.slice(lo, hi + 1).map((c) => 100 * c / t.latency_count);
+    shown[t.topic] = t.latency_bins.slice();
+  });
+  window.teleopView.histogram = { labels, topics: shown };
+}
+
+// The arm: drawn from the model, its joints and target; the page's flange against the
+// arm server's ee_pose.
+function arm(a, draw) {
+  if (!arm3d) return;
+  const fk = arm3d.update(a, draw);
+  const model = window.teleopView.model;
+  if (a && a.joints && a.joints.length && a.joints.length !== model.dof) {
+    $('arm-note').textContent = 'teleop/arm/state carries ' + a.joints.length + ' joints, the model ' +
+      model.name + ' ' + model.dof + ': start the monitor with the arm server\'s --arm-model.';
+    return;
+  }
+  if (!fk || !a.stamp_ns) return;
+  const v = { stamp_ns: a.stamp_ns, joints: a.joints.slice(), fk_position: fk.position,
+              ee_pose_position: a.ee_pose ? a.ee_pose.position : null };
+  window.teleopView.arm = v;
+  const h = window.teleopView.armHistory;
+  h.push(v);
+  while (h.length > 100) h.shift();
+  const e = v.ee_pose_position;
+  const d = e ? Math.hypot(fk.position[0] - e[0], fk.position[1] - e[1], fk.position[2] - e[2]) : NaN;
+  const el = $('arm3d');
+  el.dataset.fkPosition = fk.position.join(',');
+  el.dataset.stampNs = a.stamp_ns;
+  $('arm-note').textContent = 'flange (' + fk.position.map((x) => x.toFixed(3)).join(', ') +
+    ') m; this page\'s kinematics vs the arm server\'s ee_pose: ' + fmt(d * 1000, 3) + ' mm; target ' +
+    (a.target ? '(' + a.target.position.map((x) => x.toFixed(3)).join(', ') + ') m' : '-') +
+    '. Drag to turn the view.';
 }
 
 function server(name, s) {
@@ -95,6 +216,7 @@ function show(s) {
   topics(s.topics);
   server('hand', s.servers.hand);
   server('arm', s.servers.arm);
+  window.teleopView.snapshots += 1;
 
   const h = s.hand;
   $('mode').textContent = h.mode || '-';
@@ -136,7 +258,8 @@ function show(s) {
 
   // Charts are redrawn at most 5 times a second; the numbers above at every event.
   const now = performance.now();
-  if (now - lastDraw >= 200) {
+  const draw = now - lastDraw >= 200;
+  if (draw) {
     lastDraw = now;
     for (const c of jointCharts) {
       c.options.scales.x.min = t - HISTORY_S;
@@ -145,7 +268,11 @@ function show(s) {
     }
     memberships.update('none');
     latency.update('none');
+    latencyHistogram(s);
+    if (histogram) histogram.update('none');
+    timeline(s.servers, s.timeline_window_s || 60);
   }
+  arm(s.arm, draw);
 }
 
 function connect() {
@@ -154,4 +281,15 @@ function connect() {
   events.onmessage = (e) => show(JSON.parse(e.data));
   events.onerror = () => { $('conn').textContent = 'disconnected, retrying'; $('conn').className = 'down'; };
 }
-connect();
+// The model first (the 3-D view needs it), then the stream; without WebGL the rest works.
+fetch('/model').then((r) => r.json()).then((model) => {
+  window.teleopView.model = model;
+  $('arm-model').textContent = model ? model.name + ' (' + model.dof + ' joints, ' +
+                                       model.convention + ' DH; ' + model.source + ')' : 'none';
+  try {
+    if (model) arm3d = Arm3d.create($('arm3d'), model);
+  } catch (e) {
+    $('arm-note').textContent = 'No 3-D view: ' + e.message;
+  }
+}).catch((e) => { $('arm-note').textContent = 'No arm model: ' + e.message; })
+  .finally(connect);

@@ -1,6 +1,7 @@
 // teleop::webview::WebServer without DDS: stalled event streams delay neither the snapshot's
 // ticker (the owner's side) nor other requests, the stream limit holds and frees up after the
-// write timeout, and a missing Chart.js or a taken port are refused at construction.
+// write timeout, a missing Chart.js or three.js or a taken port are refused at construction,
+// and the arm model is served as given.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -26,12 +27,14 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string fake_chart_js() {
+std::string fake_js(const std::string& what) {
   const auto path = std::filesystem::temp_directory_path() /
-                    ("webview-chart-" + std::to_string(getpid()) + ".js");
-  std::ofstream(path) << "/* Chart.js stand-in */\n";
+                    ("webview-" + what + "-" + std::to_string(getpid()) + ".js");
+  std::ofstream(path) << "/* " << what << " stand-in */\n";
   return path.string();
 }
+std::string fake_chart_js() { return fake_js("chart"); }
+std::string fake_three_js() { return fake_js("three"); }
 
 /// A raw client: `GET path`, a tiny receive buffer, and reads only when asked to.
 class Client {
@@ -44,7 +47,8 @@ class Client {
     a.sin_port = htons(static_cast<std::uint16_t>(port));
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     if (connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0) return;
-    const std::string r = "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
+    const std::string r =
+        "GET " + path + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n";
     ok_ = write(fd_, r.data(), r.size()) == static_cast<ssize_t>(r.size());
   }
   ~Client() { close(fd_); }
@@ -74,7 +78,7 @@ class Client {
 TEST(WebServer, StalledStreamsDelayNeitherTheTickerNorOtherRequests) {
   std::atomic<int> calls{0};
   const std::string big(256 * 1024, 'x');  // fills a stalled client's socket buffers at once
-  WebServer server({.chart_js = fake_chart_js()}, [&] {
+  WebServer server({.chart_js = fake_chart_js(), .three_js = fake_three_js()}, [&] {
     ++calls;
     return "{\"n\":" + std::to_string(calls.load()) + ",\"pad\":\"" + big + "\"}";
   });
@@ -115,7 +119,8 @@ TEST(WebServer, StalledStreamsDelayNeitherTheTickerNorOtherRequests) {
 
 TEST(WebServer, WithoutChartJsIsRefusedNamingTheFileAndThePackage) {
   try {
-    WebServer server({.chart_js = "/nonexistent/chart.min.js"}, [] { return std::string("{}"); });
+    WebServer server({.chart_js = "/nonexistent/chart.min.js", .three_js = fake_three_js()},
+                     [] { return std::string("{}"); });
     FAIL() << "constructed without Chart.js";
   } catch (const ResourceError& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/chart.min.js"), std::string::npos);
@@ -123,15 +128,44 @@ TEST(WebServer, WithoutChartJsIsRefusedNamingTheFileAndThePackage) {
   }
 }
 
-TEST(WebServer, APortInUseIsRefused) {
-  WebServer first({.chart_js = fake_chart_js()}, [] { return std::string("{}"); });
+TEST(WebServer, WithoutThreeJsIsRefusedNamingTheFileAndThePackage) {
   try {
-    WebServer second({.port = first.port(), .chart_js = fake_chart_js()},
+    WebServer server({.chart_js = fake_chart_js(), .three_js = "/nonexistent/three.min.js"},
                      [] { return std::string("{}"); });
+    FAIL() << "constructed without three.js";
+  } catch (const ResourceError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/three.min.js"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("libjs-three"), std::string::npos) << e.what();
+  }
+}
+
+TEST(WebServer, ServesThreeJsAndTheArmModelAsGiven) {
+  const std::string model = R"({"name":"test arm","dof":1})";
+  WebServer server({.chart_js = fake_chart_js(), .three_js = fake_three_js(), .model_json = model},
+                   [] { return std::string("{}"); });
+  Client m(server.port(), "/model");
+  const std::string r = m.read_some(1 << 16, 5s);
+  EXPECT_EQ(r.rfind("HTTP/1.1 200", 0), 0u) << r;
+  EXPECT_NE(r.find("application/json"), std::string::npos) << r;
+  EXPECT_EQ(r.substr(r.size() - model.size()), model) << r;
+  Client t(server.port(), "/three.js");
+  const std::string js = t.read_some(1 << 16, 5s);
+  EXPECT_EQ(js.rfind("HTTP/1.1 200", 0), 0u) << js;
+  EXPECT_NE(js.find("three stand-in"), std::string::npos) << js;
+}
+
+TEST(WebServer, APortInUseIsRefused) {
+  WebServer first({.chart_js = fake_chart_js(), .three_js = fake_three_js()},
+                  [] { return std::string("{}"); });
+  try {
+    WebServer second(
+        {.port = first.port(), .chart_js = fake_chart_js(), .three_js = fake_three_js()},
+        [] { return std::string("{}"); });
     FAIL() << "two servers on port " << first.port();
   } catch (const ResourceError& e) {
-    EXPECT_NE(std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("cannot listen on 127.0.0.1:" + std::to_string(first.port())),
+        std::string::npos)
         << e.what();
   }
 }

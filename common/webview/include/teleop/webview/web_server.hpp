@@ -1,6 +1,7 @@
 #pragma once
-// A read-only live view over HTTP (docs/webview.md): the page, Debian's Chart.js, the latest
-// snapshot once (/snapshot) and as server-sent events (/events). GET only: anything else 405.
+// A read-only live view over HTTP (docs/webview.md): the page, Debian's Chart.js and
+// three.js, the arm model (/model), the latest snapshot once (/snapshot) and as server-sent
+// events (/events). GET only: anything else 405.
 //
 // Memory is bounded however long it runs: the server keeps only the latest snapshot (one
 // string, replaced at each tick) and serves at most `max_clients` event streams at once
@@ -17,18 +18,23 @@ namespace teleop::webview {
 
 /// Where Debian's libjs-chart.js installs Chart.js (the UMD build the page loads).
 inline constexpr const char* kDebianChartJs = "/usr/share/javascript/chart.js/chart.min.js";
+/// Where Debian's libjs-three installs three.js (the build that defines the global THREE).
+inline constexpr const char* kDebianThreeJs = "/usr/share/javascript/three/three.min.js";
 
 struct WebServerOptions {
-  std::string bind = "127.0.0.1";       // loopback by default: the page shows the rig
-  int port = 0;                         // 0: any free port (port() says which)
+  std::string bind = "127.0.0.1";         // loopback by default: the page shows the rig
+  int port = 0;                           // 0: any free port (port() says which)
   std::string chart_js = kDebianChartJs;  // read once at construction, served as /chart.js
-  double rate_hz = 20.0;                // snapshots built and pushed per second
-  int max_clients = 8;                  // event streams at once; more get 503
+  std::string three_js = kDebianThreeJs;  // read once at construction, served as /three.js
+  std::string model_json = "null";        // served as /model (arm_model_json(), live.hpp)
+  double rate_hz = 20.0;                  // snapshots built and pushed per second
+  int max_clients = 8;                    // event streams at once; more get 503
 };
 
 class WebServer {
  public:
-  /// Reads Chart.js (ResourceError naming the file and the package when it is missing),
+  /// Reads Chart.js and three.js (ResourceError naming the file and the package when one is
+  /// missing),
   /// binds (ResourceError when the address or port cannot be had), then starts the ticker
   /// and the HTTP threads. `snapshot` returns one JSON document; it is called on the ticker
   /// thread only, `rate_hz` times a second.
@@ -47,8 +53,10 @@ class WebServer {
   std::unique_ptr<Impl> impl_;
 };
 
-/// The page's files as built into the library (common/webview/web/): "/" and "/app.js".
+/// The page's files as built into the library (common/webview/web/): "/", "/app.js" and
+/// "/arm3d.js" (the arm's forward kinematics and its 3-D drawing).
 const std::string& index_html();
 const std::string& app_js();
+const std::string& arm3d_js();
 
 }  // namespace teleop::webview
