@@ -16,7 +16,10 @@
 # --tracker-args "--deadman evdev:/dev/input/by-id/...:KEY_B" (a foot pedal, docs/deadman.md),
 # --tracker-args "--config config/components/camera_tracker.yaml --video FILE" (docs/camera-tracker.md).
 # --http PORT: the monitor serves a live, read-only web view of the run on
-# http://127.0.0.1:PORT/ while the demo runs (docs/webview.md).
+# http://127.0.0.1:PORT/ while the demo runs, the arm drawn as --arm's model (docs/webview.md).
+# Plots beside the report (gnuplot; skipped, saying why, without it): latency_histogram.png
+# (the report's latency histograms) and joint_traces.png (the monitor's --trace: the hand's
+# joints commanded vs measured), with their data (latency_histogram.dat, trace.csv).
 # --secure: DDS Security on every participant (certificates made in BUILD_DIR/security, or
 # --security-dir, if absent; docs/security.md); the summary says whether the run was secured.
 set -euo pipefail
@@ -41,7 +44,7 @@ security_dir=""
 glove_args=()
 tracker_args=()
 http=""
-usage() { sed -n '2,21p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration) duration="$2"; shift 2 ;;
@@ -157,8 +160,11 @@ check_alive() {
 
 echo "demo: domain $domain, ${duration} s, mapping $mapping, hand $hand, arm $arm, QoS ${qos:-built-in default.xml}$([ "$secure" = 0 ] || echo ", secured with $security_dir"); logs in $run_dir"
 monitor_http=()
-[ -n "$http" ] && monitor_http=(--http "$http")
-start monitor "$bin/teleop-monitor" "${common[@]}" --report "$report" "${flow[@]}" "${monitor_http[@]}"
+[ -n "$http" ] && monitor_http=(--http "$http" --arm-model "$TELEOP_ROOT/config/arm/$arm.yaml")
+plot_dir="$(dirname "$report")"
+mkdir -p "$plot_dir"
+trace="$plot_dir/trace.csv"
+start monitor "$bin/teleop-monitor" "${common[@]}" --report "$report" --trace "$trace" "${flow[@]}" "${monitor_http[@]}"
 [ -z "$http" ] || echo "demo: live view on http://127.0.0.1:$http/ while it runs (read-only; docs/webview.md)"
 start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --hand "$hand"
 start hand-server "$bin/teleop-hand-server" "${common[@]}" --hand "$hand"
@@ -242,6 +248,13 @@ for server in hand-server arm-server; do
   grep -o 'injected delay on .*' "$run_dir/$server.log" | sed "s/^/$server: /" || true
 done
 echo "report: $report"
+# The plots, from the monitor's report and trace; an extra: never the run's verdict.
+if [ -s "$report" ] && [ -s "$trace" ]; then
+  python3 "$TELEOP_ROOT/deploy/demo_plots.py" "$report" "$trace" "$plot_dir" 2>&1 ||
+    echo "plots: skipped: drawing them failed (see above)"
+else
+  echo "plots: skipped: no report or no trace from the monitor"
+fi
 echo "logs:   $run_dir"
 if [ "$failed" -ne 0 ]; then echo "demo: FAILED" >&2; exit 1; fi
 echo "demo: OK"

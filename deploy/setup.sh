@@ -13,7 +13,9 @@ RUNTIME=(
   libevdev-dev                              # teleop-tracker --deadman: the kernel's key names
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev  # teleop-tracker --source camera: the band, V4L2 and video files
   libcpp-httplib-dev libjs-chart.js         # teleop-monitor --http: the web view's server, its charts (docs/webview.md)
+  libjs-three                               # teleop-monitor --http: the web view's arm in 3-D (three.js)
   procps bc python3 openssl                 # the deploy scripts; DDS Security certificates
+  gnuplot-nox                               # deploy/demo.sh: its plots beside report.json (skipped without)
 )
 PACKAGES=(
   g++ cmake ninja-build pkg-config mold     # toolchain (mold: the fast linker CMake picks up)
@@ -24,6 +26,7 @@ PACKAGES=(
   libevdev-dev                              # teleop-tracker --deadman: the kernel's key names
   libopencv-core-dev libopencv-imgproc-dev libopencv-videoio-dev  # teleop-tracker --source camera: the band, V4L2 and video files
   libcpp-httplib-dev libjs-chart.js         # teleop-monitor --http: the web view's server, its charts (docs/webview.md)
+  libjs-three                               # teleop-monitor --http: the web view's arm in 3-D (three.js)
   chromium chromium-driver python3-selenium  # tests/browser: the web view in headless Chromium
   procps bc python3 iproute2                # used by the scripts and the two-host test
   cyclonedds-tools gnuplot-nox              # deploy/bench.sh: ddsperf (the outside DDS peer), PNG plots

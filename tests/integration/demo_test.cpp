@@ -1,12 +1,18 @@
 // deploy/demo.sh, as a user runs it (without the install and build steps, which the test
 // build has done): exits 0, prints the summary, and writes a report in which every topic
-// flowed and both robot states carry operator-to-robot latency; with paper 2's gesture
-// mapping on the ADAPT hand too.
+// flowed and both robot states carry operator-to-robot latency, and beside it the plots
+// (valid PNGs, drawn from the run's own report and trace); with paper 2's gesture mapping on
+// the ADAPT hand too.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "support/process.hpp"
 
@@ -14,6 +20,93 @@ namespace teleop::testing {
 namespace {
 
 using namespace std::chrono_literals;
+
+/// A PNG's size from its IHDR chunk, {0, 0} unless the file starts with the PNG signature
+/// and an IHDR.
+std::pair<std::uint32_t, std::uint32_t> png_size(const std::string& path) {
+  const std::string b = slurp(path);
+  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0) {
+    return {0, 0};
+  }
+  const auto be32 = [&](std::size_t i) {
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 4; ++k) v = v << 8 | static_cast<unsigned char>(b[i + k]);
+    return v;
+  };
+  return {be32(16), be32(20)};
+}
+
+/// The demo's plots beside `report`: both PNGs valid, the histogram's data the report's own
+/// counts, the traces' data the monitor's trace of this run, the summary naming each PNG.
+void expect_plots(const std::string& report, const nlohmann::json& r, const std::string& out,
+                  std::size_t joints) {
+  const std::string dir = std::filesystem::path(report).parent_path().string();
+  for (const char* name : {"latency_histogram.png", "joint_traces.png"}) {
+    EXPECT_NE(out.find("plots: " + dir + "/" + name), std::string::npos) << out;
+  }
+  const auto [hw, hh] = png_size(dir + "/latency_histogram.png");
+  EXPECT_EQ(hw, 1000u);
+  EXPECT_EQ(hh, 600u);
+  const auto [tw, th] = png_size(dir + "/joint_traces.png");
+  EXPECT_GE(tw, 640u);
+  EXPECT_GE(th, 400u);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/joint_traces.png.tmp"));
+
+  // latency_histogram.dat: one row per bin (low, high, then a count per topic that carried
+  // latency), the same counts as the report's histograms.
+  std::istringstream dat(slurp(dir + "/latency_histogram.dat"));
+  std::vector<std::string> topics;
+  std::vector<std::vector<std::uint64_t>> rows;
+  for (std::string line; std::getline(dat, line);) {
+    std::istringstream f(line);
+    if (line.rfind("# low_ms high_ms ", 0) == 0) {
+      std::string w;
+      f >> w >> w >> w;
+      while (f >> w) topics.push_back(w);
+    } else if (!line.empty() && line[0] != '#') {
+      double lo = 0, hi = 0;
+      f >> lo >> hi;
+      rows.emplace_back();
+      for (std::uint64_t c = 0; f >> c;) rows.back().push_back(c);
+    }
+  }
+  ASSERT_FALSE(topics.empty()) << slurp(dir + "/latency_histogram.dat");
+  ASSERT_EQ(rows.size(), 30u);
+  std::size_t checked = 0;
+  for (const auto& t : r["topics"]) {
+    const auto& counts = t["latency_histogram"]["counts"];
+    ASSERT_EQ(counts.size(), 32u);
+    std::uint64_t sum = 0;
+    for (const auto& c : counts) sum += c.get<std::uint64_t>();
+    EXPECT_EQ(sum, t["latency_ms"]["count"].get<std::uint64_t>()) << t["topic"];
+    const auto col = std::find(topics.begin(), topics.end(), t["topic"].get<std::string>());
+    if (sum == 0) continue;
+    ASSERT_NE(col, topics.end()) << t["topic"];
+    const auto k = static_cast<std::size_t>(col - topics.begin());
+    for (std::size_t i = 0; i < 30; ++i) {
+      ASSERT_EQ(rows[i].size(), topics.size());
+      EXPECT_EQ(rows[i][k], counts[i + 1].get<std::uint64_t>()) << t["topic"] << " bin " << i;
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 4u) << "commands and states carry latency";
+
+  // trace.csv: the monitor's, with the hand's joints commanded and measured, 20 rows a second.
+  std::istringstream trace(slurp(dir + "/trace.csv"));
+  std::string header;
+  std::getline(trace, header);
+  EXPECT_EQ(header.rfind("t_s,commanded_0,", 0), 0u) << header;
+  EXPECT_NE(header.find(",measured_" + std::to_string(joints - 1) + ",arm_target_x"),
+            std::string::npos)
+      << header;
+  std::size_t n = 0;
+  for (std::string line; std::getline(trace, line); ++n) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 2 * joints + 6) << line;
+  }
+  EXPECT_GT(n, 40u) << "6 s at 20 rows a second, less start-up";
+  EXPECT_NE(out.find(std::to_string(n) + " rows of trace.csv"), std::string::npos)
+      << "the title the plot was drawn with";
+}
 
 TEST(Demo, RunsThePipelineAndReportsEveryTopicWithLatency) {
   TestDomain domain;
@@ -51,6 +144,7 @@ TEST(Demo, RunsThePipelineAndReportsEveryTopicWithLatency) {
   EXPECT_GT(arm["tracking_error_mm"]["count"].get<std::size_t>(), 100u);
   EXPECT_LT(arm["tracking_error_mm"]["p99"].get<double>(), 20.0);  // the synthetic wrist is reachable
   EXPECT_EQ(arm["events"]["refused_commands"].get<std::uint64_t>(), 0u);
+  expect_plots(report, r, out, 13);
 }
 
 TEST(Demo, RunsPaperTwosGestureMappingAndShowsTheGestureShares) {
@@ -89,6 +183,19 @@ TEST(Demo, RunsPaperTwosGestureMappingAndShowsTheGestureShares) {
   ASSERT_TRUE(r["recognition"].contains("progress")) << r["recognition"];
   EXPECT_GT(r["recognition"]["progress"]["max"].get<double>(), 0.5);
   EXPECT_NE(out.find("gesture progress p (hand commands): mean"), std::string::npos) << out;
+  expect_plots(report, r, out, 12);
+}
+
+TEST(Demo, SaysThePlotsWereSkippedWithoutGnuplot) {
+  // The plotter as the demo runs it, with no gnuplot on the PATH: a line saying why, exit 0.
+  Process plots("/usr/bin/env",
+                {"PATH=/nonexistent", "/usr/bin/python3", source_dir() + "/deploy/demo_plots.py",
+                 temp_path("report.json"), temp_path("trace.csv"), temp_path("")});
+  EXPECT_EQ(plots.wait(20s), 0) << plots.stderr_text();
+  EXPECT_NE(plots.stdout_text().find("plots: skipped: gnuplot is missing (Debian gnuplot-nox"),
+            std::string::npos)
+      << plots.stdout_text();
+  EXPECT_FALSE(std::filesystem::exists(temp_path("latency_histogram.png")));
 }
 
 TEST(Demo, RefusesAnUnknownOption) {
