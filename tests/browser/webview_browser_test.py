@@ -70,36 +70,45 @@ def main():
         skip("python3-selenium is not installed (deploy/setup.sh installs it)")
 
     domain, lock = test_domain()
+    # A second domain: a TX90 arm server (standard DH) and a monitor told so, for the page's
+    # kinematics in the other convention.
+    domain2, lock2 = test_domain()
+    tx90 = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config", "arm",
+                        "tx90.yaml")
     work = tempfile.mkdtemp(prefix="teleop-webview-browser-")
     procs = []
 
-    def start(name, *args):
-        err = open(os.path.join(work, name + ".err"), "w")
-        p = subprocess.Popen([os.path.join(bin_dir, name), "--domain", str(domain), *args],
+    def start(name, *args, on=None, log=None):
+        err = open(os.path.join(work, (log or name) + ".err"), "w")
+        p = subprocess.Popen([os.path.join(bin_dir, name), "--domain", str(on or domain), *args],
                              stdout=subprocess.DEVNULL, stderr=err)
         procs.append(p)
         return p
+
+    def logged_port(log):
+        deadline = time.monotonic() + 10
+        while time.monotonic() < deadline:
+            m = re.search(r"web view on http://127\.0\.0\.1:(\d+)/",
+                          open(os.path.join(work, log + ".err")).read())
+            if m:
+                return int(m.group(1))
+            time.sleep(0.05)
+        fail(f"{log} never logged its web view's port")
 
     driver = None
     try:
         for name in ("teleop-hand-sim", "teleop-hand-server", "teleop-arm-server", "teleop-mapper"):
             start(name)
         start("teleop-monitor", "--http", "0")
-        port = None
-        deadline = time.monotonic() + 10
-        while port is None and time.monotonic() < deadline:
-            m = re.search(r"web view on http://127\.0\.0\.1:(\d+)/",
-                          open(os.path.join(work, "teleop-monitor.err")).read())
-            port = int(m.group(1)) if m else None
-            time.sleep(0.05)
-        if port is None:
-            fail("teleop-monitor never logged its web view's port")
-        url = f"http://127.0.0.1:{port}"
-        start("teleop-glove", "--rate", "100", "--duration", "70")
-        start("teleop-tracker", "--rate", "100", "--duration", "70")
+        start("teleop-arm-server", "--config", tx90, on=domain2, log="tx90-arm-server")
+        start("teleop-monitor", "--http", "0", "--arm-model", tx90, on=domain2, log="tx90-monitor")
+        url = f"http://127.0.0.1:{logged_port('teleop-monitor')}"
+        url2 = f"http://127.0.0.1:{logged_port('tx90-monitor')}"
+        start("teleop-glove", "--rate", "100", "--duration", "100")
+        start("teleop-tracker", "--rate", "100", "--duration", "100")
 
-        def snapshot():
-            with urllib.request.urlopen(url + "/snapshot", timeout=5) as r:
+        def snapshot(base=None, path="/snapshot"):
+            with urllib.request.urlopen((base or url) + path, timeout=5) as r:
                 return json.load(r)
 
         # Wait for the pipeline (the hand OK) before the browser starts.
@@ -210,6 +219,35 @@ def main():
             fail(f"the page's forward kinematics is {worst * 1e3:.3f} mm from the arm server's ee_pose")
         spread = max(max(p[i] for p in positions) - min(p[i] for p in positions) for i in range(3))
 
+        # The other convention: the TX90's model from the second monitor, its held pose's
+        # joints and ee_pose from that arm server; the page's kinematics on them.
+        model2 = snapshot(url2, "/model")
+        deadline = time.monotonic() + 15
+        while "ee_pose" not in (s2 := snapshot(url2))["arm"]:
+            if time.monotonic() > deadline:
+                fail(f"the TX90 arm server published no state: {s2['arm']}")
+            time.sleep(0.2)
+        m = driver.execute_script("return Arm3d.forward(arguments[0], arguments[1]).flange",
+                                  model2, s2["arm"]["joints"])
+        w, x, y, z = s2["arm"]["ee_pose"]["orientation"]
+        rot = [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+               [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+               [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+        tx90_mm = 1e3 * max(abs(m[4 * i + 3] - s2["arm"]["ee_pose"]["position"][i]) for i in range(3))
+        tx90_rot = max(abs(m[4 * i + j] - rot[i][j]) for i in range(3) for j in range(3))
+        if model2["convention"] != "standard" or tx90_mm > 1.0 or tx90_rot > 1e-6:
+            fail(f"TX90 ({model2['convention']} DH): the page's flange is {tx90_mm:.6f} mm and "
+                 f"{tx90_rot:.2g} (rotation matrix) from the arm server's ee_pose")
+        # The comparison can fail: a forearm 1 cm longer in the model moves the flange by cm.
+        wrong = json.loads(json.dumps(model2))
+        wrong["joints"][3]["d_m"] += 0.01
+        mw = driver.execute_script("return Arm3d.forward(arguments[0], arguments[1]).flange",
+                                   wrong, s2["arm"]["joints"])
+        wrong_mm = 1e3 * max(abs(mw[4 * i + 3] - s2["arm"]["ee_pose"]["position"][i])
+                             for i in range(3))
+        if wrong_mm < 5.0:
+            fail(f"a wrong model's flange is only {wrong_mm:.3f} mm from ee_pose")
+
         # The latency histogram and the status timeline: data, and it changes.
         def hist_total():
             h = driver.execute_script("return window.teleopView.histogram")
@@ -229,12 +267,12 @@ def main():
         if t2 is None or t2 == t1 or not t2["hand"][-1]["to_s"] > -1.0:
             fail(f"the timeline did not move: {t1} -> {t2}")
         moved = t1["hand"][0]["from_s"] - t2["hand"][0]["from_s"]
-        shown = t2
-        if shown["hand"][-1]["status"] != snapshot()["servers"]["hand"]["status"]:
-            fail(f"the timeline ends {shown['hand'][-1]['status']}, the hand is "
-                 f"{snapshot()['servers']['hand']['status']}")
-        if not shown["arm"]:
+        if not t2["arm"]:
             fail("no arm timeline")
+        # It ends in the hand's status now (the page draws 5 times a second and a loaded
+        # machine flaps between OK and STALE_COMMAND: the same within a few tries).
+        wait_for(lambda: timeline()["hand"][-1]["status"] == snapshot()["servers"]["hand"]["status"],
+                 5, "the timeline to end in the hand's status of /snapshot")
 
         time.sleep(2)  # a few seconds of history in the charts for the picture
         errors = [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"]
@@ -245,8 +283,9 @@ def main():
         print(f"hand-state samples shown {first} -> {second}, hand {hand}, arm "
               f"{text('arm-status')}; 3-D view: {px['drawn']} of {px['width']}x{px['height']} "
               f"pixels drawn, {px['colours']} colours; forward kinematics vs ee_pose: "
-              f"{matched} states, worst {worst * 1e3:.6f} mm, the flange moved over "
-              f"{spread * 1e3:.1f} mm; histogram {h1} -> {h2} hand-state samples, timeline "
+              f"{matched} states, worst {worst * 1e3:.3g} mm, the flange moved over "
+              f"{spread * 1e3:.1f} mm; TX90 held pose {tx90_mm:.3g} mm, rotation {tx90_rot:.1g} (a 1 cm longer forearm: "
+              f"{wrong_mm:.1f} mm); histogram {h1} -> {h2} hand-state samples, timeline "
               f"{len(t1['hand'])} -> {len(t2['hand'])} hand stretches, the first moved back "
               f"{moved:.1f} s; screenshot {screenshot}")
         print("1 passed, 0 failed")
@@ -263,6 +302,7 @@ def main():
             except subprocess.TimeoutExpired:
                 p.kill()
         os.close(lock)
+        os.close(lock2)
         shutil.rmtree(work, ignore_errors=True)
 
 
