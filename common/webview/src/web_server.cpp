@@ -117,7 +117,8 @@ struct WebServer::Impl {
     server.set_error_handler([](const httplib::Request&, httplib::Response& res) {
       if (res.status == 404 && res.body.empty()) {
         res.set_content(
-            "404 not found: /, /app.js, /arm3d.js, /chart.js, /three.js, /model, /snapshot, /events\n",
+            "404 not found: /, /app.js, /arm3d.js, /chart.js, /three.js, /model, /snapshot, "
+            "/events\n",
             "text/plain");
       }
     });
