@@ -980,6 +980,10 @@ int main(int argc, char** argv) {
       }
       model_json = webview::arm_model_json(model, source);
     }
+    // A trace that cannot be written is refused before anything starts.
+    if (!trace_path.empty() && !std::ofstream(trace_path + ".partial", std::ios::trunc)) {
+      throw ConfigError(trace_path + ".partial", "cannot open it for writing (--trace)");
+    }
     nlohmann::json report;
     {
       MonitorComponent monitor({common.domain, common.qos, app::instance_name(common, "monitor")});

@@ -544,7 +544,8 @@ TEST(WebView, OptionsAreChecked) {
         {"--http-bind", "::1"},
         {"--arm-model", "fr3"},
         {"--http", "0", "--arm-model", "/nonexistent/arm.yaml"},
-        {"--http", "0", "--arm-model", "ur5"}}) {
+        {"--http", "0", "--arm-model", "ur5"},
+        {"--trace", "/nonexistent/dir/trace.csv"}}) {
     Process monitor("teleop-monitor", args);
     const auto code = monitor.wait(10s);
     ASSERT_TRUE(code.has_value());
