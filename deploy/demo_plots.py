@@ -9,8 +9,8 @@
 - OUT_DIR/joint_traces.png: the hand's joints, commanded against measured, over the run
   (TRACE, the monitor's --trace CSV).
 
-Prints one line per PNG written ("plots: PATH (what it shows)"), or why none was drawn. gnuplot missing:
-says so and exits 0 (the plots are extras, never the run's verdict). Bad input: exit 1 with
+Prints one line per PNG written ("plots: PATH (what it shows)"), or why none was drawn.
+gnuplot missing: says so and exits 0 (the plots are extras, never the run's verdict). Bad input: exit 1 with
 the file and the reason; nothing half-written (each file is written beside, then renamed).
 """
 import csv
@@ -136,6 +136,10 @@ def main(argv):
             print(f"plots: {png} ({what})")
     except (PlotError, OSError, subprocess.TimeoutExpired) as e:
         print(f"plots: {e}", file=sys.stderr)
+        return 1
+    except (KeyError, TypeError, ValueError) as e:
+        print(f"plots: {report}: not a teleop-monitor report ({type(e).__name__}: {e})",
+              file=sys.stderr)
         return 1
     return 0
 
