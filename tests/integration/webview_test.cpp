@@ -415,9 +415,10 @@ TEST(WebView, TheDemoServesItOnThePortItPrints) {
     port = ntohs(a.sin_port);
     close(fd);
   }
-  Process demo(source_dir() + "/deploy/demo.sh",
-               {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..",
-                "--duration", "5", "--domain", domain.str(), "--http", std::to_string(port)});
+  Process demo(
+      source_dir() + "/deploy/demo.sh",
+      {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..", "--duration",
+       "5", "--domain", domain.str(), "--http", std::to_string(port), "--arm", "tx90"});
   const std::string url = "demo: live view on http://127.0.0.1:" + std::to_string(port) + "/";
   ASSERT_TRUE(eventually([&] { return demo.stdout_text().find(url) != std::string::npos; }, 20s))
       << demo.stdout_text() << demo.stderr_text();
@@ -432,6 +433,10 @@ TEST(WebView, TheDemoServesItOnThePortItPrints) {
     }
     return false;
   }, 20s)) << demo.stdout_text();
+  // The page draws the arm the demo's arm server runs: --arm tx90's file.
+  const auto model = nlohmann::json::parse(request(port, "GET", "/model").body, nullptr, false);
+  EXPECT_EQ(model["name"], "tx90") << model;
+  EXPECT_NE(model["source"].get<std::string>().find("config/arm/tx90.yaml"), std::string::npos);
   ASSERT_EQ(demo.wait(60s), 0) << demo.stdout_text() << demo.stderr_text();
   EXPECT_NE(demo.stdout_text().find("demo: OK"), std::string::npos);
 }
