@@ -28,6 +28,7 @@ PACKAGES=(
   procps bc python3 iproute2                # used by the scripts and the two-host test
   cyclonedds-tools gnuplot-nox              # deploy/bench.sh: ddsperf (the outside DDS peer), PNG plots
   openssl                                   # DDS Security certificates (deploy/security/)
+  cyclonedds-dev                            # tests/ros2: a Cyclone DDS reader of the ROS 2 mode (docs/ros2.md)
   clang-14 libclang-rt-14-dev llvm-14       # deploy/fuzz.sh: libFuzzer and the sanitizer runtimes, llvm-symbolizer
   qemu-system-x86 busybox-static cpio xz-utils zstd can-utils gcc  # vcan tests in a VM (tests/vcan)
 )

@@ -24,3 +24,22 @@ add_library(teleop::idl ALIAS teleop_idl)
 target_include_directories(teleop_idl SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(teleop_idl PUBLIC fastcdr fastrtps)
 set_target_properties(teleop_idl PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The ROS 2 mode's wire types (docs/ros2.md): idl/ros2/teleop_msgs.idl, the topics in the DDS
+# form of ROS 2's teleop_msgs package, generated the same way into a target of their own.
+set(ros2_idl ${CMAKE_CURRENT_SOURCE_DIR}/ros2/teleop_msgs.idl)
+set(ros2_gen_dir ${CMAKE_CURRENT_BINARY_DIR}/generated/teleop/idl/ros2)
+set(ros2_outputs ${ros2_gen_dir}/teleop_msgs.h ${ros2_gen_dir}/teleop_msgs.cxx
+                 ${ros2_gen_dir}/teleop_msgsPubSubTypes.h ${ros2_gen_dir}/teleop_msgsPubSubTypes.cxx)
+add_custom_command(
+  OUTPUT ${ros2_outputs}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${ros2_gen_dir}
+  COMMAND ${FASTDDSGEN} -cs -replace -d ${ros2_gen_dir} ${ros2_idl}
+  DEPENDS ${ros2_idl}
+  COMMENT "fastddsgen ros2/teleop_msgs.idl"
+  VERBATIM)
+add_library(teleop_idl_ros2 STATIC ${ros2_outputs})
+add_library(teleop::idl_ros2 ALIAS teleop_idl_ros2)
+target_include_directories(teleop_idl_ros2 SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(teleop_idl_ros2 PUBLIC fastcdr fastrtps)
+set_target_properties(teleop_idl_ros2 PROPERTIES POSITION_INDEPENDENT_CODE ON)

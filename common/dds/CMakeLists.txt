@@ -12,4 +12,4 @@ add_library(teleop_dds STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/default_qos.cpp)
 add_library(teleop::dds ALIAS teleop_dds)
 target_include_directories(teleop_dds PUBLIC include)
-target_link_libraries(teleop_dds PUBLIC teleop::idl teleop::core fastrtps PRIVATE teleop::warnings)
+target_link_libraries(teleop_dds PUBLIC teleop::idl teleop::ros2 teleop::core fastrtps PRIVATE teleop::warnings)

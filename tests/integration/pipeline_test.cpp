@@ -1,7 +1,7 @@
 // The real executables over real Fast DDS on this machine: hand state follows glove input,
 // arm state follows wrist input, origin stamps preserved, no gaps at 100 Hz. Parameterised
 // over the shared-memory transport and UDPv4 only (both with data-sharing off, so the
-// transport under test is the one that carries the samples).
+// transport under test is the one that carries the samples), and the ROS 2 mode's wire types.
 
 #include <gtest/gtest.h>
 
@@ -167,7 +167,9 @@ TEST_P(PipelineTest, ArmStateFollowsWristWithOriginStampsAndNoGaps) {
 
 INSTANTIATE_TEST_SUITE_P(Transports, PipelineTest,
                          ::testing::Values(Transport{"SharedMemory", "shm_only.xml"},
-                                           Transport{"UDPv4", "udp_only.xml"}),
+                                           Transport{"UDPv4", "udp_only.xml"},
+                                           // Every component in the ROS 2 mode (docs/ros2.md).
+                                           Transport{"Ros2", "ros2.xml"}),
                          [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace

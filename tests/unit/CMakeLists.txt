@@ -57,6 +57,7 @@ teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_security SOURCES dds/security_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_ownership SOURCES dds/ownership_test.cpp LIBS teleop::dds)
+teleop_test(unit_dds_ros2_mode SOURCES dds/ros2_mode_test.cpp LIBS teleop::dds)
 
 # csv
 teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
@@ -129,3 +130,6 @@ teleop_test(unit_camera_frame_source SOURCES camera/frame_source_test.cpp LIBS t
 # webview
 teleop_test(unit_webview_web_server SOURCES webview/web_server_test.cpp LIBS teleop::webview
             TIMEOUT 60)
+
+# ros2 (docs/ros2.md)
+teleop_test(unit_ros2_convert SOURCES ros2/convert_test.cpp LIBS teleop::ros2)

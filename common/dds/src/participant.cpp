@@ -4,9 +4,11 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <string_view>
 
@@ -87,6 +89,10 @@ Participant::Participant(const ParticipantOptions& options) {
                                            kParticipantProfile, qos) == ReturnCode_t::RETCODE_OK;
   if (!options.name.empty()) qos.name(options.name);
   security_ = inspect_security(qos, qos_source_ + ": participant profile " + kParticipantProfile);
+  ros2_ = ros2_mode(qos, qos_source_ + ": participant profile " + kParticipantProfile);
+  if (ros2_) {
+    log::info("ROS 2 mode: topics rt/teleop/..., types teleop_msgs::msg::dds_::*_ (docs/ros2.md)");
+  }
   log::info("security: ", security_.description);
   if (!security_.secured &&
       (!security_.auth.empty() || !security_.access.empty() || !security_.crypto.empty())) {
@@ -114,6 +120,25 @@ Participant::Participant(const ParticipantOptions& options) {
     destroy();
     throw ConfigError(qos_source_, missing + " (" + kExpectedProfiles + ")");
   }
+}
+
+bool ros2_mode(const fdds::DomainParticipantQos& qos, const std::string& source) {
+  const auto parse = [](std::string_view v) -> std::optional<bool> {
+    if (v == "1" || v == "true" || v == "on") return true;
+    if (v == "0" || v == "false" || v == "off") return false;
+    return std::nullopt;
+  };
+  constexpr const char* kExpected = "1, true or on; 0, false or off";
+  if (const char* env = std::getenv("TELEOP_ROS2"); env != nullptr) {
+    if (const std::optional<bool> on = parse(env)) return *on;
+    throw ConfigError("environment", "TELEOP_ROS2", env, kExpected);
+  }
+  for (const auto& p : qos.properties().properties()) {
+    if (p.name() != "teleop.ros2") continue;
+    if (const std::optional<bool> on = parse(p.value())) return *on;
+    throw ConfigError(source, "teleop.ros2", p.value(), kExpected);
+  }
+  return false;
 }
 
 SecurityInfo inspect_security(const fdds::DomainParticipantQos& qos, const std::string& source) {

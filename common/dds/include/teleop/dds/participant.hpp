@@ -8,6 +8,10 @@
 // DDS Security is switched on by the participant profile's dds.sec.* properties
 // (deploy/security/, docs/security.md); the participant logs at start which plugins are
 // active, since Fast DDS 2.9 reports a failed authentication to no listener.
+// The ROS 2 mode (docs/ros2.md; the participant profile's teleop.ros2 property or the
+// environment's TELEOP_ROS2) puts every topic on the wire as ROS 2 does: DDS topic
+// "rt/teleop/hand/state" of type teleop_msgs::msg::dds_::HandState_. Writers and readers
+// convert at the boundary (teleop/ros2/convert.hpp); components see the project's types.
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -38,6 +42,7 @@
 #include "teleop/dds/delay_line.hpp"
 #include "teleop/dds/ownership.hpp"
 #include "teleop/dds/topics.hpp"
+#include "teleop/ros2/convert.hpp"
 
 namespace teleop::dds {
 
@@ -56,6 +61,11 @@ struct SecurityInfo {
   bool secured = false;              // all three plugins set
   std::string description;           // "off" or "auth=X, access=Y, crypto=Z (identity URI)"
 };
+
+/// Whether the ROS 2 mode is on: the environment's TELEOP_ROS2 when set ("1", "true", "on" or
+/// "0", "false", "off"), else the participant profile's teleop.ros2 property (the same
+/// values), else off. @throws ConfigError naming the variable or `source` and the property.
+bool ros2_mode(const fdds::DomainParticipantQos& qos, const std::string& source);
 
 /// Reads the dds.sec.* properties of `qos` and checks that every file:// URI they name is a
 /// readable file. @throws ConfigError naming `source`, the property and the file.
@@ -84,6 +94,12 @@ class Participant {
   bool secured() const { return security_.secured; }
   /// "off", or "auth=..., access=..., crypto=..." and the identity certificate.
   const std::string& security() const { return security_.description; }
+  /// The ROS 2 mode is on (ros2_mode()): topics "rt/..." of teleop_msgs types.
+  bool ros2() const { return ros2_; }
+  /// The DDS topic of the project's topic `name`: `name`, or "rt/" + `name` in the ROS 2 mode.
+  std::string wire_topic(const std::string& name) const {
+    return ros2_ ? ros2::ros_topic_name(name) : name;
+  }
 
  private:
   fdds::DomainParticipant* participant_ = nullptr;
@@ -93,6 +109,7 @@ class Participant {
   std::mutex mutex_;
   std::string qos_source_;
   SecurityInfo security_;
+  bool ros2_ = false;
   void destroy();
 };
 
@@ -105,14 +122,19 @@ struct EndpointCounters {
 };
 
 /// A typed DataWriter. write() is thread-safe (Fast DDS serialises).
+/// In the ROS 2 mode it writes each sample as its teleop_msgs type.
 template <typename PubSubType>
 class Writer {
  public:
   using Sample = typename PubSubType::type;
 
   Writer(Participant& participant, const TopicSpec<PubSubType>& spec)
-      : participant_(participant), listener_(counters_) {
-    fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
+      : participant_(participant), listener_(counters_), name_(spec.name),
+        ros2_(participant.ros2()) {
+    using RosPubSubType = typename ros2::RosType<Sample>::PubSubType;
+    fdds::Topic* topic = participant.topic(
+        participant.wire_topic(spec.name),
+        ros2_ ? fdds::TypeSupport(new RosPubSubType()) : fdds::TypeSupport(new PubSubType()));
     writer_ = participant.publisher()->create_datawriter(topic, participant.writer_qos(spec.name),
                                                          &listener_);
     if (writer_ == nullptr) {
@@ -128,8 +150,19 @@ class Writer {
   Writer(const Writer&) = delete;
   Writer& operator=(const Writer&) = delete;
 
-  /// Publishes `sample`; false when the middleware refused it.
-  [[nodiscard]] bool write(Sample& sample) { return writer_->write(&sample); }
+  /// Publishes `sample`; false when the middleware refused it, or, in the ROS 2 mode, when it
+  /// has no ROS form (a stamp outside builtin_interfaces/Time; logged once).
+  [[nodiscard]] bool write(Sample& sample) {
+    if (!ros2_) return writer_->write(&sample);
+    ros2::RosSample<Sample> ros;
+    if (const std::string e = ros2::to_ros(sample, ros); !e.empty()) {
+      if (!refusal_logged_.exchange(true)) {
+        log::warn(name_, ": a sample not written in the ROS 2 mode: ", e);
+      }
+      return false;
+    }
+    return writer_->write(&ros);
+  }
   /// Waits up to `timeout_ns` until every matched reliable reader acknowledged what was
   /// written: a source that ends (a replay, a bounded run) calls it before it is destroyed,
   /// so that its last samples are not lost with it. False on timeout.
@@ -161,6 +194,9 @@ class Writer {
   Participant& participant_;
   EndpointCounters counters_;
   Listener listener_;
+  const char* name_;
+  bool ros2_;
+  std::atomic<bool> refusal_logged_{false};
   fdds::DataWriter* writer_ = nullptr;
 };
 
@@ -172,7 +208,9 @@ struct ReaderOptions {
 
 /// A typed DataReader that calls `on_sample` for every valid sample: on a Fast DDS thread,
 /// or, when the profile injects delay, on the delay line's thread when the sample is due.
-/// Either way one thread at a time.
+/// Either way one thread at a time. In the ROS 2 mode it reads the teleop_msgs type and
+/// converts; a sample that does not convert (an enum value the project does not define, a
+/// nanosec of a second or more) is dropped, counted (rejected()) and logged the first time.
 template <typename PubSubType>
 class Reader {
  public:
@@ -213,11 +251,16 @@ class Reader {
       log::info(spec.name, ": injecting ", policy.describe());
       listener_.emplace(
           counters_, *follower_,
-          [line = delay_line_.get()](const Sample& s, const SampleMeta& m) { line->push(s, m); });
+          [line = delay_line_.get()](const Sample& s, const SampleMeta& m) { line->push(s, m); },
+          spec.name, participant.ros2());
     } else {
-      listener_.emplace(counters_, *follower_, std::move(deliver));
+      listener_.emplace(counters_, *follower_, std::move(deliver), spec.name, participant.ros2());
     }
-    fdds::Topic* topic = participant.topic(spec.name, fdds::TypeSupport(new PubSubType()));
+    using RosPubSubType = typename ros2::RosType<Sample>::PubSubType;
+    fdds::Topic* topic = participant.topic(participant.wire_topic(spec.name),
+                                           participant.ros2()
+                                               ? fdds::TypeSupport(new RosPubSubType())
+                                               : fdds::TypeSupport(new PubSubType()));
     reader_ = participant.subscriber()->create_datareader(topic, qos, &*listener_);
     if (reader_ == nullptr) {
       throw ResourceError(std::string("cannot create the DataReader of ") + spec.name +
@@ -233,6 +276,8 @@ class Reader {
 
   int matched() const { return counters_.matched.load(); }
   const EndpointCounters& counters() const { return counters_; }
+  /// ROS 2 mode: samples dropped because they do not convert to the project's type.
+  std::uint64_t rejected() const { return listener_->rejected(); }
   /// The writer whose samples the component is given, and the matched writers it ignores.
   FollowedWriter followed() const { return follower_->snapshot(); }
   /// The reader's ownership QoS is EXCLUSIVE (the command topics' profiles set it).
@@ -246,16 +291,26 @@ class Reader {
  private:
   class Listener : public fdds::DataReaderListener {
    public:
-    Listener(EndpointCounters& c, WriterFollower& f, Callback cb)
-        : c_(c), follower_(f), cb_(std::move(cb)) {}
+    Listener(EndpointCounters& c, WriterFollower& f, Callback cb, const char* name, bool ros2)
+        : c_(c), follower_(f), cb_(std::move(cb)), name_(name), ros2_(ros2) {}
     void on_data_available(fdds::DataReader* reader) override {
       fdds::SampleInfo info;
-      while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+      void* into = ros2_ ? static_cast<void*>(&ros_sample_) : static_cast<void*>(&sample_);
+      while (reader->take_next_sample(into, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
+        if (ros2_) {
+          if (const std::string e = ros2::from_ros(ros_sample_, sample_); !e.empty()) {
+            if (rejected_.fetch_add(1) == 0) {
+              log::warn(name_, ": a ROS 2 sample dropped: ", e);
+            }
+            continue;
+          }
+        }
         cb_(sample_, SampleMeta{to_ns(info.source_timestamp), to_ns(info.reception_timestamp),
                                 to_id(info.publication_handle)});
       }
     }
+    std::uint64_t rejected() const { return rejected_.load(); }
     void on_subscription_matched(fdds::DataReader*,
                                  const fdds::SubscriptionMatchedStatus& s) override {
       c_.matched = s.current_count;
@@ -288,7 +343,11 @@ class Reader {
     EndpointCounters& c_;
     WriterFollower& follower_;
     Callback cb_;
+    const char* name_;
+    bool ros2_;
+    std::atomic<std::uint64_t> rejected_{0};
     Sample sample_;  // reused: take_next_sample runs on one listener thread
+    ros2::RosSample<Sample> ros_sample_;  // the ROS 2 mode's, likewise
   };
 
   Participant& participant_;

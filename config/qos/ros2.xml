@@ -1,0 +1,169 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  teleop-dds in the ROS 2 mode (docs/ros2.md): config/qos/default.xml with two changes.
+   1. The participant property teleop.ros2 = true: every topic goes on the wire as ROS 2
+      does (rt/teleop/hand/state, teleop_msgs::msg::dds_::HandState_).
+   2. SHARED ownership on the command topics: ROS 2 has no ownership QoS and its
+      subscriptions are all SHARED, which an EXCLUSIVE writer does not match; with this file
+      `ros2 topic echo` and `ros2 bag record` see teleop/hand/command and teleop/arm/command
+      too. The servers then follow the first command writer until it is silent (docs/qos.md:
+      ownership) and warn so at start. To keep exclusive ownership, run with default.xml and
+      TELEOP_ROS2=1: ROS 2 tools then see every topic but the two command topics.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <!-- UDPv4 only, data-sharing off on every writer and reader: Fast DDS 2.9's shared-memory
+         transport and data-sharing lock inter-process mutexes, and a process SIGKILLed while
+         it holds one leaves it locked: the other processes on the host then abort about 2 s
+         later ("Interprocess mutex timeout when locking"), a robot server among them
+         (docs/qos.md). -->
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>teleop_transport</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="teleop_participant" is_default_profile="true">
+      <rtps>
+        <propertiesPolicy>
+          <properties>
+            <property><name>teleop.ros2</name><value>true</value></property>
+          </properties>
+        </propertiesPolicy>
+        <builtin>
+          <discovery_config>
+            <!-- Announce quickly at start so the pipeline matches within a second. -->
+            <initialAnnouncements>
+              <count>10</count>
+              <period><sec>0</sec><nanosec>50000000</nanosec></period>
+            </initialAnnouncements>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+        <userTransports><transport_id>teleop_transport</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+      </rtps>
+    </participant>
+
+    <!-- Operator streams (100 Hz to 1 kHz): reliable on a healthy link, but only the
+         newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
+    <data_writer profile_name="teleop_default_writer" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop_default_reader" is_default_profile="true">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <!-- Command topics: SHARED ownership, as every ROS 2 subscription has (see the top). -->
+    <data_writer profile_name="teleop/hand/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <ownership><kind>SHARED</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_writer profile_name="teleop/arm/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <ownership><kind>SHARED</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <!-- A stream of 100 Hz or more offers a sample every 50 ms at least. -->
+        <deadline><period><sec>0</sec><nanosec>50000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+          <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
+        </liveliness>
+      </qos>
+    </data_writer>
+
+    <data_reader profile_name="teleop/hand/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <!-- SHARED: the server follows the first writer until it is silent (docs/qos.md). -->
+        <ownership><kind>SHARED</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+
+    <data_reader profile_name="teleop/arm/command">
+      <topic>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
+      </topic>
+      <qos>
+        <!-- SHARED: the server follows the first writer until it is silent (docs/qos.md). -->
+        <ownership><kind>SHARED</kind></ownership>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+        <durability><kind>VOLATILE</kind></durability>
+        <!-- Readers notice a stream that stops for 100 ms (deadline) or a writer whose
+             process is gone for 1 s (liveliness). -->
+        <deadline><period><sec>0</sec><nanosec>100000000</nanosec></period></deadline>
+        <liveliness>
+          <kind>AUTOMATIC</kind>
+          <lease_duration><sec>1</sec></lease_duration>
+        </liveliness>
+      </qos>
+    </data_reader>
+  </profiles>
+</dds>
