@@ -3,8 +3,8 @@
 #    field by field; ros2_check_interfaces_selftest: the checker finds each way of breaking them.
 #  - ros2_cyclone: a Cyclone DDS reader, its types compiled by idlc from IDL that
 #    msg_to_idl.py derives from the .msg files, receives every topic from the project's
-#    writers and the real components in the ROS 2 mode. Without cyclonedds-dev it exits 77
-#    (SKIPPED), never passes.
+#    writers and the real components in the ROS 2 mode, and publishes glove samples to the
+#    project's reader. Without cyclonedds-dev it exits 77 (SKIPPED), never passes.
 if(EXISTS /usr/bin/python3)
   set(ros2_python3 /usr/bin/python3)
 else()
@@ -52,15 +52,15 @@ add_custom_command(
   DEPENDS ${cyc_dir}/teleop_msgs_ros.idl
   COMMENT "idlc teleop_msgs_ros.idl"
   VERBATIM)
-add_executable(teleop-test-cyclone-reader cyclone_reader.c ${cyc_dir}/teleop_msgs_ros.c)
-target_include_directories(teleop-test-cyclone-reader PRIVATE ${cyc_dir})
-target_link_libraries(teleop-test-cyclone-reader PRIVATE CycloneDDS::ddsc)
-set_target_properties(teleop-test-cyclone-reader PROPERTIES
+add_executable(teleop-test-cyclone-peer cyclone_peer.c ${cyc_dir}/teleop_msgs_ros.c)
+target_include_directories(teleop-test-cyclone-peer PRIVATE ${cyc_dir})
+target_link_libraries(teleop-test-cyclone-peer PRIVATE CycloneDDS::ddsc)
+set_target_properties(teleop-test-cyclone-peer PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 teleop_test(ros2_cyclone SOURCES cyclone_test.cpp LIBS teleop_test_support teleop::dds
             TIMEOUT 90 COST 90 LABELS ros2 PROPERTIES PROCESSORS 2)  # seven processes at 100 Hz
-add_dependencies(ros2_cyclone teleop-test-cyclone-reader teleop-glove teleop-tracker
+add_dependencies(ros2_cyclone teleop-test-cyclone-peer teleop-glove teleop-tracker
                  teleop-mapper teleop-hand-server teleop-hand-sim teleop-arm-server)
 target_compile_definitions(ros2_cyclone PRIVATE
-  TELEOP_CYCLONE_READER="$<TARGET_FILE:teleop-test-cyclone-reader>")
+  TELEOP_CYCLONE_PEER="$<TARGET_FILE:teleop-test-cyclone-peer>")

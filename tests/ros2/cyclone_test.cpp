@@ -1,10 +1,13 @@
-// The ROS 2 mode as a ROS 2 node's Cyclone DDS middleware sees it: teleop-test-cyclone-reader
+// The ROS 2 mode as a ROS 2 node's Cyclone DDS middleware sees it: teleop-test-cyclone-peer
 // (Cyclone DDS, types compiled by idlc from the .msg files, no project code) subscribes to
 // every rt/teleop/... topic with the default ROS 2 QoS.
 //  1. The project's writers in the ROS 2 mode publish a known sample on each of the seven
 //     topics: the reader receives each, every field of the ROS form as expected.
 //  2. The real components in the ROS 2 mode run the pipeline: the reader receives the six
 //     pipeline topics, with stamps, sequence numbers and origin stamps that agree.
+//  3. The other way: glove samples that teleop-test-cyclone-peer publishes as a ROS 2 node
+//     would reach the project's reader, every field as sent, and one with an undefined
+//     model is dropped and counted; a publisher with ROS 2's default QoS does not match.
 
 #include <gtest/gtest.h>
 
@@ -12,7 +15,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <atomic>
 #include <map>
+#include <mutex>
 #include <set>
 #include <sstream>
 #include <string>
@@ -141,7 +146,7 @@ TEST_F(CycloneTest, ProjectWritersReachCycloneWithEveryFieldOnEveryTopic) {
   TestDomain domain;
   dds::Participant participant({domain.id(), qos, "ros2-cyclone-test"});
   ASSERT_TRUE(participant.ros2()) << "config/qos/ros2.xml's teleop.ros2 property";
-  Process reader(TELEOP_CYCLONE_READER, {"--domain", domain.str()});
+  Process reader(TELEOP_CYCLONE_PEER, {"--domain", domain.str()});
 
   // Stamps on both sides of a second and of the epoch, every enum at a value of its own.
   const std::int64_t now = realtime_ns();
@@ -320,7 +325,7 @@ TEST_F(CycloneTest, RealComponentsInTheRos2ModeReachCyclone) {
     extra.back() = qos;
     return extra;
   };
-  Process reader(TELEOP_CYCLONE_READER, {"--domain", domain.str()});
+  Process reader(TELEOP_CYCLONE_PEER, {"--domain", domain.str()});
   Process sim("teleop-hand-sim", with({}));
   Process hand_server("teleop-hand-server", with({}));
   Process arm_server("teleop-arm-server", with({}));
@@ -407,6 +412,59 @@ TEST_F(CycloneTest, RealComponentsInTheRos2ModeReachCyclone) {
     }
   }
   EXPECT_GE(arm_traced, 100u) << "arm states naming a command the reader received";
+}
+
+TEST_F(CycloneTest, GloveSamplesFromCycloneReachTheProjectsReader) {
+  TestDomain domain;
+  dds::Participant participant({domain.id(), qos, "ros2-cyclone-test"});
+  std::mutex mutex;
+  std::vector<GloveSample> received;
+  dds::Reader<GloveSamplePubSubType> reader(
+      participant, dds::kGlove, [&](const GloveSample& s, const dds::SampleMeta&) {
+        const std::lock_guard lock(mutex);
+        received.push_back(s);
+      });
+  constexpr int kSent = 50;  // the last with model 9, which no constant names
+  Process peer(TELEOP_CYCLONE_PEER, {"--domain", domain.str(), "--publish-glove", std::to_string(kSent)});
+  ASSERT_EQ(peer.wait(20s), 0) << peer.stdout_text() << peer.stderr_text();
+  EXPECT_TRUE(eventually([&] { return reader.rejected() >= 1; }, 5s));
+  EXPECT_EQ(reader.rejected(), 1u) << "the sample of model 9";
+
+  std::map<std::uint64_t, Fields> sent;
+  for (const Line& l : parse(peer.stdout_text())) {
+    if (l.topic == "sent") sent[std::stoull(l.fields.at("seq"))] = l.fields;
+  }
+  ASSERT_EQ(sent.size(), static_cast<std::size_t>(kSent));
+  const std::lock_guard lock(mutex);
+  // Volatile: what was sent before the project's side of the match is not delivered.
+  EXPECT_GE(received.size(), static_cast<std::size_t>(kSent) - 10);
+  for (const GloveSample& g : received) {
+    ASSERT_TRUE(sent.count(g.header().seq())) << g.header().seq();
+    EXPECT_NE(g.header().seq(), static_cast<std::uint64_t>(kSent - 1)) << "model 9 delivered";
+    Fields e;
+    expect_header(e, g.header());
+    e["header.frame_id"] = "\"glove_frame\"";  // not carried: the project's header has none
+    e["model"] = std::to_string(static_cast<int>(g.model()));
+    e["values"] = list(g.values());
+    e["performed"] = std::to_string(g.performed());
+    EXPECT_EQ(e, sent.at(g.header().seq())) << "glove sample " << g.header().seq();
+  }
+}
+
+TEST_F(CycloneTest, APublisherWithRos2DefaultQosDoesNotMatchTheProjectsReader) {
+  // The project's readers request a deadline and a liveliness lease, which ROS 2's default
+  // publisher QoS does not offer (docs/ros2.md).
+  TestDomain domain;
+  dds::Participant participant({domain.id(), qos, "ros2-cyclone-test"});
+  std::atomic<int> received{0};
+  dds::Reader<GloveSamplePubSubType> reader(
+      participant, dds::kGlove, [&](const GloveSample&, const dds::SampleMeta&) { ++received; });
+  Process peer(TELEOP_CYCLONE_PEER,
+               {"--domain", domain.str(), "--publish-glove", "5", "--ros-default-qos"});
+  EXPECT_EQ(peer.wait(20s), 3) << peer.stdout_text() << peer.stderr_text();
+  EXPECT_EQ(peer.stdout_text(), "no reader matched\n");
+  EXPECT_EQ(reader.matched(), 0);
+  EXPECT_EQ(received.load(), 0);
 }
 
 }  // namespace

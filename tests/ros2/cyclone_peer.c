@@ -1,13 +1,20 @@
-/* A Cyclone DDS reader of teleop-dds's ROS 2 mode, subscribing as ROS 2's Cyclone DDS
- * middleware layer (rmw_cyclonedds) does with the default ROS 2 QoS (reliable, volatile,
- * keep last 10): DDS topics rt/teleop/... of the types that msg_to_idl.py derives from
+/* A Cyclone DDS peer of teleop-dds's ROS 2 mode, a stand-in for a ROS 2 node on Cyclone DDS
+ * (rmw_cyclonedds): DDS topics rt/teleop/... of the types that msg_to_idl.py derives from
  * the .msg files of ros2/teleop_msgs, compiled by Cyclone's idlc. No teleop-dds code.
  *
- * Prints one line per sample received: the DDS topic, then every field as name=value
- * (doubles with 17 significant digits, sequences comma-separated, strings in quotes).
- * Prints "ready" once its readers exist; runs until SIGINT/SIGTERM or --duration.
+ * By default a reader of every topic with the default ROS 2 QoS (reliable, volatile, keep
+ * last 10): prints one line per sample received, the DDS topic, then every field as
+ * name=value (doubles with 17 significant digits, sequences comma-separated, strings in
+ * quotes). Prints "ready" once its readers exist; runs until SIGINT/SIGTERM or --duration.
  *
- *   teleop-test-cyclone-reader [--domain N] [--duration S]
+ * --publish-glove N: instead a writer of N samples on rt/teleop/glove at 100 Hz, the last
+ * one with a model no constant names; each printed as "sent" and its fields as above. It
+ * offers the QoS the project's readers request (a 50 ms deadline, a 1 s liveliness lease);
+ * with --ros-default-qos it offers ROS 2's default publisher QoS instead (neither). Exit 3
+ * when no reader matched within 5 s.
+ *
+ *   teleop-test-cyclone-peer [--domain N] [--duration S]
+ *   teleop-test-cyclone-peer [--domain N] --publish-glove N [--ros-default-qos]
  */
 #include <errno.h>
 #include <signal.h>
@@ -131,10 +138,75 @@ static struct topic topics[] = {
 
 static int usage(FILE *to, int code) {
   fprintf(to,
-          "usage: teleop-test-cyclone-reader [--domain N] [--duration S]\n"
+          "usage: teleop-test-cyclone-peer [--domain N] [--duration S]\n"
+          "       teleop-test-cyclone-peer [--domain N] --publish-glove N [--ros-default-qos]\n"
           "Subscribes with Cyclone DDS to every rt/teleop/... topic of teleop-dds's ROS 2 mode\n"
-          "(ROS 2 default QoS) and prints each sample received as one line on stdout.\n");
+          "(ROS 2 default QoS) and prints each sample received as one line on stdout; or\n"
+          "publishes N glove samples (the last with an undefined model) and prints each.\n");
   return code;
+}
+
+static int publish_glove(dds_entity_t participant, long count, int ros_default_qos) {
+  dds_qos_t *qos = dds_create_qos();
+  dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+  if (!ros_default_qos) {
+    dds_qset_deadline(qos, DDS_MSECS(50));
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(1));
+  }
+  const dds_entity_t topic = dds_create_topic(
+      participant, &teleop_msgs_msg_dds__GloveSample__desc, "rt/teleop/glove", NULL, NULL);
+  const dds_entity_t writer = topic < 0 ? topic : dds_create_writer(participant, topic, qos, NULL);
+  dds_delete_qos(qos);
+  if (writer < 0) {
+    fprintf(stderr, "cannot create the writer of rt/teleop/glove: %s\n", dds_strretcode(-writer));
+    return 1;
+  }
+  const dds_time_t give_up = dds_time() + DDS_SECS(5);
+  dds_publication_matched_status_t st;
+  for (;;) {
+    if (dds_get_publication_matched_status(writer, &st) == 0 && st.current_count > 0) break;
+    if (stop_requested || dds_time() > give_up) {
+      printf("no reader matched\n");
+      fflush(stdout);
+      return 3;
+    }
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  printf("matched\n");
+  dds_sleepfor(DDS_MSECS(300));  /* the reader's side of the match */
+  double values[3];
+  for (long i = 0; i < count && !stop_requested; ++i) {
+    teleop_msgs_msg_dds__GloveSample_ s;
+    memset(&s, 0, sizeof s);
+    s.header.stamp.sec = 1700000000 + (int32_t)i;
+    s.header.stamp.nanosec = (uint32_t)(1000 * i + 7);
+    s.header.frame_id = "glove_frame";
+    s.seq = (uint64_t)i;
+    s.origin_stamp_ns = -5 - i;
+    snprintf(s.source, sizeof s.source, "cyclone@test");
+    s.model = i == count - 1 ? 9 : (uint8_t)(i % 2);
+    values[0] = 0.5 * (double)i;
+    values[1] = -1.0 / (double)(i + 1);
+    values[2] = 1e-9 * (double)i;
+    s.values._buffer = values;
+    s.values._length = s.values._maximum = 3;
+    s.values._release = false;
+    s.performed = (int32_t)i - 1;
+    const dds_return_t rc = dds_write(writer, &s);
+    if (rc != 0) {
+      fprintf(stderr, "dds_write: %s\n", dds_strretcode(-rc));
+      return 1;
+    }
+    printf("sent");
+    print_glove(&s);
+    printf("\n");
+    fflush(stdout);
+    dds_sleepfor(DDS_MSECS(10));
+  }
+  dds_wait_for_acks(writer, DDS_SECS(2));
+  return 0;
 }
 
 static int parse_number(const char *text, long lo, long hi, long *out) {
@@ -147,7 +219,8 @@ static int parse_number(const char *text, long lo, long hi, long *out) {
 }
 
 int main(int argc, char **argv) {
-  long domain = 0, duration = 0;
+  long domain = 0, duration = 0, publish = 0;
+  int ros_default_qos = 0;
   for (int i = 1; i < argc; ++i) {
     if (strcmp(argv[i], "--help") == 0) return usage(stdout, 0);
     if (strcmp(argv[i], "--domain") == 0 && i + 1 < argc) {
@@ -160,10 +233,21 @@ int main(int argc, char **argv) {
         fprintf(stderr, "--duration: got %s, expected seconds in [1, 86400]\n", argv[i]);
         return 2;
       }
+    } else if (strcmp(argv[i], "--publish-glove") == 0 && i + 1 < argc) {
+      if (!parse_number(argv[++i], 1, 100000, &publish)) {
+        fprintf(stderr, "--publish-glove: got %s, expected a sample count in [1, 100000]\n", argv[i]);
+        return 2;
+      }
+    } else if (strcmp(argv[i], "--ros-default-qos") == 0) {
+      ros_default_qos = 1;
     } else {
       fprintf(stderr, "unknown argument %s\n", argv[i]);
       return usage(stderr, 2);
     }
+  }
+  if (ros_default_qos && publish == 0) {
+    fprintf(stderr, "--ros-default-qos applies to --publish-glove only\n");
+    return 2;
   }
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
@@ -172,6 +256,11 @@ int main(int argc, char **argv) {
   if (participant < 0) {
     fprintf(stderr, "dds_create_participant: %s\n", dds_strretcode(-participant));
     return 1;
+  }
+  if (publish > 0) {
+    const int rc = publish_glove(participant, publish, ros_default_qos);
+    dds_delete(participant);
+    return rc;
   }
   /* The default QoS of a ROS 2 subscription (rmw_qos_profile_default). */
   dds_qos_t *qos = dds_create_qos();
