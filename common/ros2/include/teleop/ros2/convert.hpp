@@ -31,25 +31,25 @@ using RosTime = builtin_interfaces::msg::dds_::Time_;
 std::string ros_topic_name(const std::string& topic);
 
 /// stamp_ns -> Time (floor division). Error when the seconds do not fit an int32.
-std::string to_ros_time(std::int64_t stamp_ns, RosTime& out);
+[[nodiscard]] std::string to_ros_time(std::int64_t stamp_ns, RosTime& out);
 /// Time -> stamp_ns. Error when nanosec >= 1e9.
-std::string from_ros_time(const RosTime& t, std::int64_t& stamp_ns);
+[[nodiscard]] std::string from_ros_time(const RosTime& t, std::int64_t& stamp_ns);
 
-std::string to_ros(const GloveSample& in, rmsg::GloveSample_& out);
-std::string to_ros(const WristPose& in, rmsg::WristPose_& out);
-std::string to_ros(const HandCommand& in, rmsg::HandCommand_& out);
-std::string to_ros(const ArmCommand& in, rmsg::ArmCommand_& out);
-std::string to_ros(const HandState& in, rmsg::HandState_& out);
-std::string to_ros(const ArmState& in, rmsg::ArmState_& out);
-std::string to_ros(const CollectPrompt& in, rmsg::CollectPrompt_& out);
+[[nodiscard]] std::string to_ros(const GloveSample& in, rmsg::GloveSample_& out);
+[[nodiscard]] std::string to_ros(const WristPose& in, rmsg::WristPose_& out);
+[[nodiscard]] std::string to_ros(const HandCommand& in, rmsg::HandCommand_& out);
+[[nodiscard]] std::string to_ros(const ArmCommand& in, rmsg::ArmCommand_& out);
+[[nodiscard]] std::string to_ros(const HandState& in, rmsg::HandState_& out);
+[[nodiscard]] std::string to_ros(const ArmState& in, rmsg::ArmState_& out);
+[[nodiscard]] std::string to_ros(const CollectPrompt& in, rmsg::CollectPrompt_& out);
 
-std::string from_ros(const rmsg::GloveSample_& in, GloveSample& out);
-std::string from_ros(const rmsg::WristPose_& in, WristPose& out);
-std::string from_ros(const rmsg::HandCommand_& in, HandCommand& out);
-std::string from_ros(const rmsg::ArmCommand_& in, ArmCommand& out);
-std::string from_ros(const rmsg::HandState_& in, HandState& out);
-std::string from_ros(const rmsg::ArmState_& in, ArmState& out);
-std::string from_ros(const rmsg::CollectPrompt_& in, CollectPrompt& out);
+[[nodiscard]] std::string from_ros(const rmsg::GloveSample_& in, GloveSample& out);
+[[nodiscard]] std::string from_ros(const rmsg::WristPose_& in, WristPose& out);
+[[nodiscard]] std::string from_ros(const rmsg::HandCommand_& in, HandCommand& out);
+[[nodiscard]] std::string from_ros(const rmsg::ArmCommand_& in, ArmCommand& out);
+[[nodiscard]] std::string from_ros(const rmsg::HandState_& in, HandState& out);
+[[nodiscard]] std::string from_ros(const rmsg::ArmState_& in, ArmState& out);
+[[nodiscard]] std::string from_ros(const rmsg::CollectPrompt_& in, CollectPrompt& out);
 
 /// The ROS 2 wire type of a project type: RosType<HandState>::PubSubType is
 /// teleop_msgs::msg::dds_::HandState_PubSubType.
