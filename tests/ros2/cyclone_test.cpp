@@ -12,10 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <atomic>
 #include <map>
 #include <mutex>
 #include <set>
@@ -89,8 +89,8 @@ void expect_pose(Fields& e, const std::string& name, const Pose& p) {
   e[name + ".position"] =
       num(p.position().x()) + "," + num(p.position().y()) + "," + num(p.position().z());
   // geometry_msgs/Quaternion is x, y, z, w.
-  e[name + ".orientation.xyzw"] = num(p.orientation().x()) + "," + num(p.orientation().y()) +
-                                  "," + num(p.orientation().z()) + "," + num(p.orientation().w());
+  e[name + ".orientation.xyzw"] = num(p.orientation().x()) + "," + num(p.orientation().y()) + "," +
+                                  num(p.orientation().z()) + "," + num(p.orientation().w());
 }
 
 Header header(std::uint64_t seq, std::int64_t stamp, const char* source) {
@@ -174,8 +174,8 @@ TEST_F(CycloneTest, ProjectWritersReachCycloneWithEveryFieldOnEveryTopic) {
   hand_state.header(header(15, now, "hand-server@test"));
   hand_state.status(HAND_SAFE_POSE);
   hand_state.applied_command_seq(13);
-  hand_state.joints({0.0, -0.2618, 0.0, 0.0, -0.2618, 0.0, 0.0, -0.2618, 0.0, 0.0, -0.2618,
-                     0.0, 1.5});
+  hand_state.joints(
+      {0.0, -0.2618, 0.0, 0.0, -0.2618, 0.0, 0.0, -0.2618, 0.0, 0.0, -0.2618, 0.0, 1.5});
   hand_state.command_source("mapper@test");
   hand_state.command_writers(2);
   ArmState arm_state;
@@ -221,9 +221,9 @@ TEST_F(CycloneTest, ProjectWritersReachCycloneWithEveryFieldOnEveryTopic) {
       },
       15s))
       << "the Cyclone DDS reader did not match every writer: " << reader.stderr_text();
-  const std::set<std::string> topics{"rt/teleop/glove",       "rt/teleop/wrist",
-                                     "rt/teleop/hand/command", "rt/teleop/arm/command",
-                                     "rt/teleop/hand/state",   "rt/teleop/arm/state",
+  const std::set<std::string> topics{"rt/teleop/glove",         "rt/teleop/wrist",
+                                     "rt/teleop/hand/command",  "rt/teleop/arm/command",
+                                     "rt/teleop/hand/state",    "rt/teleop/arm/state",
                                      "rt/teleop/collect/prompt"};
   // Volatile, as ROS 2's default: what is written before the reader's own side of the match
   // is not delivered, so the same samples go out every 20 ms until it holds 3 of each.
@@ -353,9 +353,9 @@ TEST_F(CycloneTest, RealComponentsInTheRos2ModeReachCyclone) {
   const std::vector<Line> lines = parse(reader.stdout_text());
 
   const std::int64_t now_s = realtime_ns() / 1'000'000'000;
-  for (const char* topic : {"rt/teleop/glove", "rt/teleop/wrist", "rt/teleop/hand/command",
-                            "rt/teleop/arm/command", "rt/teleop/hand/state",
-                            "rt/teleop/arm/state"}) {
+  for (const char* topic :
+       {"rt/teleop/glove", "rt/teleop/wrist", "rt/teleop/hand/command", "rt/teleop/arm/command",
+        "rt/teleop/hand/state", "rt/teleop/arm/state"}) {
     const std::vector<Fields> got = of(lines, topic);
     // 300 samples at 100 Hz; discovery may cost the first second on a loaded machine.
     EXPECT_GE(got.size(), 100u) << topic;
@@ -419,13 +419,14 @@ TEST_F(CycloneTest, GloveSamplesFromCycloneReachTheProjectsReader) {
   dds::Participant participant({domain.id(), qos, "ros2-cyclone-test"});
   std::mutex mutex;
   std::vector<GloveSample> received;
-  dds::Reader<GloveSamplePubSubType> reader(
-      participant, dds::kGlove, [&](const GloveSample& s, const dds::SampleMeta&) {
-        const std::lock_guard lock(mutex);
-        received.push_back(s);
-      });
+  dds::Reader<GloveSamplePubSubType> reader(participant, dds::kGlove,
+                                            [&](const GloveSample& s, const dds::SampleMeta&) {
+                                              const std::lock_guard lock(mutex);
+                                              received.push_back(s);
+                                            });
   constexpr int kSent = 50;  // the last with model 9, which no constant names
-  Process peer(TELEOP_CYCLONE_PEER, {"--domain", domain.str(), "--publish-glove", std::to_string(kSent)});
+  Process peer(TELEOP_CYCLONE_PEER,
+               {"--domain", domain.str(), "--publish-glove", std::to_string(kSent)});
   ASSERT_EQ(peer.wait(20s), 0) << peer.stdout_text() << peer.stderr_text();
   EXPECT_TRUE(eventually([&] { return reader.rejected() >= 1; }, 5s));
   EXPECT_EQ(reader.rejected(), 1u) << "the sample of model 9";

@@ -26,7 +26,8 @@ TEST_F(Ros2ModeTest, OffByDefault) { EXPECT_FALSE(ros2_mode(with_property(nullpt
 
 TEST_F(Ros2ModeTest, TheProfilePropertySwitchesIt) {
   for (const char* on : {"1", "true", "on"}) EXPECT_TRUE(ros2_mode(with_property(on), "f.xml"));
-  for (const char* off : {"0", "false", "off"}) EXPECT_FALSE(ros2_mode(with_property(off), "f.xml"));
+  for (const char* off : {"0", "false", "off"})
+    EXPECT_FALSE(ros2_mode(with_property(off), "f.xml"));
 }
 
 TEST_F(Ros2ModeTest, TheEnvironmentWins) {

@@ -70,7 +70,9 @@ TEST(RosTime, RefusesWhatTimeCannotHold) {
       (static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max()) + 1) * kS;
   EXPECT_NE(to_ros_time(past_2038, t).find("outside builtin_interfaces/Time"), std::string::npos);
   EXPECT_NE(to_ros_time(std::numeric_limits<std::int64_t>::min(), t), "");
-  EXPECT_NE(to_ros_time(static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::min()) * kS - 1, t), "");
+  EXPECT_NE(
+      to_ros_time(static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::min()) * kS - 1, t),
+      "");
   t.sec(5);
   t.nanosec(1'000'000'000);
   std::int64_t ns = 0;
@@ -86,8 +88,9 @@ Native round_trip(const Native& in, RosSample<Native>& ros) {
 }
 
 void expect_header(const std::int64_t stamp, const auto& ros) {
-  EXPECT_EQ(static_cast<std::int64_t>(ros.header().stamp().sec()) * kS + ros.header().stamp().nanosec(),
-            stamp);
+  EXPECT_EQ(
+      static_cast<std::int64_t>(ros.header().stamp().sec()) * kS + ros.header().stamp().nanosec(),
+      stamp);
   EXPECT_EQ(ros.header().frame_id(), "");
   EXPECT_EQ(ros.seq(), 4'000'000'007ULL);
   EXPECT_EQ(ros.origin_stamp_ns(), stamp - 1'234'567);
@@ -242,7 +245,8 @@ TEST(Convert, RefusesAStampPast2038) {
 
 TEST(Convert, TopicNames) {
   EXPECT_EQ(ros_topic_name("teleop/hand/state"), "rt/teleop/hand/state");
-  EXPECT_EQ(std::string(rmsg::HandState_PubSubType().getName()), "teleop_msgs::msg::dds_::HandState_");
+  EXPECT_EQ(std::string(rmsg::HandState_PubSubType().getName()),
+            "teleop_msgs::msg::dds_::HandState_");
 }
 
 }  // namespace

@@ -129,7 +129,9 @@ class Writer {
   using Sample = typename PubSubType::type;
 
   Writer(Participant& participant, const TopicSpec<PubSubType>& spec)
-      : participant_(participant), listener_(counters_), name_(spec.name),
+      : participant_(participant),
+        listener_(counters_),
+        name_(spec.name),
         ros2_(participant.ros2()) {
     using RosPubSubType = typename ros2::RosType<Sample>::PubSubType;
     fdds::Topic* topic = participant.topic(
@@ -257,10 +259,10 @@ class Reader {
       listener_.emplace(counters_, *follower_, std::move(deliver), spec.name, participant.ros2());
     }
     using RosPubSubType = typename ros2::RosType<Sample>::PubSubType;
-    fdds::Topic* topic = participant.topic(participant.wire_topic(spec.name),
-                                           participant.ros2()
-                                               ? fdds::TypeSupport(new RosPubSubType())
-                                               : fdds::TypeSupport(new PubSubType()));
+    fdds::Topic* topic =
+        participant.topic(participant.wire_topic(spec.name),
+                          participant.ros2() ? fdds::TypeSupport(new RosPubSubType())
+                                             : fdds::TypeSupport(new PubSubType()));
     reader_ = participant.subscriber()->create_datareader(topic, qos, &*listener_);
     if (reader_ == nullptr) {
       throw ResourceError(std::string("cannot create the DataReader of ") + spec.name +
