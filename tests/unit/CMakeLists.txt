@@ -57,6 +57,7 @@ teleop_test(unit_synthetic_recognition SOURCES synthetic/recognition_test.cpp
 teleop_test(unit_dds_delay SOURCES dds/delay_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_security SOURCES dds/security_test.cpp LIBS teleop::dds)
 teleop_test(unit_dds_ownership SOURCES dds/ownership_test.cpp LIBS teleop::dds)
+teleop_test(unit_dds_ros2_mode SOURCES dds/ros2_mode_test.cpp LIBS teleop::dds)
 
 # csv
 teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
@@ -132,3 +133,6 @@ teleop_test(unit_webview_web_server SOURCES webview/web_server_test.cpp LIBS tel
 teleop_test(unit_webview_live SOURCES webview/live_test.cpp
             LIBS teleop::webview teleop::config nlohmann_json::nlohmann_json)
 target_compile_definitions(unit_webview_live PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# ros2 (docs/ros2.md)
+teleop_test(unit_ros2_convert SOURCES ros2/convert_test.cpp LIBS teleop::ros2)
