@@ -64,6 +64,9 @@ teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
 # session
 teleop_test(unit_session_session SOURCES session/session_test.cpp LIBS teleop::session)
 
+# mcap
+teleop_test(unit_mcap_mcap SOURCES mcap/mcap_test.cpp LIBS teleop::mcap)
+
 # pipeline
 teleop_test(unit_pipeline_hand_pipeline SOURCES pipeline/hand_pipeline_test.cpp
             LIBS teleop::pipeline teleop::synthetic)
