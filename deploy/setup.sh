@@ -45,13 +45,34 @@ for p in "${PACKAGES[@]}"; do
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages present"
-  exit 0
-fi
-if [ "$(id -u)" -ne 0 ]; then
+elif [ "$(id -u)" -ne 0 ]; then
   echo "setup: missing packages: ${missing[*]}; run as root or: sudo apt-get install ${missing[*]}" >&2
   exit 1
+else
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -q
-apt-get install -y -q --no-install-recommends "${missing[@]}"
+
+# tests/mcap: the MCAP project's own reader (@mcap/core) and Foxglove's IDL decoder, npm
+# packages pinned by tests/mcap/package-lock.json, for the test that reads teleop-record's
+# MCAP files (docs/foxglove.md). Debian's nodejs and npm only when no node or npm is on PATH.
+if [ "${1:-}" != "--runtime" ]; then
+  if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+    if [ "$(id -u)" -ne 0 ]; then
+      echo "setup: node or npm missing; run as root or: sudo apt-get install nodejs npm" >&2
+      exit 1
+    fi
+    echo "setup: installing nodejs npm"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get install -y -q --no-install-recommends nodejs npm
+  fi
+  mcap_dir="$(cd "$(dirname "$0")/../tests/mcap" && pwd)"
+  if [ ! -f "$mcap_dir/node_modules/.package-lock.json" ] ||
+     [ "$mcap_dir/package-lock.json" -nt "$mcap_dir/node_modules/.package-lock.json" ]; then
+    echo "setup: npm ci in tests/mcap"
+    (cd "$mcap_dir" && npm ci --no-audit --no-fund) ||
+      echo "setup: npm ci failed in tests/mcap: the MCAP reader test will be SKIPPED" >&2
+  fi
+fi

@@ -1,11 +1,14 @@
 // teleop-record: records teleop/* topics into a session folder (teleop::session,
 // docs/session.md): one CSV per topic and a manifest, flushed every second so that a recorder
 // killed at any moment leaves a readable session. `--inspect DIR` checks a session and prints
-// its summary.
+// its summary. `--format mcap` writes the session as one MCAP file instead (teleop::session's
+// McapSessionWriter, docs/foxglove.md), flushed and crash-safe the same way.
 
 #include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -19,6 +22,7 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/session/mcap_session.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::record {
@@ -28,6 +32,7 @@ struct RecordConfig {
   std::vector<std::string> topics{"all"};  // topic names (teleop/glove or glove) or "all"
   double duration_s = 0.0;                 // s; 0: until SIGINT/SIGTERM
   double flush_interval_s = 1.0;           // s: rows reach the disk at least this often
+  std::string format = "csv";              // csv (a folder of CSV files) | mcap (one MCAP file)
 };
 
 RecordConfig load_config(const std::string& path) {
@@ -37,6 +42,7 @@ RecordConfig load_config(const std::string& path) {
   root.get_list<std::string>("topics", c.topics, std::nullopt);
   root.get<double>("duration_s", c.duration_s, config::non_negative());
   root.get<double>("flush_interval_s", c.flush_interval_s, config::in_range(0.05, 60.0));
+  root.get<std::string>("format", c.format, config::one_of({"csv", "mcap"}));
   root.finish();
   return c;
 }
@@ -96,15 +102,62 @@ void print_summary(const std::vector<session::TopicSummary>& topics, const std::
   std::fflush(stdout);
 }
 
+/// Where an MCAP session goes: `out` itself when it names a .mcap file, else the file
+/// session.mcap in the session folder `out` (created; it must not exist or be empty, as for
+/// a CSV session). @throws teleop::Error naming the path.
+std::string mcap_path(const std::string& out) {
+  namespace fs = std::filesystem;
+  if (out.size() > 5 && out.compare(out.size() - 5, 5, ".mcap") == 0) return out;
+  std::error_code ec;
+  if (fs::exists(out, ec)) {
+    if (!fs::is_directory(out, ec)) throw Error(out + ": exists and is not a folder");
+    if (!fs::is_empty(out, ec)) throw Error(out + ": the folder is not empty; choose a new session folder");
+  } else if (!fs::create_directories(out, ec)) {
+    throw Error(out + ": cannot create the session folder: " + ec.message());
+  }
+  return out + "/" + session::kMcapFile;
+}
+
+/// The session being written: a folder of CSV files or one MCAP file.
+class SessionSink {
+ public:
+  SessionSink(const std::string& format, const std::string& out, session::RecordingInfo info) {
+    if (format == "mcap") {
+      mcap_ = std::make_unique<session::McapSessionWriter>(mcap_path(out), std::move(info));
+    } else {
+      csv_ = std::make_unique<session::SessionWriter>(out, std::move(info));
+    }
+  }
+  template <typename Sample>
+  void add(const Sample& s, std::int64_t recv_ns) {
+    if (mcap_) {
+      mcap_->add(s, recv_ns);
+    } else {
+      csv_->add(s, recv_ns);
+    }
+  }
+  void flush() { mcap_ ? mcap_->flush() : csv_->flush(); }
+  std::vector<session::TopicSummary> finish() { return mcap_ ? mcap_->finish() : csv_->finish(); }
+  std::vector<session::TopicSummary> summary() const {
+    return mcap_ ? mcap_->summary() : csv_->summary();
+  }
+  const std::string& dir() const { return mcap_ ? mcap_->path() : csv_->dir(); }
+
+ private:
+  std::unique_ptr<session::SessionWriter> csv_;
+  std::unique_ptr<session::McapSessionWriter> mcap_;
+};
+
 /// The observer of the wire: every selected topic into one session.
 class RecordComponent {
  public:
   RecordComponent(const RecordConfig& config, const std::vector<session::TopicId>& topics,
                   const std::string& out_dir, const dds::ParticipantOptions& options)
       : config_(config),
-        session_(out_dir, {app::hostname("unknown"),
-                           options.qos_file.empty() ? "built-in default.xml" : options.qos_file,
-                           PROJECT_VERSION, options.domain, topics}),
+        session_(config.format, out_dir,
+                 {app::hostname("unknown"),
+                  options.qos_file.empty() ? "built-in default.xml" : options.qos_file,
+                  PROJECT_VERSION, options.domain, topics}),
         participant_(options) {
     for (session::TopicId id : topics) subscribe(id);
   }
@@ -178,7 +231,7 @@ class RecordComponent {
   }
 
   RecordConfig config_;
-  session::SessionWriter session_;
+  SessionSink session_;
   // DDS entities last: the readers write into session_ and are destroyed first.
   dds::Participant participant_;
   std::optional<dds::Reader<GloveSamplePubSubType>> glove_;
@@ -190,7 +243,8 @@ class RecordComponent {
 };
 
 int inspect(const std::string& dir) {
-  const session::SessionReport report = session::inspect(dir);
+  const std::optional<std::string> mcap = session::mcap_file(dir);
+  const session::SessionReport report = mcap ? session::inspect_mcap(*mcap) : session::inspect(dir);
   for (const auto& w : report.warnings) log::warn(w);
   print_summary(report.topics, "session " + dir + " (" + report.status + ")");
   return app::kExitOk;
@@ -204,16 +258,26 @@ int main(int argc, char** argv) {
   using namespace teleop::record;
   CLI::App cli{
       "teleop-record: records teleop/* topics into a session folder (one CSV per topic and a "
-      "manifest, docs/session.md)"};
+      "manifest, docs/session.md), or with --format mcap into one MCAP file for Foxglove "
+      "(docs/foxglove.md)"};
   app::CommonOptions common;
   app::add_common_options(cli, common);
   std::string out_dir;
   std::string inspect_dir;
   std::vector<std::string> topics;
   std::optional<double> duration;
-  auto* out = cli.add_option("--out", out_dir, "session folder to create (must not exist or be empty)");
+  std::optional<std::string> format;
+  auto* out = cli.add_option("--out", out_dir,
+                             "session folder to create (must not exist or be empty); with "
+                             "--format mcap: that folder holding session.mcap, or a FILE.mcap "
+                             "(must not exist)");
   auto* insp = cli.add_option("--inspect", inspect_dir,
-                              "check an existing session folder and print its summary");
+                              "check an existing session (a folder or an MCAP file) and print its summary");
+  cli.add_option("--format", format,
+                 "csv (default: one CSV per topic and a manifest) or mcap (one MCAP file, CDR "
+                 "samples with idl/teleop.idl as schemas, for Foxglove)")
+      ->check(CLI::IsMember({"csv", "mcap"}))
+      ->excludes(insp);
   out->excludes(insp);
   cli.add_option("--topics", topics,
                  "topics to record: all (default), or names such as teleop/glove or glove")
@@ -233,6 +297,7 @@ int main(int argc, char** argv) {
     RecordConfig config = load_config(common.config);
     if (!topics.empty()) config.topics = topics;
     if (duration) config.duration_s = *duration;
+    if (format) config.format = *format;
     const auto ids = parse_topics(config.topics, common.config.empty() ? "--topics" : common.config);
     RecordComponent recorder(config, ids, out_dir,
                              {common.domain, common.qos, app::instance_name(common, "record")});

@@ -32,6 +32,10 @@ integration_test(integration_hand_restart hand_restart_test.cpp 60 teleop::dds)
 integration_test(integration_adapt_hand adapt_hand_test.cpp 90 teleop::dds nlohmann_json::nlohmann_json)
 integration_test(integration_mapper_equivalence mapper_equivalence_test.cpp 60 teleop::dds teleop::synthetic)
 integration_test(integration_session session_test.cpp 120 teleop::session teleop::config teleop::synthetic)
+# MCAP sessions (docs/foxglove.md): read back by the project's reader and, with Node.js and
+# tests/mcap/'s packages, by the MCAP project's own reader (SKIPPED without them).
+integration_test(integration_mcap mcap_test.cpp 120 teleop::session)
+integration_test(integration_mcap_foxglove mcap_foxglove_test.cpp 120 teleop::session nlohmann_json::nlohmann_json)
 # Real glove inputs against stand-ins: a simulated CyberGlove on a pseudo-terminal, UDP
 # glove datagrams (docs/cyberglove.md, docs/glove-udp.md).
 integration_test(integration_glove_devices glove_devices_test.cpp 120 teleop::dds teleop::gloves util)

@@ -61,8 +61,7 @@ Writer::Writer(std::string path, WriterOptions options)
     write_out(pending_);
     sync();
   } catch (...) {
-    ::close(fd_);
-    fd_ = -1;
+    ::close(fd_.exchange(-1));
     throw;
   }
 }
@@ -206,17 +205,22 @@ void Writer::write_out(std::string& bytes) {
 }
 
 void Writer::sync() {
-  if (options_.sync && ::fdatasync(fd_) != 0 && errno != EINVAL) {
+  const int fd = fd_;
+  if (options_.sync && fd >= 0 && ::fdatasync(fd) != 0 && errno != EINVAL) {
     throw Error(path_ + ": fdatasync failed: " + std::strerror(errno));
   }
 }
 
 void Writer::flush() {
   if (closed_) return;
-  close_chunk();
-  if (pending_.empty()) return;
-  write_out(pending_);
+  write_pending();
   sync();
+}
+
+void Writer::write_pending() {
+  if (closed_) return;
+  close_chunk();
+  if (!pending_.empty()) write_out(pending_);
 }
 
 void Writer::close() {
@@ -304,11 +308,9 @@ void Writer::close() {
   tail.append(reinterpret_cast<const char*>(kMagic.data()), kMagic.size());
   write_out(tail);
   sync();
-  if (::close(fd_) != 0) {
-    fd_ = -1;
+  if (::close(fd_.exchange(-1)) != 0) {
     throw Error(path_ + ": close failed: " + std::strerror(errno));
   }
-  fd_ = -1;
 }
 
 }  // namespace teleop::mcap

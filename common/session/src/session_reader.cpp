@@ -9,6 +9,7 @@
 #include "teleop/config/yaml.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
+#include "teleop/session/mcap_session.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::session {
@@ -138,7 +139,7 @@ const char* arm_status_name(ArmStatus s) {
 
 bool is_session(const std::string& path) {
   std::error_code ec;
-  if (fs::is_directory(path, ec)) return true;
+  if (fs::is_directory(path, ec) || mcap_file(path)) return true;
   try {
     const csv::Reader in(path);  // the one reader: a byte order mark is skipped
     return !in.columns().empty() && in.columns().front() == "recv_ns";
@@ -148,6 +149,7 @@ bool is_session(const std::string& path) {
 }
 
 std::string topic_path(const std::string& path, TopicId id) {
+  if (const auto file = mcap_file(path)) return *file;
   std::error_code ec;
   if (fs::is_directory(path, ec)) return path + "/" + info(id).file;
   return path;
@@ -216,6 +218,7 @@ Manifest read_manifest(const std::string& dir) {
 }
 
 Recording<RecordedGlove> load_glove(const std::string& path) {
+  if (const auto file = mcap_file(path)) return load_glove_mcap(*file);
   const std::optional<Manifest> manifest = manifest_for(path);
   csv::Reader in(topic_path(path, TopicId::kGlove));
   in.expect_columns(with_header({"model", "performed"}), false);
@@ -251,6 +254,7 @@ Recording<RecordedGlove> load_glove(const std::string& path) {
 }
 
 Recording<RecordedWrist> load_wrist(const std::string& path) {
+  if (const auto file = mcap_file(path)) return load_wrist_mcap(*file);
   const std::optional<Manifest> manifest = manifest_for(path);
   csv::Reader in(topic_path(path, TopicId::kWrist));
   in.expect_columns(with_header({"px", "py", "pz", "qw", "qx", "qy", "qz", "deadman"}), true);

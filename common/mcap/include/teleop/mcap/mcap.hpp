@@ -16,6 +16,7 @@
 // one Chunk Index entry per written chunk (about 100 bytes); the reader keeps one record.
 
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -128,8 +129,13 @@ class Writer {
   /// @throws teleop::Error for an unknown channel id or a write error.
   void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
              std::uint64_t publish_time, std::string_view data);
-  /// Writes the open chunk and every pending record, then syncs. @throws teleop::Error.
+  /// write_pending(), then sync(). @throws teleop::Error.
   void flush();
+  /// Writes the open chunk and every pending record (one write(2)), without a sync.
+  void write_pending();
+  /// fdatasync (when options.sync). Safe while another thread calls the others: it only syncs
+  /// the file. @throws teleop::Error.
+  void sync();
   /// flush(), then DataEnd, the Summary section, Summary Offsets, Footer and magic; the file
   /// is closed. Idempotent. @throws teleop::Error on a write error.
   void close();
@@ -142,11 +148,10 @@ class Writer {
  private:
   void close_chunk();
   void write_out(std::string& bytes);
-  void sync();
 
   std::string path_;
   WriterOptions options_;
-  int fd_ = -1;
+  std::atomic<int> fd_{-1};
   bool closed_ = false;
   std::uint64_t offset_ = 0;     // bytes written to the file
   std::uint32_t data_crc_ = 0;   // CRC of every byte written, up to DataEnd

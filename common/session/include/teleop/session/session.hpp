@@ -169,11 +169,13 @@ struct RecordedWrist {
   bool deadman = false;
 };
 
-/// True when `path` is a session folder, or a file whose header starts with recv_ns (a
-/// session's topic file), so that tools can take either a session or their own plain CSV.
+/// True when `path` is a session folder, an MCAP session (teleop/session/mcap_session.hpp), or
+/// a file whose header starts with recv_ns (a session's topic file), so that tools can take
+/// either a session or their own plain CSV.
 bool is_session(const std::string& path);
 
-/// The file of topic `id` when `path` is a session folder; `path` itself when it is a file.
+/// The file of topic `id` when `path` is a session folder; its MCAP file when it is an MCAP
+/// session (mcap_file); `path` itself when it is a file.
 std::string topic_path(const std::string& path, TopicId id);
 
 /// One topic file read and checked: its rows, figures and anomalies.
@@ -187,7 +189,8 @@ struct Recording {
 };
 
 /// Reads and checks the glove file of a session (the folder, or its glove.csv; the manifest
-/// next to the file is checked and gives the span when there is one).
+/// next to the file is checked and gives the span when there is one), or the glove messages
+/// of an MCAP session (load_glove_mcap).
 /// @throws teleop::Error / teleop::InputError "FILE:LINE: what" on an error.
 Recording<RecordedGlove> load_glove(const std::string& path);
 Recording<RecordedWrist> load_wrist(const std::string& path);

@@ -1,0 +1,60 @@
+#pragma once
+// The recording that the MCAP integration tests read: three teleop-record processes on one
+// test domain while a synthetic glove and tracker publish 4 s at 100 Hz: a CSV session (the
+// reference: what the DDS readers received, through the project's CSV writer and reader), an
+// MCAP session stopped cleanly, and an MCAP file whose recorder is SIGKILLed midway.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "support/process.hpp"
+
+namespace teleop::testing {
+
+struct McapRecording {
+  std::string csv_dir;  // a CSV session folder
+  std::string clean;    // a session folder holding session.mcap, stopped with SIGTERM
+  std::string killed;   // killed.mcap, its recorder SIGKILLed
+};
+
+inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
+  using namespace std::chrono_literals;
+  namespace fs = std::filesystem;
+  const auto bin = [](const std::string& name) { return bin_dir() + "/" + name; };
+  McapRecording r{temp_path("csv"), temp_path("clean"), temp_path("killed.mcap")};
+  const std::vector<std::string> common{"--domain", domain.str(), "--topics", "glove,wrist"};
+  auto args = [&](std::vector<std::string> more) {
+    more.insert(more.end(), common.begin(), common.end());
+    return more;
+  };
+  Process csv(bin("teleop-record"), args({"--out", r.csv_dir}));
+  Process clean(bin("teleop-record"), args({"--format", "mcap", "--out", r.clean}));
+  Process killed(bin("teleop-record"), args({"--format", "mcap", "--out", r.killed}));
+  EXPECT_TRUE(eventually([&] {
+    return fs::exists(r.csv_dir + "/manifest.yaml") && fs::exists(r.clean + "/session.mcap") &&
+           fs::exists(r.killed);
+  }, 10s));
+  const std::vector<std::string> publish{"--domain", domain.str(), "--duration", "4",
+                                         "--rate", "100", "--wait-readers", "3"};
+  Process glove(bin("teleop-glove"), publish);
+  Process tracker(bin("teleop-tracker"), publish);
+  // At least two flushes of both topics, then a kill in the middle of the next second.
+  EXPECT_TRUE(eventually([&] {
+    std::error_code ec;
+    return fs::file_size(r.killed, ec) > 60'000;
+  }, 30s));
+  std::this_thread::sleep_for(500ms);
+  EXPECT_EQ(killed.stop(5s, SIGKILL), 128 + SIGKILL);
+  EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.stderr_text();
+  std::this_thread::sleep_for(scaled(300ms));  // the last samples reach the recorders
+  EXPECT_EQ(csv.stop(20s), 0) << csv.stderr_text();
+  EXPECT_EQ(clean.stop(20s), 0) << clean.stderr_text();
+  return r;
+}
+
+}  // namespace teleop::testing
