@@ -182,7 +182,8 @@ class RecordComponent {
         next_progress += 5 * kNsPerS;
         std::ostringstream line;
         for (const auto& t : session_.summary()) {
-          line << ' ' << session::info(t.id).file << ' ' << t.samples;
+          line << ' ' << (config_.format == "mcap" ? session::info(t.id).topic : session::info(t.id).file)
+               << ' ' << t.samples;
         }
         log::info("recorded", line.str());
       }

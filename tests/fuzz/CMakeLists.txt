@@ -16,6 +16,7 @@ teleop_fuzzer(mapping_config_fuzz SOURCES mapping_config_fuzz.cpp LIBS teleop::c
 teleop_fuzzer(arm_config_fuzz SOURCES arm_config_fuzz.cpp LIBS teleop::config)
 teleop_fuzzer(session_csv_fuzz SOURCES session_csv_fuzz.cpp LIBS teleop::session)
 teleop_fuzzer(session_dir_fuzz SOURCES session_dir_fuzz.cpp LIBS teleop::session)
+teleop_fuzzer(mcap_reader_fuzz SOURCES mcap_reader_fuzz.cpp LIBS teleop::mcap teleop::session)
 teleop_fuzzer(wrist_replay_fuzz SOURCES wrist_replay_fuzz.cpp LIBS teleop::synthetic)
 # teleop-map's own main.cpp, compiled in (its main() renamed): the executable's input path.
 teleop_fuzzer(map_glove_csv_fuzz SOURCES map_glove_csv_fuzz.cpp

@@ -73,8 +73,9 @@ TEST(Mcap, RecordingsReadBackAsTheCsvSessionShowsThemAndAKilledOneUpToItsLastFlu
   // The killed one: a prefix of both topics, up to its last flush, and the reader says so.
   const auto killed = session::load_glove(r.killed);
   ASSERT_FALSE(killed.warnings.empty());
-  EXPECT_NE(killed.warnings.back().find(r.killed + ": cut at offset"), std::string::npos)
-      << killed.warnings.back();
+  // Killed between two flushes (ends after a whole record) or, rarely, inside one write.
+  EXPECT_EQ(killed.warnings.back().rfind(r.killed + ": ", 0), 0U) << killed.warnings.back();
+  EXPECT_NE(killed.warnings.back().find(" messages"), std::string::npos) << killed.warnings.back();
   EXPECT_GT(killed.samples.size(), 100U);
   EXPECT_LT(killed.samples.size(), csv_gloves.size());
   expect_glove_prefix(killed.samples, csv_gloves);

@@ -63,6 +63,7 @@ teleop_test(unit_csv_csv SOURCES csv/csv_test.cpp LIBS teleop::csv)
 
 # session
 teleop_test(unit_session_session SOURCES session/session_test.cpp LIBS teleop::session)
+teleop_test(unit_session_mcap_session SOURCES session/mcap_session_test.cpp LIBS teleop::session teleop::mcap)
 
 # mcap
 teleop_test(unit_mcap_mcap SOURCES mcap/mcap_test.cpp LIBS teleop::mcap)

@@ -220,8 +220,15 @@ class Parser {
     if (after_data_end_) {
       report_.cut = name_ + ": cut at offset " + std::to_string(off) + " of " +
                     std::to_string(in_.size()) + " bytes, in its summary section (" + why +
-                    "; a writer stopped while closing): every one of its " +
-                    std::to_string(report_.messages) + " messages was read, the index was not";
+                    "; a writer stopped while closing): read " + std::to_string(report_.messages) +
+                    " messages, every one the file holds, but not its index";
+      return;
+    }
+    if (off == in_.size()) {
+      report_.cut = name_ + ": ends at offset " + std::to_string(off) +
+                    " after a whole record, without the summary and footer of a closed file (a "
+                    "writer killed, or a copy cut short): read " +
+                    std::to_string(report_.messages) + " messages";
       return;
     }
     report_.cut = name_ + ": cut at offset " + std::to_string(off) + " of " +

@@ -71,7 +71,7 @@ McapSessionWriter::McapSessionWriter(std::string path, RecordingInfo recording)
   std::error_code ec;
   if (fs::exists(path_, ec)) throw Error(path_ + ": exists; choose a new file name");
   writer_ = std::make_unique<mcap::Writer>(
-      path_, mcap::WriterOptions{"", "teleop-dds " + info_.teleop_version, 1 << 20, true});
+      path_, mcap::WriterOptions{"teleop-dds " + info_.teleop_version, "", 1 << 20, true});
   writer_->add_metadata(kStartMetadata, {{"format", "teleop-session"},
                                          {"version", std::to_string(kFormatVersion)},
                                          {"start_ns", std::to_string(start_ns_)},

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "support/process.hpp"
+#include "teleop/session/mcap_session.hpp"
 
 namespace teleop::testing {
 
@@ -42,10 +43,15 @@ inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
                                          "--rate", "100", "--wait-readers", "3"};
   Process glove(bin("teleop-glove"), publish);
   Process tracker(bin("teleop-tracker"), publish);
-  // At least two flushes of both topics, then a kill in the middle of the next second.
+  // More than a second of both topics on disk (the tracker may start later than the glove),
+  // then a kill in the middle of the next second.
   EXPECT_TRUE(eventually([&] {
-    std::error_code ec;
-    return fs::file_size(r.killed, ec) > 60'000;
+    try {
+      return session::load_glove_mcap(r.killed).samples.size() > 120 &&
+             session::load_wrist_mcap(r.killed).samples.size() > 120;
+    } catch (const std::exception&) {
+      return false;  // not yet a file with both channels
+    }
   }, 30s));
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(killed.stop(5s, SIGKILL), 128 + SIGKILL);

@@ -181,36 +181,40 @@ TEST(McapReader, FileCutAtEveryByteReadsExactlyTheWholeRecordsBeforeTheCut) {
     for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i], sent[i].data) << cut;
     EXPECT_FALSE(r.complete) << cut;
     ASSERT_TRUE(r.cut.has_value()) << cut;
-    EXPECT_NE(r.cut->find("part: cut at offset"), std::string::npos) << *r.cut;
+    EXPECT_EQ(r.cut->rfind("part: ", 0), 0U) << *r.cut;
+    EXPECT_NE(r.cut->find("read " + std::to_string(expected) + " messages"), std::string::npos)
+        << *r.cut;
     EXPECT_LE(r.read_bytes, cut);
   }
 }
 
 TEST(McapReader, AKilledWritersFileReadsUpToItsLastFlush) {
   const std::string path = fresh_file("killed");
+  const std::string copy = fresh_file("killed_copy");
   {
     WriterOptions o;
     o.sync = false;
-    auto* w = new Writer(path, o);  // never closed: as a SIGKILLed writer leaves its file
-    const auto s = w->add_schema("teleop::A", "omgidl", "module teleop { struct A { long x; }; };");
-    const auto c = w->add_channel(s, "teleop/a", "cdr");
-    for (int i = 0; i < 10; ++i) w->write(c, static_cast<std::uint32_t>(i), 100 + i, 100 + i, "x");
-    w->flush();
-    for (int i = 0; i < 5; ++i) w->write(c, 10, 200, 200, "lost");  // never flushed
-    const std::uint64_t size = w->bytes_written();
-    EXPECT_EQ(fs::file_size(path), size);
-    // Leaked on purpose: its destructor would close the file cleanly.
-    (void)size;
+    Writer w(path, o);
+    const auto s = w.add_schema("teleop::A", "omgidl", "module teleop { struct A { long x; }; };");
+    const auto c = w.add_channel(s, "teleop/a", "cdr");
+    for (int i = 0; i < 10; ++i) w.write(c, static_cast<std::uint32_t>(i), 100 + i, 100 + i, "x");
+    w.flush();
+    for (int i = 0; i < 5; ++i) w.write(c, 10, 200, 200, "lost");  // never flushed
+    EXPECT_EQ(fs::file_size(path), w.bytes_written());
+    // What a SIGKILL now would leave on disk: the file as it is, before close() completes it.
+    fs::copy_file(path, copy);
   }
+  const std::string path_read = copy;
   std::uint64_t n = 0;
-  const ReadReport r = read(path, [&](const MessageView& m) {
+  const ReadReport r = read(path_read, [&](const MessageView& m) {
     EXPECT_EQ(m.data, "x");
     ++n;
   });
   EXPECT_EQ(n, 10U);
   EXPECT_FALSE(r.complete);
   ASSERT_TRUE(r.cut.has_value());
-  EXPECT_NE(r.cut->find("ends after the record before it"), std::string::npos) << *r.cut;
+  EXPECT_NE(r.cut->find("after a whole record, without the summary and footer"), std::string::npos)
+      << *r.cut;
 }
 
 void expect_error(std::string_view bytes, const std::string& needle) {
