@@ -14,6 +14,8 @@ namespace teleop::mcap {
 namespace {
 
 constexpr std::uint64_t kRecordPrefix = 9;  // opcode, uint64 length
+/// The largest record read (a chunk is read whole): the project's chunks are about 1 MiB.
+constexpr std::uint64_t kMaxRecord = std::uint64_t{1} << 30;
 
 const char* opcode_name(std::uint8_t op) {
   switch (static_cast<Opcode>(op)) {
@@ -189,6 +191,10 @@ class Parser {
                      std::to_string(len) + " bytes, the file has " +
                      std::to_string(left - kRecordPrefix) + " after its length");
         break;
+      }
+      if (len > kMaxRecord) {
+        throw Error(where + ": a record of " + std::to_string(len) +
+                    " bytes, more than this reader takes (" + std::to_string(kMaxRecord) + ")");
       }
       const std::uint32_t crc_before = crc_;
       crc_ = crc32(prefix.data(), prefix.size(), crc_);

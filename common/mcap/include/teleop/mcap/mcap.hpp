@@ -207,10 +207,10 @@ using MessageCallback = std::function<void(const MessageView&)>;
 /// Reads the MCAP file `path` in file order, calling `on_message` for every message of every
 /// whole record. A file cut short (a killed writer, a copy cut short) is read up to its last
 /// whole record and the cut is reported in ReadReport::cut.
-/// @throws teleop::InputError-like teleop::Error "PATH: offset N: what" on what no writer
-/// writes: bad magic, an invalid opcode, a field past its record's end, a CRC mismatch, a
-/// compressed chunk (this reader reads uncompressed ones), a message on an unknown channel,
-/// a summary that disagrees with the data, bytes after the closing magic.
+/// @throws teleop::Error "PATH: offset N: what" on what no writer writes: bad magic, an
+/// invalid opcode, a field past its record's end, a CRC mismatch, a compressed chunk (this
+/// reader reads uncompressed ones), a message on an unknown channel, a summary that disagrees
+/// with the data, bytes after the closing magic, a record over 1 GiB; and on a read error.
 ReadReport read(const std::string& path, const MessageCallback& on_message);
 /// The same on bytes in memory; `name` stands for the path in messages.
 ReadReport read_bytes(std::string_view bytes, const std::string& name,
