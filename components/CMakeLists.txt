@@ -22,7 +22,7 @@ teleop_component(teleop-map SOURCES map/main.cpp
 teleop_component(teleop-monitor SOURCES monitor/main.cpp
   LIBS teleop::dds teleop::config teleop::session teleop::webview nlohmann_json::nlohmann_json)
 teleop_component(teleop-record SOURCES record/main.cpp
-  LIBS teleop::dds teleop::config teleop::session)
+  LIBS teleop::dds teleop::config teleop::session teleop::mcap)
 target_compile_definitions(teleop-record PRIVATE PROJECT_VERSION="${PROJECT_VERSION}")
 teleop_component(teleop-calibrate SOURCES calibrate/main.cpp
   LIBS teleop::dds teleop::config teleop::calibration teleop::session)

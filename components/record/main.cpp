@@ -22,6 +22,7 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/mcap/mcap.hpp"
 #include "teleop/session/mcap_session.hpp"
 #include "teleop/session/session.hpp"
 
@@ -251,6 +252,18 @@ int inspect(const std::string& dir) {
   return app::kExitOk;
 }
 
+/// Copies an MCAP session, a killed recording's too, into a new indexed file.
+int reindex(const std::string& in, const std::string& out) {
+  const mcap::ReadReport r =
+      mcap::copy(in, out, {std::string("teleop-dds ") + PROJECT_VERSION, "", 1 << 20, true});
+  if (r.cut) log::warn(*r.cut);
+  std::printf("%s: %llu messages on %zu channels copied into %s, closed and indexed\n",
+              in.c_str(), static_cast<unsigned long long>(r.messages), r.channels.size(),
+              out.c_str());
+  std::fflush(stdout);
+  return app::kExitOk;
+}
+
 }  // namespace
 }  // namespace teleop::record
 
@@ -274,6 +287,11 @@ int main(int argc, char** argv) {
                              "(must not exist)");
   auto* insp = cli.add_option("--inspect", inspect_dir,
                               "check an existing session (a folder or an MCAP file) and print its summary");
+  std::string reindex_file;
+  auto* reidx = cli.add_option("--reindex", reindex_file,
+                 "copy an MCAP session (a killed recording's too: its whole records) into a new "
+                 "closed, indexed MCAP file named by --out")
+      ->excludes(insp);
   cli.add_option("--format", format,
                  "csv (default: one CSV per topic and a manifest) or mcap (one MCAP file, CDR "
                  "samples with idl/teleop.idl as schemas, for Foxglove)")
@@ -285,10 +303,20 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   cli.add_option("--duration", duration, "stop after S seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);
+  for (const char* o : {"--format", "--topics", "--duration"}) reidx->excludes(cli.get_option(o));
   return app::run(cli, argc, argv, "record", common, [&]() -> int {
     if (!inspect_dir.empty()) {
       try {
         return inspect(inspect_dir);
+      } catch (const Error& e) {
+        log::error(e.what());
+        return app::kExitFailure;
+      }
+    }
+    if (!reindex_file.empty()) {
+      if (out_dir.empty()) throw ConfigError("command line", "--out", "nothing", "the new MCAP file for --reindex");
+      try {
+        return reindex(reindex_file, out_dir);
       } catch (const Error& e) {
         log::error(e.what());
         return app::kExitFailure;

@@ -3,7 +3,8 @@
 // MCAP project's TypeScript reader (@mcap/core) and decodes every message with Foxglove's OMG
 // IDL decoder from the schema text in the file. Every decoded value is compared with the CSV
 // session's (the samples as Fast DDS delivered them to the other recorder): a clean recording
-// holds all of them and is indexed; a SIGKILLed one a prefix, read by the stream reader.
+// holds all of them and is indexed; a SIGKILLed one a prefix, read by the stream reader, and
+// its copy by teleop-record --reindex the same prefix through the index.
 //
 // Without node or tests/mcap/node_modules (deploy/setup.sh installs both) the test is skipped
 // saying what is missing (GTEST_SKIP: ctest reports it SKIPPED, never passed).
@@ -12,6 +13,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -63,12 +65,15 @@ json read_with_node(const std::string& node, const std::string& file) {
 std::uint64_t u64(const json& v) { return std::stoull(v.get<std::string>()); }
 std::int64_t i64(const json& v) { return std::stoll(v.get<std::string>()); }
 
-/// Compares the decoded messages of `topic` with the CSV session's rows, in order; returns
-/// how many there were.
+/// Compares the decoded messages with the CSV session's rows, in order per topic; returns how
+/// many there were. Past the CSV session's last row of a topic, at most kLastSamplesMayDiffer
+/// messages may follow, each the next seq.
 std::size_t compare(const json& messages, const std::vector<session::RecordedGlove>& gloves,
                     const std::vector<session::RecordedWrist>& wrists) {
   std::size_t g = 0;
   std::size_t w = 0;
+  std::size_t later = 0;  // past the CSV session's end
+  std::map<std::string, std::uint64_t> last_seq;
   for (const json& m : messages) {
     const json& v = m["value"];
     const json& h = v["header"];
@@ -76,10 +81,13 @@ std::size_t compare(const json& messages, const std::vector<session::RecordedGlo
     if (m["topic"] == "teleop/glove") {
       EXPECT_EQ(m["schema"], "teleop::GloveSample");
       if (g >= gloves.size()) {
-        ADD_FAILURE() << "more glove messages than the CSV session's " << gloves.size();
-        return g + w;
+        EXPECT_EQ(u64(h["seq"]), last_seq["glove"] + 1);
+        last_seq["glove"] = u64(h["seq"]);
+        ++later;
+        continue;
       }
       const session::RecordedGlove& e = gloves[g++];
+      last_seq["glove"] = e.header.seq;
       expected = &e.header;
       EXPECT_EQ(v["model"].get<int>(), static_cast<int>(e.model)) << g;
       EXPECT_EQ(v["performed"].get<int>(), e.performed) << g;
@@ -87,10 +95,13 @@ std::size_t compare(const json& messages, const std::vector<session::RecordedGlo
     } else if (m["topic"] == "teleop/wrist") {
       EXPECT_EQ(m["schema"], "teleop::WristPose");
       if (w >= wrists.size()) {
-        ADD_FAILURE() << "more wrist messages than the CSV session's " << wrists.size();
-        return g + w;
+        EXPECT_EQ(u64(h["seq"]), last_seq["wrist"] + 1);
+        last_seq["wrist"] = u64(h["seq"]);
+        ++later;
+        continue;
       }
       const session::RecordedWrist& e = wrists[w++];
+      last_seq["wrist"] = e.header.seq;
       expected = &e.header;
       const json& p = v["pose"]["position"];
       const json& q = v["pose"]["orientation"];
@@ -111,7 +122,8 @@ std::size_t compare(const json& messages, const std::vector<session::RecordedGlo
     EXPECT_EQ(m["sequence"].get<std::uint64_t>(), expected->seq & 0xFFFFFFFFU);
     EXPECT_LT(std::abs(static_cast<double>(i64(m["log_time"]) - expected->recv_ns)), 1e9);
   }
-  return g + w;
+  EXPECT_LE(later, 2 * kLastSamplesMayDiffer);
+  return g + w + later;
 }
 
 TEST(McapFoxglove, TheMcapReaderDecodesEveryMessageAsPublishedAndAKilledFileUpToItsLastFlush) {
@@ -128,18 +140,28 @@ TEST(McapFoxglove, TheMcapReaderDecodesEveryMessageAsPublishedAndAKilledFileUpTo
   const json clean = read_with_node(node, r.clean + "/session.mcap");
   EXPECT_TRUE(clean["indexed"].get<bool>()) << clean["indexed_error"];
   EXPECT_TRUE(clean["footer"].get<bool>());
-  EXPECT_EQ(clean["messages"].size(), gloves.size() + wrists.size());
-  EXPECT_EQ(u64(clean["statistics"]["message_count"]), gloves.size() + wrists.size());
-  EXPECT_EQ(compare(clean["messages"], gloves, wrists), gloves.size() + wrists.size());
+  const std::size_t csv_total = gloves.size() + wrists.size();
+  EXPECT_GE(clean["messages"].size() + 2 * kLastSamplesMayDiffer, csv_total);
+  EXPECT_EQ(u64(clean["statistics"]["message_count"]), clean["messages"].size());
+  EXPECT_EQ(compare(clean["messages"], gloves, wrists), clean["messages"].size());
 
   const json killed = read_with_node(node, r.killed);
   EXPECT_FALSE(killed["indexed"].get<bool>());  // no summary: it was never closed
   EXPECT_FALSE(killed["footer"].get<bool>());
   const std::size_t n = compare(killed["messages"], gloves, wrists);
   EXPECT_GT(n, 200U);
-  EXPECT_LT(n, gloves.size() + wrists.size());
-  std::printf("clean: %zu messages (indexed), killed: %zu of %zu\n", clean["messages"].size(), n,
-              gloves.size() + wrists.size());
+  EXPECT_LT(n, clean["messages"].size());
+
+  // The killed file copied into an indexed one: the index reader reads the same messages.
+  const std::string reindexed = temp_path("reindexed.mcap");
+  Process copy(bin_dir() + "/teleop-record", {"--reindex", r.killed, "--out", reindexed});
+  ASSERT_EQ(copy.wait(60s), 0) << copy.stderr_text();
+  const json fixed = read_with_node(node, reindexed);
+  EXPECT_TRUE(fixed["indexed"].get<bool>()) << fixed["indexed_error"];
+  EXPECT_EQ(compare(fixed["messages"], gloves, wrists), n);
+  std::printf("clean: %zu messages (indexed), killed: %zu of %zu, reindexed: %zu (indexed)\n",
+              clean["messages"].size(), n, gloves.size() + wrists.size(),
+              fixed["messages"].size());
 }
 
 }  // namespace

@@ -30,10 +30,12 @@ void expect_same(const session::RecordedHeader& a, const session::RecordedHeader
   EXPECT_EQ(a.source, b.source) << i;
 }
 
+/// `mcap` and `csv` hold the same samples in the same order, the shorter as a prefix of the
+/// longer: `mcap` may end earlier (a killed recorder) or by kLastSamplesMayDiffer later.
 void expect_glove_prefix(const std::vector<session::RecordedGlove>& mcap,
                          const std::vector<session::RecordedGlove>& csv) {
-  ASSERT_LE(mcap.size(), csv.size());
-  for (std::size_t i = 0; i < mcap.size(); ++i) {
+  ASSERT_LE(mcap.size(), csv.size() + kLastSamplesMayDiffer);
+  for (std::size_t i = 0; i < std::min(mcap.size(), csv.size()); ++i) {
     expect_same(mcap[i].header, csv[i].header, i);
     ASSERT_EQ(mcap[i].values, csv[i].values) << i;
     ASSERT_EQ(mcap[i].model, csv[i].model) << i;
@@ -43,8 +45,8 @@ void expect_glove_prefix(const std::vector<session::RecordedGlove>& mcap,
 
 void expect_wrist_prefix(const std::vector<session::RecordedWrist>& mcap,
                          const std::vector<session::RecordedWrist>& csv) {
-  ASSERT_LE(mcap.size(), csv.size());
-  for (std::size_t i = 0; i < mcap.size(); ++i) {
+  ASSERT_LE(mcap.size(), csv.size() + kLastSamplesMayDiffer);
+  for (std::size_t i = 0; i < std::min(mcap.size(), csv.size()); ++i) {
     expect_same(mcap[i].header, csv[i].header, i);
     ASSERT_EQ(mcap[i].position, csv[i].position) << i;
     ASSERT_EQ(mcap[i].orientation, csv[i].orientation) << i;
@@ -64,10 +66,10 @@ TEST(Mcap, RecordingsReadBackAsTheCsvSessionShowsThemAndAKilledOneUpToItsLastFlu
   const auto gloves = session::load_glove(r.clean);  // the folder: its session.mcap
   EXPECT_EQ(gloves.path, r.clean + "/session.mcap");
   EXPECT_TRUE(gloves.warnings.empty()) << gloves.warnings.front();
-  ASSERT_EQ(gloves.samples.size(), csv_gloves.size());
+  ASSERT_GE(gloves.samples.size() + kLastSamplesMayDiffer, csv_gloves.size());
   expect_glove_prefix(gloves.samples, csv_gloves);
   const auto wrists = session::read_wrist(r.clean + "/session.mcap");
-  ASSERT_EQ(wrists.size(), csv_wrists.size());
+  ASSERT_GE(wrists.size() + kLastSamplesMayDiffer, csv_wrists.size());
   expect_wrist_prefix(wrists, csv_wrists);
 
   // The killed one: a prefix of both topics, up to its last flush, and the reader says so.
@@ -77,7 +79,7 @@ TEST(Mcap, RecordingsReadBackAsTheCsvSessionShowsThemAndAKilledOneUpToItsLastFlu
   EXPECT_EQ(killed.warnings.back().rfind(r.killed + ": ", 0), 0U) << killed.warnings.back();
   EXPECT_NE(killed.warnings.back().find(" messages"), std::string::npos) << killed.warnings.back();
   EXPECT_GT(killed.samples.size(), 100U);
-  EXPECT_LT(killed.samples.size(), csv_gloves.size());
+  EXPECT_LT(killed.samples.size(), gloves.samples.size());
   expect_glove_prefix(killed.samples, csv_gloves);
   const auto killed_wrists = session::read_wrist(r.killed);
   EXPECT_GT(killed_wrists.size(), 100U);
@@ -87,14 +89,22 @@ TEST(Mcap, RecordingsReadBackAsTheCsvSessionShowsThemAndAKilledOneUpToItsLastFlu
   const session::SessionReport clean_report = session::inspect_mcap(r.clean + "/session.mcap");
   EXPECT_EQ(clean_report.status, "complete");
   ASSERT_EQ(clean_report.topics.size(), 2U);
-  EXPECT_EQ(clean_report.topics[0].samples, csv_gloves.size());
-  EXPECT_EQ(clean_report.topics[1].samples, csv_wrists.size());
+  EXPECT_EQ(clean_report.topics[0].samples, gloves.samples.size());
+  EXPECT_EQ(clean_report.topics[1].samples, wrists.size());
   EXPECT_EQ(clean_report.topics[0].lost, 0U);
   Process inspect_clean(bin("teleop-record"), {"--inspect", r.clean});
   EXPECT_EQ(inspect_clean.wait(20s), 0) << inspect_clean.stderr_text();
   EXPECT_NE(inspect_clean.stdout_text().find("(complete)"), std::string::npos);
-  EXPECT_NE(inspect_clean.stdout_text().find(std::to_string(csv_gloves.size())), std::string::npos)
+  EXPECT_NE(inspect_clean.stdout_text().find(std::to_string(gloves.samples.size())), std::string::npos)
       << inspect_clean.stdout_text();
+  // --reindex copies it into a closed, indexed file of the same samples.
+  const std::string reindexed = temp_path("reindexed.mcap");
+  Process copy(bin("teleop-record"), {"--reindex", r.killed, "--out", reindexed});
+  EXPECT_EQ(copy.wait(20s), 0) << copy.stderr_text();
+  const auto fixed = session::load_glove(reindexed);
+  EXPECT_TRUE(fixed.warnings.empty()) << fixed.warnings.front();
+  ASSERT_EQ(fixed.samples.size(), killed.samples.size());
+  expect_glove_prefix(fixed.samples, csv_gloves);
   Process inspect_killed(bin("teleop-record"), {"--inspect", r.killed});
   EXPECT_EQ(inspect_killed.wait(20s), 0) << inspect_killed.stderr_text();
   EXPECT_NE(inspect_killed.stdout_text().find("(recording)"), std::string::npos);
@@ -151,6 +161,14 @@ TEST(Mcap, TheRecorderRefusesAnExistingFileAndAnUnknownFormat) {
   EXPECT_EQ(unknown.wait(20s), 2);
   Process both(bin("teleop-record"), {"--format", "mcap", "--inspect", file});
   EXPECT_EQ(both.wait(20s), 2);
+  Process reindex_format(bin("teleop-record"), {"--reindex", file, "--format", "mcap", "--out", temp_path("r.mcap")});
+  EXPECT_EQ(reindex_format.wait(20s), 2);
+  Process reindex_junk(bin("teleop-record"), {"--reindex", file, "--out", temp_path("r.mcap")});
+  EXPECT_EQ(reindex_junk.wait(20s), 1);
+  EXPECT_NE(reindex_junk.stderr_text().find(file + ": 1 bytes, shorter than the MCAP magic"),
+            std::string::npos)
+      << reindex_junk.stderr_text();
+  EXPECT_FALSE(fs::exists(temp_path("r.mcap")));
   // Not an MCAP file, named as one: --inspect says what it is.
   Process inspect(bin("teleop-record"), {"--inspect", file});
   EXPECT_NE(inspect.wait(20s), 0);

@@ -3,6 +3,8 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <memory>
 
 #include "encode.hpp"
 #include "teleop/core/error.hpp"
@@ -310,6 +312,41 @@ void Writer::close() {
   sync();
   if (::close(fd_.exchange(-1)) != 0) {
     throw Error(path_ + ": close failed: " + std::strerror(errno));
+  }
+}
+
+ReadReport copy(const std::string& in, const std::string& out, WriterOptions options) {
+  options.library = options.library.empty() ? "teleop-dds copy" : options.library;
+  auto writer = std::make_unique<Writer>(out, options);
+  try {
+    std::map<std::uint16_t, std::uint16_t> schemas;   // id in `in` -> id in `out`
+    std::map<std::uint16_t, std::uint16_t> channels;
+    const auto add_schema = [&](const Schema& s) {
+      if (schemas.count(s.id) == 0) schemas[s.id] = writer->add_schema(s.name, s.encoding, s.data);
+    };
+    const auto add_channel = [&](const Channel& c, const Schema* s) {
+      if (channels.count(c.id) != 0) return;
+      if (s != nullptr) add_schema(*s);
+      channels[c.id] = writer->add_channel(s == nullptr ? 0 : schemas.at(s->id), c.topic,
+                                           c.message_encoding, c.metadata);
+    };
+    ReadReport r = read(in, [&](const MessageView& m) {
+      add_channel(*m.channel, m.schema);
+      writer->write(channels.at(m.channel->id), m.sequence, m.log_time, m.publish_time, m.data);
+    });
+    for (const auto& [id, s] : r.schemas) add_schema(s);
+    for (const auto& [id, c] : r.channels) {
+      const auto s = r.schemas.find(c.schema_id);
+      add_channel(c, s == r.schemas.end() ? nullptr : &s->second);
+    }
+    for (const Metadata& m : r.metadata) writer->add_metadata(m.name, m.values);
+    writer->close();
+    return r;
+  } catch (...) {
+    writer.reset();
+    std::error_code ec;
+    std::filesystem::remove(out, ec);
+    throw;
   }
 }
 

@@ -316,6 +316,40 @@ TEST(McapReader, RefusesAFolderAndAMissingFile) {
   EXPECT_FALSE(has_magic(fresh_file("missing")));
 }
 
+TEST(McapCopy, ACutFileCopiesIntoAClosedIndexedFileWithItsWholeRecords) {
+  const std::string path = fresh_file("to_cut");
+  const auto sent = write_file(path, 40, 150, 7);
+  const std::string bytes = slurp(path);
+  const std::string cut = fresh_file("cut_copy_in");
+  { std::ofstream(cut, std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3); }
+  std::vector<std::string> before;
+  const ReadReport in = read(cut, [&](const MessageView& m) { before.emplace_back(m.data); });
+  ASSERT_FALSE(in.complete);
+  ASSERT_GT(before.size(), 5U);
+  const std::string out = fresh_file("cut_copy_out");
+  const ReadReport copied = copy(cut, out, {"", "", 1 << 20, false});
+  EXPECT_EQ(copied.messages, before.size());
+  std::vector<std::string> after;
+  std::vector<std::string> topics;
+  const ReadReport r = read(out, [&](const MessageView& m) {
+    after.emplace_back(m.data);
+    topics.push_back(m.channel->topic);
+  });
+  EXPECT_TRUE(r.complete);
+  EXPECT_EQ(after, before);
+  for (std::size_t i = 0; i < after.size(); ++i) {
+    EXPECT_EQ(topics[i], sent[i].channel == 1 ? "teleop/a" : "teleop/b") << i;
+  }
+  EXPECT_EQ(r.metadata.size(), in.metadata.size());
+  EXPECT_EQ(r.library, "teleop-dds copy");
+  // Not an MCAP file: refused, and no file is left behind.
+  const std::string junk = fresh_file("junk");
+  { std::ofstream(junk) << "not mcap"; }
+  const std::string junk_out = fresh_file("junk_out");
+  EXPECT_THROW(copy(junk, junk_out, {}), Error);
+  EXPECT_FALSE(fs::exists(junk_out));
+}
+
 TEST(McapCrc32, MatchesTheStandardCheckValue) {
   EXPECT_EQ(crc32("123456789", 9), 0xCBF43926U);
   EXPECT_EQ(crc32("6789", 4, crc32("12345", 5)), 0xCBF43926U);

@@ -216,6 +216,13 @@ ReadReport read(const std::string& path, const MessageCallback& on_message);
 ReadReport read_bytes(std::string_view bytes, const std::string& name,
                       const MessageCallback& on_message);
 
+/// Copies every schema, channel, metadata record and message of the MCAP file `in` (one cut
+/// short too: its whole records) into a new, closed and indexed file `out` (which must not
+/// exist), in file order (ids renumbered from 1 in order of first use; the metadata after the
+/// messages). @returns the report of reading `in`.
+/// @throws teleop::Error as read() and Writer do; `out` is then removed.
+ReadReport copy(const std::string& in, const std::string& out, WriterOptions options);
+
 /// True when the file at `path` starts with the MCAP magic.
 bool has_magic(const std::string& path);
 
