@@ -8,7 +8,7 @@
 //  "messages": [{"topic", "schema", "sequence", "log_time", "publish_time", "value"}]}
 // The messages are the stream reader's (every whole record, also of a file cut short); a
 // cleanly closed file is also read through its index (McapIndexedReader), and the two
-// readings must agree. 64-bit integers are printed as strings. Exit 1 on any error.
+// readings must hold the same messages (log time, topic, sequence). 64-bit integers are printed as strings. Exit 1 on any error.
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
@@ -67,17 +67,22 @@ try {
     read: async (offset, length) => bytes.subarray(Number(offset), Number(offset + length)),
   };
   const reader = await McapIndexedReader.Initialize({ readable });
-  let n = 0;
+  // The index gives the messages in log_time order, the stream in file order: samples of two
+  // topics, received on two threads, may reach the file in the other order. Compared as sets.
+  const key = (topic, m) => `${m.logTime ?? m.log_time} ${topic} ${m.sequence}`;
+  const indexedKeys = [];
   for await (const m of reader.readMessages()) {
-    const s = messages[n];
-    if (!s || s.log_time !== m.logTime || channels.get(m.channelId).topic !== s.topic) {
-      // Indexed reads are in log_time order; the recorder's log times never go back per
-      // chunk, so the orders agree unless the clock stepped back: say so.
-      throw new Error(`indexed message ${n} differs from the stream's`);
-    }
-    n++;
+    indexedKeys.push(key(channels.get(m.channelId).topic, m));
   }
-  if (n !== messages.length) throw new Error(`indexed ${n} messages, the stream ${messages.length}`);
+  const streamKeys = messages.map((m) => key(m.topic, m));
+  indexedKeys.sort();
+  streamKeys.sort();
+  if (indexedKeys.length !== streamKeys.length) {
+    throw new Error(`indexed ${indexedKeys.length} messages, the stream ${streamKeys.length}`);
+  }
+  indexedKeys.forEach((k, i) => {
+    if (k !== streamKeys[i]) throw new Error(`indexed message ${k} is not the stream's ${streamKeys[i]}`);
+  });
   indexed = true;
   const st = reader.statistics;
   statistics = st && { message_count: st.messageCount, chunk_count: st.chunkCount };
