@@ -112,7 +112,8 @@ std::string mcap_path(const std::string& out) {
   std::error_code ec;
   if (fs::exists(out, ec)) {
     if (!fs::is_directory(out, ec)) throw Error(out + ": exists and is not a folder");
-    if (!fs::is_empty(out, ec)) throw Error(out + ": the folder is not empty; choose a new session folder");
+    if (!fs::is_empty(out, ec))
+      throw Error(out + ": the folder is not empty; choose a new session folder");
   } else if (!fs::create_directories(out, ec)) {
     throw Error(out + ": cannot create the session folder: " + ec.message());
   }
@@ -183,7 +184,8 @@ class RecordComponent {
         next_progress += 5 * kNsPerS;
         std::ostringstream line;
         for (const auto& t : session_.summary()) {
-          line << ' ' << (config_.format == "mcap" ? session::info(t.id).topic : session::info(t.id).file)
+          line << ' '
+               << (config_.format == "mcap" ? session::info(t.id).topic : session::info(t.id).file)
                << ' ' << t.samples;
         }
         log::info("recorded", line.str());
@@ -257,9 +259,8 @@ int reindex(const std::string& in, const std::string& out) {
   const mcap::ReadReport r =
       mcap::copy(in, out, {std::string("teleop-dds ") + PROJECT_VERSION, "", 1 << 20, true});
   if (r.cut) log::warn(*r.cut);
-  std::printf("%s: %llu messages on %zu channels copied into %s, closed and indexed\n",
-              in.c_str(), static_cast<unsigned long long>(r.messages), r.channels.size(),
-              out.c_str());
+  std::printf("%s: %llu messages on %zu channels copied into %s, closed and indexed\n", in.c_str(),
+              static_cast<unsigned long long>(r.messages), r.channels.size(), out.c_str());
   std::fflush(stdout);
   return app::kExitOk;
 }
@@ -285,13 +286,16 @@ int main(int argc, char** argv) {
                              "session folder to create (must not exist or be empty); with "
                              "--format mcap: that folder holding session.mcap, or a FILE.mcap "
                              "(must not exist)");
-  auto* insp = cli.add_option("--inspect", inspect_dir,
-                              "check an existing session (a folder or an MCAP file) and print its summary");
+  auto* insp =
+      cli.add_option("--inspect", inspect_dir,
+                     "check an existing session (a folder or an MCAP file) and print its summary");
   std::string reindex_file;
-  auto* reidx = cli.add_option("--reindex", reindex_file,
-                 "copy an MCAP session (a killed recording's too: its whole records) into a new "
-                 "closed, indexed MCAP file named by --out")
-      ->excludes(insp);
+  auto* reidx =
+      cli.add_option(
+             "--reindex", reindex_file,
+             "copy an MCAP session (a killed recording's too: its whole records) into a new "
+             "closed, indexed MCAP file named by --out")
+          ->excludes(insp);
   cli.add_option("--format", format,
                  "csv (default: one CSV per topic and a manifest) or mcap (one MCAP file, CDR "
                  "samples with idl/teleop.idl as schemas, for Foxglove)")
@@ -314,7 +318,8 @@ int main(int argc, char** argv) {
       }
     }
     if (!reindex_file.empty()) {
-      if (out_dir.empty()) throw ConfigError("command line", "--out", "nothing", "the new MCAP file for --reindex");
+      if (out_dir.empty())
+        throw ConfigError("command line", "--out", "nothing", "the new MCAP file for --reindex");
       try {
         return reindex(reindex_file, out_dir);
       } catch (const Error& e) {

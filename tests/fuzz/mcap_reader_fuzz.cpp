@@ -37,8 +37,9 @@ Seen read_checked(std::string_view bytes, const std::string& name, bool from_dis
       }
       ++seen.messages;
     };
-    const teleop::mcap::ReadReport r =
-        from_disk ? teleop::mcap::read(name, on_message) : teleop::mcap::read_bytes(bytes, name, on_message);
+    const teleop::mcap::ReadReport r = from_disk
+                                           ? teleop::mcap::read(name, on_message)
+                                           : teleop::mcap::read_bytes(bytes, name, on_message);
     FUZZ_CHECK(r.messages == seen.messages);
     FUZZ_CHECK(r.read_bytes <= bytes.size());
     FUZZ_CHECK(r.file_bytes == bytes.size());

@@ -48,7 +48,8 @@ std::string missing_node(std::string& node) {
   const std::string modules = source_dir() + "/tests/mcap/node_modules";
   std::string missing;
   if (node.empty()) missing = "node is not on PATH";
-  for (const char* p : {"@mcap/core", "@foxglove/omgidl-parser", "@foxglove/omgidl-serialization"}) {
+  for (const char* p :
+       {"@mcap/core", "@foxglove/omgidl-parser", "@foxglove/omgidl-serialization"}) {
     if (missing.empty() && !fs::exists(modules + "/" + p + "/package.json")) {
       missing = modules + "/" + p + " is missing (cd tests/mcap && npm ci)";
     }
@@ -160,8 +161,7 @@ TEST(McapFoxglove, TheMcapReaderDecodesEveryMessageAsPublishedAndAKilledFileUpTo
   EXPECT_TRUE(fixed["indexed"].get<bool>()) << fixed["indexed_error"];
   EXPECT_EQ(compare(fixed["messages"], gloves, wrists), n);
   std::printf("clean: %zu messages (indexed), killed: %zu of %zu, reindexed: %zu (indexed)\n",
-              clean["messages"].size(), n, gloves.size() + wrists.size(),
-              fixed["messages"].size());
+              clean["messages"].size(), n, gloves.size() + wrists.size(), fixed["messages"].size());
 }
 
 }  // namespace

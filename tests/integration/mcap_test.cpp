@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 
 std::string bin(const std::string& name) { return bin_dir() + "/" + name; }
 
-void expect_same(const session::RecordedHeader& a, const session::RecordedHeader& b, std::size_t i) {
+void expect_same(const session::RecordedHeader& a, const session::RecordedHeader& b,
+                 std::size_t i) {
   EXPECT_EQ(a.seq, b.seq) << i;
   EXPECT_EQ(a.stamp_ns, b.stamp_ns) << i;
   EXPECT_EQ(a.origin_stamp_ns, b.origin_stamp_ns) << i;
@@ -95,7 +96,8 @@ TEST(Mcap, RecordingsReadBackAsTheCsvSessionShowsThemAndAKilledOneUpToItsLastFlu
   Process inspect_clean(bin("teleop-record"), {"--inspect", r.clean});
   EXPECT_EQ(inspect_clean.wait(20s), 0) << inspect_clean.stderr_text();
   EXPECT_NE(inspect_clean.stdout_text().find("(complete)"), std::string::npos);
-  EXPECT_NE(inspect_clean.stdout_text().find(std::to_string(gloves.samples.size())), std::string::npos)
+  EXPECT_NE(inspect_clean.stdout_text().find(std::to_string(gloves.samples.size())),
+            std::string::npos)
       << inspect_clean.stdout_text();
   // --reindex copies it into a closed, indexed file of the same samples.
   const std::string reindexed = temp_path("reindexed.mcap");
@@ -116,8 +118,8 @@ TEST(Mcap, TheGloveReplaysAnMcapSessionValueForValue) {
   TestDomain domain, second;  // the replay recorded on a domain of its own (session_test.cpp)
   const std::string original = temp_path("original.mcap");
   {
-    Process recorder(bin("teleop-record"), {"--domain", domain.str(), "--format", "mcap",
-                                            "--out", original, "--topics", "glove"});
+    Process recorder(bin("teleop-record"), {"--domain", domain.str(), "--format", "mcap", "--out",
+                                            original, "--topics", "glove"});
     ASSERT_TRUE(eventually([&] { return fs::exists(original); }, 10s));
     Process glove(bin("teleop-glove"), {"--domain", domain.str(), "--duration", "2", "--rate",
                                         "100", "--wait-readers", "1"});
@@ -131,8 +133,8 @@ TEST(Mcap, TheGloveReplaysAnMcapSessionValueForValue) {
   Process recorder(bin("teleop-record"),
                    {"--domain", second.str(), "--out", replayed, "--topics", "glove"});
   ASSERT_TRUE(eventually([&] { return fs::exists(replayed + "/manifest.yaml"); }, 10s));
-  Process replay(bin("teleop-glove"), {"--domain", second.str(), "--source", "replay", original,
-                                       "--wait-readers", "1"});
+  Process replay(bin("teleop-glove"),
+                 {"--domain", second.str(), "--source", "replay", original, "--wait-readers", "1"});
   EXPECT_EQ(replay.wait(60s), 0) << replay.stderr_text();
   EXPECT_NE(replay.stderr_text().find("replay of " + original), std::string::npos)
       << replay.stderr_text();
@@ -153,7 +155,8 @@ TEST(Mcap, TheRecorderRefusesAnExistingFileAndAnUnknownFormat) {
   TestDomain domain;
   const std::string file = temp_path("exists.mcap");
   { std::ofstream(file) << "x"; }
-  Process exists(bin("teleop-record"), {"--domain", domain.str(), "--format", "mcap", "--out", file});
+  Process exists(bin("teleop-record"),
+                 {"--domain", domain.str(), "--format", "mcap", "--out", file});
   EXPECT_EQ(exists.wait(20s), 1);
   EXPECT_NE(exists.stderr_text().find(file), std::string::npos) << exists.stderr_text();
   EXPECT_EQ(slurp(file), "x");
@@ -161,7 +164,8 @@ TEST(Mcap, TheRecorderRefusesAnExistingFileAndAnUnknownFormat) {
   EXPECT_EQ(unknown.wait(20s), 2);
   Process both(bin("teleop-record"), {"--format", "mcap", "--inspect", file});
   EXPECT_EQ(both.wait(20s), 2);
-  Process reindex_format(bin("teleop-record"), {"--reindex", file, "--format", "mcap", "--out", temp_path("r.mcap")});
+  Process reindex_format(bin("teleop-record"),
+                         {"--reindex", file, "--format", "mcap", "--out", temp_path("r.mcap")});
   EXPECT_EQ(reindex_format.wait(20s), 2);
   Process reindex_junk(bin("teleop-record"), {"--reindex", file, "--out", temp_path("r.mcap")});
   EXPECT_EQ(reindex_junk.wait(20s), 1);

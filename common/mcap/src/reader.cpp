@@ -19,21 +19,36 @@ constexpr std::uint64_t kMaxRecord = std::uint64_t{1} << 30;
 
 const char* opcode_name(std::uint8_t op) {
   switch (static_cast<Opcode>(op)) {
-    case Opcode::kHeader: return "Header";
-    case Opcode::kFooter: return "Footer";
-    case Opcode::kSchema: return "Schema";
-    case Opcode::kChannel: return "Channel";
-    case Opcode::kMessage: return "Message";
-    case Opcode::kChunk: return "Chunk";
-    case Opcode::kMessageIndex: return "Message Index";
-    case Opcode::kChunkIndex: return "Chunk Index";
-    case Opcode::kAttachment: return "Attachment";
-    case Opcode::kAttachmentIndex: return "Attachment Index";
-    case Opcode::kStatistics: return "Statistics";
-    case Opcode::kMetadata: return "Metadata";
-    case Opcode::kMetadataIndex: return "Metadata Index";
-    case Opcode::kSummaryOffset: return "Summary Offset";
-    case Opcode::kDataEnd: return "Data End";
+    case Opcode::kHeader:
+      return "Header";
+    case Opcode::kFooter:
+      return "Footer";
+    case Opcode::kSchema:
+      return "Schema";
+    case Opcode::kChannel:
+      return "Channel";
+    case Opcode::kMessage:
+      return "Message";
+    case Opcode::kChunk:
+      return "Chunk";
+    case Opcode::kMessageIndex:
+      return "Message Index";
+    case Opcode::kChunkIndex:
+      return "Chunk Index";
+    case Opcode::kAttachment:
+      return "Attachment";
+    case Opcode::kAttachmentIndex:
+      return "Attachment Index";
+    case Opcode::kStatistics:
+      return "Statistics";
+    case Opcode::kMetadata:
+      return "Metadata";
+    case Opcode::kMetadataIndex:
+      return "Metadata Index";
+    case Opcode::kSummaryOffset:
+      return "Summary Offset";
+    case Opcode::kDataEnd:
+      return "Data End";
   }
   return op >= 0x80 ? "private" : "unknown";
 }
@@ -53,7 +68,8 @@ class Input {
   /// Reads [offset, offset + n), within the size. @throws Error on a read error.
   std::string_view at(std::uint64_t offset, std::uint64_t n, std::string& buffer,
                       const std::string& name) const {
-    if (fd_ < 0) return bytes_.substr(static_cast<std::size_t>(offset), static_cast<std::size_t>(n));
+    if (fd_ < 0)
+      return bytes_.substr(static_cast<std::size_t>(offset), static_cast<std::size_t>(n));
     buffer.resize(static_cast<std::size_t>(n));
     std::uint64_t done = 0;
     while (done < n) {
@@ -182,7 +198,8 @@ class Parser {
         len |= static_cast<std::uint64_t>(static_cast<unsigned char>(prefix[1 + i])) << (8 * i);
       }
       const std::string where = name_ + ": offset " + std::to_string(off) + ": " + opcode_text(op);
-      if (op == 0) throw Error(name_ + ": offset " + std::to_string(off) + ": opcode 0x00 is not a record");
+      if (op == 0)
+        throw Error(name_ + ": offset " + std::to_string(off) + ": opcode 0x00 is not a record");
       if (first && static_cast<Opcode>(op) != Opcode::kHeader) {
         throw Error(where + ": the first record must be a Header");
       }
@@ -238,16 +255,21 @@ class Parser {
       return;
     }
     report_.cut = name_ + ": cut at offset " + std::to_string(off) + " of " +
-                  std::to_string(in_.size()) + " bytes (" + why + "; a writer killed, or a copy "
-                  "cut short): read " + std::to_string(report_.messages) + " messages in whole "
-                  "records, dropped the last " + std::to_string(in_.size() - off) + " bytes";
+                  std::to_string(in_.size()) + " bytes (" + why +
+                  "; a writer killed, or a copy "
+                  "cut short): read " +
+                  std::to_string(report_.messages) +
+                  " messages in whole "
+                  "records, dropped the last " +
+                  std::to_string(in_.size() - off) + " bytes";
   }
 
   void check_end(std::uint64_t off) {
     std::string buffer;
     const std::string_view magic = in_.at(off, kMagic.size(), buffer, name_);
     if (std::memcmp(magic.data(), kMagic.data(), kMagic.size()) != 0) {
-      throw Error(name_ + ": offset " + std::to_string(off) + ": bad closing magic after the Footer");
+      throw Error(name_ + ": offset " + std::to_string(off) +
+                  ": bad closing magic after the Footer");
     }
     if (in_.size() != off + kMagic.size()) {
       throw Error(name_ + ": offset " + std::to_string(off + kMagic.size()) + ": " +
@@ -298,8 +320,8 @@ class Parser {
       for (const auto& [channel, n] : s.channel_message_counts) {
         const auto it = per_channel_.find(channel);
         if ((it == per_channel_.end() ? 0 : it->second) != n) {
-          throw Error(where + ": Statistics count " + std::to_string(n) +
-                      " messages on channel " + std::to_string(channel) + ", the file holds " +
+          throw Error(where + ": Statistics count " + std::to_string(n) + " messages on channel " +
+                      std::to_string(channel) + ", the file holds " +
                       std::to_string(it == per_channel_.end() ? 0 : it->second));
         }
       }
@@ -318,15 +340,15 @@ class Parser {
       for (const auto& [channel, offset] : ci.message_index_offsets) {
         if (index_offsets_.count({offset, channel}) == 0) {
           throw Error(where + ": a Chunk Index points at offset " + std::to_string(offset) +
-                      ", where no Message Index of channel " + std::to_string(channel) +
-                      " starts");
+                      ", where no Message Index of channel " + std::to_string(channel) + " starts");
         }
       }
     }
     report_.complete = true;
   }
 
-  void record(std::uint8_t op, std::string_view content, std::uint64_t off, const std::string& where) {
+  void record(std::uint8_t op, std::string_view content, std::uint64_t off,
+              const std::string& where) {
     Fields f(content, where);
     switch (static_cast<Opcode>(op)) {
       case Opcode::kHeader:
@@ -334,8 +356,12 @@ class Parser {
         report_.profile = f.string("profile");
         report_.library = f.string("library");
         return;
-      case Opcode::kSchema: schema(f); return;
-      case Opcode::kChannel: channel(f); return;
+      case Opcode::kSchema:
+        schema(f);
+        return;
+      case Opcode::kChannel:
+        channel(f);
+        return;
       case Opcode::kMessage:
         if (after_data_end_) f.fail("a Message after the Data End");
         message(f, off);
@@ -475,16 +501,23 @@ class Parser {
       const auto op = static_cast<std::uint8_t>(records[pos]);
       std::uint64_t len = 0;
       for (int i = 0; i < 8; ++i) {
-        len |= static_cast<std::uint64_t>(static_cast<unsigned char>(records[pos + 1 + i])) << (8 * i);
+        len |= static_cast<std::uint64_t>(static_cast<unsigned char>(records[pos + 1 + i]))
+               << (8 * i);
       }
       if (len > records.size() - pos - kRecordPrefix) {
         throw Error(where + ": " + opcode_text(op) + " runs past the chunk's end");
       }
       Fields inner(records.substr(pos + kRecordPrefix, len), where + ": " + opcode_text(op));
       switch (static_cast<Opcode>(op)) {
-        case Opcode::kSchema: schema(inner); break;
-        case Opcode::kChannel: channel(inner); break;
-        case Opcode::kMessage: message(inner, off); break;
+        case Opcode::kSchema:
+          schema(inner);
+          break;
+        case Opcode::kChannel:
+          channel(inner);
+          break;
+        case Opcode::kMessage:
+          message(inner, off);
+          break;
         default:
           if (op == 0) throw Error(where + ": opcode 0x00 is not a record");
           if (op < 0x80) {
@@ -514,7 +547,7 @@ class Parser {
   std::uint64_t summary_start_ = 0;
   std::uint64_t summary_offset_start_ = 0;
   std::map<std::uint16_t, std::uint64_t> per_channel_;
-  std::map<std::uint64_t, std::uint64_t> chunk_offsets_;          // offset -> record length
+  std::map<std::uint64_t, std::uint64_t> chunk_offsets_;             // offset -> record length
   std::set<std::pair<std::uint64_t, std::uint16_t>> index_offsets_;  // Message Index records
 };
 
@@ -534,12 +567,13 @@ ReadReport read_bytes(std::string_view bytes, const std::string& name,
 }
 
 ReadReport read(const std::string& path, const MessageCallback& on_message) {
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0) {
     throw Error(path + ": cannot open: " + std::strerror(errno));
   }
   if (!S_ISREG(st.st_mode)) {
-    throw Error(path + ": not a regular file (a folder, device, FIFO or socket), expected an MCAP file");
+    throw Error(path +
+                ": not a regular file (a folder, device, FIFO or socket), expected an MCAP file");
   }
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
@@ -550,7 +584,7 @@ ReadReport read(const std::string& path, const MessageCallback& on_message) {
 }
 
 bool has_magic(const std::string& path) {
-  struct stat st{};
+  struct stat st {};
   if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
   Fd f;
   f.fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);

@@ -319,7 +319,7 @@ ReadReport copy(const std::string& in, const std::string& out, WriterOptions opt
   options.library = options.library.empty() ? "teleop-dds copy" : options.library;
   auto writer = std::make_unique<Writer>(out, options);
   try {
-    std::map<std::uint16_t, std::uint16_t> schemas;   // id in `in` -> id in `out`
+    std::map<std::uint16_t, std::uint16_t> schemas;  // id in `in` -> id in `out`
     std::map<std::uint16_t, std::uint16_t> channels;
     const auto add_schema = [&](const Schema& s) {
       if (schemas.count(s.id) == 0) schemas[s.id] = writer->add_schema(s.name, s.encoding, s.data);

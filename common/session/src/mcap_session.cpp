@@ -82,7 +82,8 @@ McapSessionWriter::McapSessionWriter(std::string path, RecordingInfo recording)
   for (TopicId id : info_.topics) {
     auto t = std::make_unique<Topic>();
     t->summary.id = id;
-    const std::uint16_t schema = writer_->add_schema(info(id).type, "omgidl", std::string(idl_text()));
+    const std::uint16_t schema =
+        writer_->add_schema(info(id).type, "omgidl", std::string(idl_text()));
     t->channel = writer_->add_channel(schema, info(id).topic, "cdr");
     topics_[static_cast<std::size_t>(id)] = std::move(t);
   }
@@ -110,8 +111,8 @@ void McapSessionWriter::add_sample(TopicId id, const Sample& s, std::int64_t rec
     return;
   }
   try {
-    writer_->write(t->channel, static_cast<std::uint32_t>(s.header().seq()),
-                   unsigned_ns(recv_ns), unsigned_ns(s.header().stamp_ns()), t->bytes);
+    writer_->write(t->channel, static_cast<std::uint32_t>(s.header().seq()), unsigned_ns(recv_ns),
+                   unsigned_ns(s.header().stamp_ns()), t->bytes);
   } catch (const Error& e) {
     error_ = e.what();
     return;
@@ -155,9 +156,12 @@ std::vector<TopicSummary> McapSessionWriter::finish() {
     if (!finished_) {
       finished_ = true;
       const std::int64_t end_ns = realtime_ns();
-      mcap::KeyValues end{{"duration_s", std::to_string(static_cast<double>(end_ns - start_ns_) * 1e-9)}};
+      mcap::KeyValues end{
+          {"duration_s", std::to_string(static_cast<double>(end_ns - start_ns_) * 1e-9)}};
       for (const auto& t : topics_) {
-        if (t) end.emplace_back(std::string(info(t->summary.id).topic) + " samples", std::to_string(t->summary.samples));
+        if (t)
+          end.emplace_back(std::string(info(t->summary.id).topic) + " samples",
+                           std::to_string(t->summary.samples));
       }
       writer_->add_metadata(kEndMetadata, std::move(end));
       writer_->close();
@@ -199,14 +203,15 @@ struct McapSession {
   std::vector<RecordedGlove> gloves;
   std::vector<RecordedWrist> wrists;
   std::array<std::vector<RecordedHeader>, kTopicCount> others;  // the other topics' headers
-  std::array<bool, kTopicCount> present{};                     // a channel of the topic
+  std::array<bool, kTopicCount> present{};                      // a channel of the topic
   std::uint64_t foreign = 0;  // messages on topics that are not the project's
 };
 
 RecordedHeader header_of(const Header& h, const mcap::MessageView& m, const std::string& file) {
   if (m.log_time > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
-    throw InputError(file, m.index, "log_time " + std::to_string(m.log_time) +
-                                        " is past the largest 64-bit signed ns");
+    throw InputError(
+        file, m.index,
+        "log_time " + std::to_string(m.log_time) + " is past the largest 64-bit signed ns");
   }
   RecordedHeader r;
   r.recv_ns = static_cast<std::int64_t>(m.log_time);
@@ -225,8 +230,8 @@ typename PubSubType::type decode(const mcap::MessageView& m, const std::string& 
     throw InputError(file, m.index,
                      "the message on " + m.channel->topic + " (in the record at offset " +
                          std::to_string(m.record_offset) + ") is not a CDR " +
-                         (m.schema ? m.schema->name : "sample") +
-                         " (" + std::to_string(m.data.size()) + " bytes)");
+                         (m.schema ? m.schema->name : "sample") + " (" +
+                         std::to_string(m.data.size()) + " bytes)");
   }
   return s;
 }
@@ -243,26 +248,32 @@ std::optional<Manifest> manifest_of(const std::string& file, const mcap::ReadRep
   manifest.path = file;
   const std::string version = value_of(start->values, "version");
   if (version != std::to_string(kFormatVersion)) {
-    throw InputError(file, 1, "metadata " + std::string(kStartMetadata) + ": version: got '" +
-                                  version + "', expected " + std::to_string(kFormatVersion));
+    throw InputError(file, 1,
+                     "metadata " + std::string(kStartMetadata) + ": version: got '" + version +
+                         "', expected " + std::to_string(kFormatVersion));
   }
   const std::string start_ns = value_of(start->values, "start_ns");
-  const auto parsed = std::from_chars(start_ns.data(), start_ns.data() + start_ns.size(), manifest.start_ns);
+  const auto parsed =
+      std::from_chars(start_ns.data(), start_ns.data() + start_ns.size(), manifest.start_ns);
   if (parsed.ec != std::errc() || parsed.ptr != start_ns.data() + start_ns.size()) {
-    throw InputError(file, 1, "metadata " + std::string(kStartMetadata) + ": start_ns: got '" +
-                                  start_ns + "', expected an integer of ns");
+    throw InputError(file, 1,
+                     "metadata " + std::string(kStartMetadata) + ": start_ns: got '" + start_ns +
+                         "', expected an integer of ns");
   }
   manifest.status = r.complete && end != nullptr ? "complete" : "recording";
   if (manifest.status == "complete") {
     const std::string d = value_of(end->values, "duration_s");
     double duration = 0;
     const auto p = std::from_chars(d.data(), d.data() + d.size(), duration);
-    if (p.ec != std::errc() || p.ptr != d.data() + d.size() || !(duration >= 0 && duration <= 1e9)) {
-      throw InputError(file, 1, "metadata " + std::string(kEndMetadata) + ": duration_s: got '" +
-                                    d + "', expected a number of s in [0, 1e9]");
+    if (p.ec != std::errc() || p.ptr != d.data() + d.size() ||
+        !(duration >= 0 && duration <= 1e9)) {
+      throw InputError(file, 1,
+                       "metadata " + std::string(kEndMetadata) + ": duration_s: got '" + d +
+                           "', expected a number of s in [0, 1e9]");
     }
     std::int64_t end_ns = 0;
-    if (__builtin_add_overflow(manifest.start_ns, static_cast<std::int64_t>(duration * 1e9), &end_ns)) {
+    if (__builtin_add_overflow(manifest.start_ns, static_cast<std::int64_t>(duration * 1e9),
+                               &end_ns)) {
       throw InputError(file, 1, "start_ns + duration_s passes the largest 64-bit integer of ns");
     }
     manifest.end_ns = end_ns;
@@ -283,8 +294,8 @@ McapSession read_session(const std::string& file) {
         m.schema->name != info(*id).type) {
       throw InputError(file, m.index,
                        m.channel->topic + ": message encoding '" + m.channel->message_encoding +
-                           "', schema '" + (m.schema ? m.schema->name : "") + "', expected cdr and " +
-                           info(*id).type);
+                           "', schema '" + (m.schema ? m.schema->name : "") +
+                           "', expected cdr and " + info(*id).type);
     }
     s.present[static_cast<std::size_t>(*id)] = true;
     switch (*id) {
@@ -293,14 +304,15 @@ McapSession read_session(const std::string& file) {
         RecordedGlove r;
         r.header = header_of(g.header(), m, file);
         if (g.model() != GLOVE_CYBERGLOVE_RAW22 && g.model() != GLOVE_JOINT_ANGLES20) {
-          throw InputError(file, m.index, "glove model " + std::to_string(static_cast<int>(g.model())) +
-                                              ", expected cyberglove_raw22 or joint_angles20");
+          throw InputError(file, m.index,
+                           "glove model " + std::to_string(static_cast<int>(g.model())) +
+                               ", expected cyberglove_raw22 or joint_angles20");
         }
         if (!s.gloves.empty() && g.model() != s.gloves.front().model) {
           throw InputError(file, m.index,
-                           std::string("glove model ") + glove_model_name(g.model()) + ", expected " +
-                               glove_model_name(s.gloves.front().model) + " as in message " +
-                               std::to_string(s.gloves.front().header.line) +
+                           std::string("glove model ") + glove_model_name(g.model()) +
+                               ", expected " + glove_model_name(s.gloves.front().model) +
+                               " as in message " + std::to_string(s.gloves.front().header.line) +
                                " (one session holds one glove model)");
         }
         r.model = g.model();
@@ -323,8 +335,9 @@ McapSession read_session(const std::string& file) {
         const auto& q = r.orientation;
         const double norm = std::hypot(std::hypot(q[0], q[1]), std::hypot(q[2], q[3]));
         if (!(std::abs(norm - 1.0) <= csv::kUnitQuaternionTolerance)) {
-          throw InputError(file, m.index, "the wrist quaternion is not unit: norm " +
-                                              std::to_string(norm) + ", expected 1 within 0.001");
+          throw InputError(file, m.index,
+                           "the wrist quaternion is not unit: norm " + std::to_string(norm) +
+                               ", expected 1 within 0.001");
         }
         r.deadman = w.deadman();
         s.wrists.push_back(r);

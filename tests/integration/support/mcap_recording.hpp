@@ -41,24 +41,28 @@ inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
   Process csv(bin("teleop-record"), args({"--out", r.csv_dir}));
   Process clean(bin("teleop-record"), args({"--format", "mcap", "--out", r.clean}));
   Process killed(bin("teleop-record"), args({"--format", "mcap", "--out", r.killed}));
-  EXPECT_TRUE(eventually([&] {
-    return fs::exists(r.csv_dir + "/manifest.yaml") && fs::exists(r.clean + "/session.mcap") &&
-           fs::exists(r.killed);
-  }, 10s));
-  const std::vector<std::string> publish{"--domain", domain.str(), "--duration", "4",
-                                         "--rate", "100", "--wait-readers", "3"};
+  EXPECT_TRUE(eventually(
+      [&] {
+        return fs::exists(r.csv_dir + "/manifest.yaml") && fs::exists(r.clean + "/session.mcap") &&
+               fs::exists(r.killed);
+      },
+      10s));
+  const std::vector<std::string> publish{"--domain", domain.str(), "--duration",     "4",
+                                         "--rate",   "100",        "--wait-readers", "3"};
   Process glove(bin("teleop-glove"), publish);
   Process tracker(bin("teleop-tracker"), publish);
   // More than a second of both topics on disk (the tracker may start later than the glove),
   // then a kill in the middle of the next second.
-  EXPECT_TRUE(eventually([&] {
-    try {
-      return session::load_glove_mcap(r.killed).samples.size() > 120 &&
-             session::load_wrist_mcap(r.killed).samples.size() > 120;
-    } catch (const std::exception&) {
-      return false;  // not yet a file with both channels
-    }
-  }, 30s));
+  EXPECT_TRUE(eventually(
+      [&] {
+        try {
+          return session::load_glove_mcap(r.killed).samples.size() > 120 &&
+                 session::load_wrist_mcap(r.killed).samples.size() > 120;
+        } catch (const std::exception&) {
+          return false;  // not yet a file with both channels
+        }
+      },
+      30s));
   std::this_thread::sleep_for(500ms);
   EXPECT_EQ(killed.stop(5s, SIGKILL), 128 + SIGKILL);
   EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();

@@ -57,7 +57,8 @@ std::vector<Sent> write_file(const std::string& path, int n, std::size_t chunk_s
   std::uint16_t c2 = 0;
   for (int i = 0; i < n; ++i) {
     if (i == n / 3) {
-      const auto s2 = w.add_schema("teleop::B", "omgidl", "module teleop { struct B { double y; }; };");
+      const auto s2 =
+          w.add_schema("teleop::B", "omgidl", "module teleop { struct B { double y; }; };");
       c2 = w.add_channel(s2, "teleop/b", "cdr");
     }
     Sent s;
@@ -74,7 +75,6 @@ std::vector<Sent> write_file(const std::string& path, int n, std::size_t chunk_s
   w.close();
   return sent;
 }
-
 
 TEST(McapWriter, WritesAFileThatReadsBackExactlyWithItsIndex) {
   const std::string path = fresh_file("round_trip");
@@ -158,9 +158,8 @@ TEST(McapReader, FileCutAtEveryByteReadsExactlyTheWholeRecordsBeforeTheCut) {
   // Where each message's chunk ends, from the whole file's own read.
   std::vector<std::uint64_t> chunk_end;
   std::map<std::uint64_t, std::uint64_t> lengths;
-  const ReadReport whole = read_bytes(bytes, "whole", [&](const MessageView& m) {
-    chunk_end.push_back(m.record_offset);
-  });
+  const ReadReport whole = read_bytes(
+      bytes, "whole", [&](const MessageView& m) { chunk_end.push_back(m.record_offset); });
   for (const ChunkIndex& ci : whole.chunk_indexes) lengths[ci.chunk_start_offset] = ci.chunk_length;
   for (auto& e : chunk_end) e += lengths.at(e);
   ASSERT_EQ(chunk_end.size(), sent.size());
@@ -172,9 +171,9 @@ TEST(McapReader, FileCutAtEveryByteReadsExactlyTheWholeRecordsBeforeTheCut) {
     }
     std::vector<std::string> got;
     ReadReport r;
-    ASSERT_NO_THROW(r = read_bytes(part, "part", [&](const MessageView& m) {
-      got.emplace_back(m.data);
-    })) << cut;
+    ASSERT_NO_THROW(
+        r = read_bytes(part, "part", [&](const MessageView& m) { got.emplace_back(m.data); }))
+        << cut;
     std::size_t expected = 0;
     while (expected < chunk_end.size() && chunk_end[expected] <= cut) ++expected;
     ASSERT_EQ(got.size(), expected) << "cut at " << cut;
@@ -257,8 +256,8 @@ TEST(McapReader, RefusesDamageByOffsetWithoutCrashing) {
   // A message on a channel no record defines (the chunk's CRC disabled to reach it).
   s = good;
   const std::size_t chunk = r.chunk_indexes[0].chunk_start_offset;
-  std::memset(s.data() + chunk + 9 + 24, 0, 4);          // uncompressed_crc = 0
-  s[chunk + 9 + 40 + 9] = '\x33';                        // the first message's channel_id
+  std::memset(s.data() + chunk + 9 + 24, 0, 4);  // uncompressed_crc = 0
+  s[chunk + 9 + 40 + 9] = '\x33';                // the first message's channel_id
   expect_error(s, "a message on channel 51, which no Channel record before it defines");
 }
 

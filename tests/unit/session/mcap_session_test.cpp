@@ -20,8 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string fresh(const std::string& name) {
-  const std::string p = ::testing::TempDir() + "/mcap_session_" + std::to_string(::getpid()) +
-                        "_" + name;
+  const std::string p =
+      ::testing::TempDir() + "/mcap_session_" + std::to_string(::getpid()) + "_" + name;
   fs::remove_all(p);
   return p;
 }
@@ -39,7 +39,8 @@ GloveSample glove(std::uint64_t seq, std::int64_t stamp) {
   g.model(GLOVE_JOINT_ANGLES20);
   g.performed(static_cast<std::int32_t>(seq % 3));
   std::vector<double> v(20);
-  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.1 * static_cast<double>(i) + 1e-7 * static_cast<double>(seq);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    v[i] = 0.1 * static_cast<double>(i) + 1e-7 * static_cast<double>(seq);
   g.values(v);
   return g;
 }
@@ -65,9 +66,12 @@ TEST(McapSession, SamplesReadBackExactlyWithTheIdlAsSchemaAndFastDdsBytesAsMessa
     McapSessionWriter w(path, recording({TopicId::kGlove, TopicId::kWrist, TopicId::kHandState}));
     for (std::uint64_t i = 0; i < 50; ++i) {
       if (i == 20) continue;  // one lost glove sample
-      w.add(glove(i, t0 + static_cast<std::int64_t>(i) * 10'000'000), t0 + static_cast<std::int64_t>(i) * 10'000'000 + 1000);
+      w.add(glove(i, t0 + static_cast<std::int64_t>(i) * 10'000'000),
+            t0 + static_cast<std::int64_t>(i) * 10'000'000 + 1000);
     }
-    for (std::uint64_t i = 0; i < 30; ++i) w.add(wrist(i, t0 + static_cast<std::int64_t>(i) * 10'000'000), t0 + static_cast<std::int64_t>(i) * 10'000'000);
+    for (std::uint64_t i = 0; i < 30; ++i)
+      w.add(wrist(i, t0 + static_cast<std::int64_t>(i) * 10'000'000),
+            t0 + static_cast<std::int64_t>(i) * 10'000'000);
     w.add(ArmState{}, t0);  // not a recorded topic: ignored
     const auto sum = w.finish();
     ASSERT_EQ(sum.size(), 3U);
@@ -109,7 +113,8 @@ TEST(McapSession, SamplesReadBackExactlyWithTheIdlAsSchemaAndFastDdsBytesAsMessa
     GloveSample g = glove(m.sequence, static_cast<std::int64_t>(m.publish_time));
     eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&g)());
     ASSERT_TRUE(type.serialize(&g, &payload));
-    EXPECT_EQ(m.data, std::string_view(reinterpret_cast<const char*>(payload.data), payload.length));
+    EXPECT_EQ(m.data,
+              std::string_view(reinterpret_cast<const char*>(payload.data), payload.length));
     EXPECT_EQ(m.data.substr(0, 2), std::string_view("\0\1", 2));  // CDR, little endian
     ++glove_messages;
   });
@@ -133,15 +138,18 @@ TEST(McapSession, AnUnfinishedFileReadsUpToItsLastFlushAndSaysSo) {
   const std::int64_t t0 = realtime_ns();
   {
     McapSessionWriter w(path, recording({TopicId::kGlove}));
-    for (std::uint64_t i = 0; i < 10; ++i) w.add(glove(i, t0 + static_cast<std::int64_t>(i)), t0 + static_cast<std::int64_t>(i));
+    for (std::uint64_t i = 0; i < 10; ++i)
+      w.add(glove(i, t0 + static_cast<std::int64_t>(i)), t0 + static_cast<std::int64_t>(i));
     w.flush();
-    for (std::uint64_t i = 10; i < 15; ++i) w.add(glove(i, t0 + static_cast<std::int64_t>(i)), t0 + static_cast<std::int64_t>(i));
+    for (std::uint64_t i = 10; i < 15; ++i)
+      w.add(glove(i, t0 + static_cast<std::int64_t>(i)), t0 + static_cast<std::int64_t>(i));
     fs::copy_file(path, copy);  // what a SIGKILL here leaves
   }
   const auto rec = load_glove_mcap(copy);
   ASSERT_EQ(rec.samples.size(), 10U);
   ASSERT_FALSE(rec.warnings.empty());
-  EXPECT_NE(rec.warnings.back().find(copy + ": ends at offset"), std::string::npos) << rec.warnings.back();
+  EXPECT_NE(rec.warnings.back().find(copy + ": ends at offset"), std::string::npos)
+      << rec.warnings.back();
   EXPECT_NE(rec.warnings.back().find("read 10 messages"), std::string::npos) << rec.warnings.back();
   const SessionReport report = inspect_mcap(copy);
   EXPECT_EQ(report.status, "recording");
@@ -170,7 +178,8 @@ TEST(McapSession, AMessageThatIsNotItsTypeIsRefusedByItsNumber) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
     EXPECT_EQ(e.line(), 1U);
-    EXPECT_NE(std::string(e.what()).find("is not a CDR teleop::GloveSample"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not a CDR teleop::GloveSample"), std::string::npos)
+        << e.what();
   }
   const std::string json = fresh("json.mcap");
   {

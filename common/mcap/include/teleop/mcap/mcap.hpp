@@ -101,8 +101,8 @@ struct ChunkIndex {
 };
 
 struct WriterOptions {
-  std::string library;  // the Header's library field
-  std::string profile;  // the Header's profile field ("" or e.g. "ros2")
+  std::string library;               // the Header's library field
+  std::string profile;               // the Header's profile field ("" or e.g. "ros2")
   std::size_t chunk_size = 1 << 20;  // bytes of records after which a chunk is written
   bool sync = true;                  // fdatasync after every flush() and close()
 };
@@ -153,9 +153,9 @@ class Writer {
   WriterOptions options_;
   std::atomic<int> fd_{-1};
   bool closed_ = false;
-  std::uint64_t offset_ = 0;     // bytes written to the file
-  std::uint32_t data_crc_ = 0;   // CRC of every byte written, up to DataEnd
-  std::string pending_;          // whole records, written at the next write_out
+  std::uint64_t offset_ = 0;    // bytes written to the file
+  std::uint32_t data_crc_ = 0;  // CRC of every byte written, up to DataEnd
+  std::string pending_;         // whole records, written at the next write_out
   // The open chunk.
   std::string chunk_records_;
   std::uint64_t chunk_start_time_ = 0;
@@ -198,7 +198,7 @@ struct ReadReport {
   std::map<std::uint16_t, Schema> schemas;
   std::map<std::uint16_t, Channel> channels;
   std::vector<Metadata> metadata;
-  std::optional<Statistics> statistics;  // from the summary
+  std::optional<Statistics> statistics;   // from the summary
   std::vector<ChunkIndex> chunk_indexes;  // from the summary
 };
 
