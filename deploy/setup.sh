@@ -66,6 +66,7 @@ if [ "${1:-}" != "--runtime" ]; then
     fi
     echo "setup: installing nodejs npm"
     export DEBIAN_FRONTEND=noninteractive
+    apt-get update -q
     apt-get install -y -q --no-install-recommends nodejs npm
   fi
   mcap_dir="$(cd "$(dirname "$0")/../tests/mcap" && pwd)"
