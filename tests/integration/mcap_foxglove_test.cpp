@@ -20,6 +20,7 @@
 
 #include "support/mcap_recording.hpp"
 #include "support/process.hpp"
+#include "teleop/csv/csv.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::testing {
@@ -162,6 +163,135 @@ TEST(McapFoxglove, TheMcapReaderDecodesEveryMessageAsPublishedAndAKilledFileUpTo
   EXPECT_EQ(compare(fixed["messages"], gloves, wrists), n);
   std::printf("clean: %zu messages (indexed), killed: %zu of %zu, reindexed: %zu (indexed)\n",
               clean["messages"].size(), n, gloves.size() + wrists.size(), fixed["messages"].size());
+}
+
+/// The CSV file's rows by (source, seq): every column as its text.
+std::map<std::pair<std::string, std::uint64_t>, std::map<std::string, std::string>> rows_of(
+    const std::string& path) {
+  std::map<std::pair<std::string, std::uint64_t>, std::map<std::string, std::string>> out;
+  csv::Reader in(path);
+  while (const csv::Row* row = in.next()) {
+    std::map<std::string, std::string> fields;
+    for (std::size_t c = 0; c < row->size(); ++c) fields[in.columns()[c]] = row->text(c);
+    out[{row->text(4), row->number<std::uint64_t>(1)}] = std::move(fields);
+  }
+  return out;
+}
+
+double number(const std::string& text) {
+  double v = 0;
+  EXPECT_TRUE(csv::parse_field(text, v)) << text;
+  return v;
+}
+
+/// One decoded message against its CSV row: every column the CSV file has.
+void expect_row(const std::string& topic, const json& v,
+                const std::map<std::string, std::string>& row) {
+  const auto num = [&](const std::string& column) { return number(row.at(column)); };
+  const auto expect_numbers = [&](const json& values, const char* prefix) {
+    std::size_t n = 0;
+    while (row.count(prefix + std::to_string(n)) != 0) ++n;
+    ASSERT_EQ(values.size(), n) << topic << " " << prefix;
+    for (std::size_t i = 0; i < n; ++i) {
+      EXPECT_EQ(values[i].get<double>(), num(prefix + std::to_string(i)))
+          << topic << " " << prefix << i;
+    }
+  };
+  const auto expect_pose = [&](const json& pose) {
+    EXPECT_EQ(pose["position"]["x"].get<double>(), num("px")) << topic;
+    EXPECT_EQ(pose["position"]["y"].get<double>(), num("py")) << topic;
+    EXPECT_EQ(pose["position"]["z"].get<double>(), num("pz")) << topic;
+    EXPECT_EQ(pose["orientation"]["w"].get<double>(), num("qw")) << topic;
+    EXPECT_EQ(pose["orientation"]["x"].get<double>(), num("qx")) << topic;
+    EXPECT_EQ(pose["orientation"]["y"].get<double>(), num("qy")) << topic;
+    EXPECT_EQ(pose["orientation"]["z"].get<double>(), num("qz")) << topic;
+  };
+  EXPECT_EQ(i64(v["header"]["stamp_ns"]), std::stoll(row.at("stamp_ns"))) << topic;
+  EXPECT_EQ(i64(v["header"]["origin_stamp_ns"]), std::stoll(row.at("origin_stamp_ns"))) << topic;
+  if (topic == "teleop/hand/command") {
+    EXPECT_EQ(session::mapping_mode_name(static_cast<MappingMode>(v["mode"].get<int>())),
+              row.at("mode"));
+    EXPECT_EQ(v["grasp_type"].get<int>(), std::stoi(row.at("grasp_type")));
+    EXPECT_EQ(v["progress"].get<double>(), num("progress"));
+    expect_numbers(v["alpha"], "alpha");
+    expect_numbers(v["joints"], "j");
+  } else if (topic == "teleop/arm/command") {
+    expect_pose(v["target"]);
+    EXPECT_EQ(v["engaged"].get<bool>() ? "1" : "0", row.at("engaged"));
+  } else if (topic == "teleop/hand/state") {
+    EXPECT_EQ(session::hand_status_name(static_cast<HandStatus>(v["status"].get<int>())),
+              row.at("status"));
+    EXPECT_EQ(u64(v["applied_command_seq"]), std::stoull(row.at("applied_command_seq")));
+    expect_numbers(v["joints"], "j");
+  } else if (topic == "teleop/arm/state") {
+    EXPECT_EQ(session::arm_status_name(static_cast<ArmStatus>(v["status"].get<int>())),
+              row.at("status"));
+    EXPECT_EQ(u64(v["applied_command_seq"]), std::stoull(row.at("applied_command_seq")));
+    expect_pose(v["ee_pose"]);
+    expect_numbers(v["joints"], "j");
+  } else if (topic == "teleop/glove") {
+    expect_numbers(v["values"], "v");
+  } else if (topic == "teleop/wrist") {
+    expect_pose(v["pose"]);
+  }
+}
+
+TEST(McapFoxglove, EveryTopicOfAPipelineDecodesAsTheCsvSessionShowsIt) {
+  std::string node;
+  const std::string missing = missing_node(node);
+  if (!missing.empty()) GTEST_SKIP() << missing << "; deploy/setup.sh installs it";
+  TestDomain domain;
+  const auto bin = [](const std::string& name) { return bin_dir() + "/" + name; };
+  const std::vector<std::string> d{"--domain", domain.str()};
+  const std::string csv_dir = temp_path("csv");
+  const std::string file = temp_path("all.mcap");
+  Process csv_recorder(bin("teleop-record"), {"--domain", domain.str(), "--out", csv_dir});
+  Process mcap_recorder(bin("teleop-record"),
+                        {"--domain", domain.str(), "--format", "mcap", "--out", file});
+  ASSERT_TRUE(
+      eventually([&] { return fs::exists(csv_dir + "/manifest.yaml") && fs::exists(file); }, 10s));
+  Process sim(bin("teleop-hand-sim"), d);
+  Process hand(bin("teleop-hand-server"), d);
+  Process arm(bin("teleop-arm-server"), d);
+  Process mapper(bin("teleop-mapper"), d);
+  const std::vector<std::string> publish{"--domain",       domain.str(), "--duration", "3",
+                                         "--wait-readers", "3"};  // the mapper, two recorders
+  Process glove(bin("teleop-glove"), publish);
+  Process tracker(bin("teleop-tracker"), publish);
+  EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
+  EXPECT_EQ(tracker.wait(60s), 0) << tracker.stderr_text();
+  std::this_thread::sleep_for(scaled(500ms));
+  for (Process* p : {&mapper, &arm, &hand, &sim}) EXPECT_EQ(p->stop(20s), 0) << p->stderr_text();
+  std::this_thread::sleep_for(scaled(300ms));
+  EXPECT_EQ(csv_recorder.stop(20s), 0) << csv_recorder.stderr_text();
+  EXPECT_EQ(mcap_recorder.stop(20s), 0) << mcap_recorder.stderr_text();
+
+  const json read = read_with_node(node, file);
+  EXPECT_TRUE(read["indexed"].get<bool>()) << read["indexed_error"];
+  std::map<std::string, std::size_t> compared;
+  std::map<std::string, std::size_t> messages;
+  std::map<std::string,
+           std::map<std::pair<std::string, std::uint64_t>, std::map<std::string, std::string>>>
+      rows;
+  for (const session::TopicInfo& t : session::kTopics)
+    rows[t.topic] = rows_of(csv_dir + "/" + t.file);
+  for (const json& m : read["messages"]) {
+    const std::string topic = m["topic"];
+    ++messages[topic];
+    const json& h = m["value"]["header"];
+    const auto row = rows[topic].find({h["source"].get<std::string>(), u64(h["seq"])});
+    // The recorders started a moment apart: the servers' first (or last) samples may be in one
+    // file only. Every sample in both is compared.
+    if (row == rows[topic].end()) continue;
+    expect_row(topic, m["value"], row->second);
+    ++compared[topic];
+  }
+  for (const session::TopicInfo& t : session::kTopics) {
+    EXPECT_GT(compared[t.topic], 100U) << t.topic;
+    EXPECT_GE(compared[t.topic] + 2 * kLastSamplesMayDiffer + 20, messages[t.topic]) << t.topic;
+    std::printf("%s: %zu messages, %zu compared with the CSV session\n", t.topic, messages[t.topic],
+                compared[t.topic]);
+  }
 }
 
 }  // namespace
