@@ -11,12 +11,21 @@ find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
 foreach(module core imgproc videoio)
   find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
   if(NOT TARGET teleop_opencv_${module})
-    add_library(teleop_opencv_${module} UNKNOWN IMPORTED)
+    add_library(teleop_opencv_${module} UNKNOWN IMPORTED GLOBAL)  # GLOBAL: tests link videoio too
     set_target_properties(teleop_opencv_${module} PROPERTIES
       IMPORTED_LOCATION ${OPENCV_${module}_LIBRARY}
       INTERFACE_INCLUDE_DIRECTORIES ${OPENCV_INCLUDE_DIR})
   endif()
 endforeach()
+
+# OpenCV's videoio (FFmpeg, GStreamer, ...: about 230 shared libraries) is a module that
+# FrameSource loads when a camera or a video is opened (src/capture.hpp), so that the tracker
+# starts in milliseconds whatever its source.
+add_library(teleop_camera_videoio MODULE src/videoio_module.cpp)
+set_target_properties(teleop_camera_videoio PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib PREFIX lib)
+target_link_libraries(teleop_camera_videoio
+  PRIVATE teleop_opencv_core teleop_opencv_videoio teleop::warnings)
 
 add_library(teleop_camera STATIC
   src/band_tracker.cpp
@@ -24,8 +33,9 @@ add_library(teleop_camera STATIC
   src/frame_source.cpp
   src/simulated_scene.cpp)
 add_library(teleop::camera ALIAS teleop_camera)
+add_dependencies(teleop_camera teleop_camera_videoio)
 target_include_directories(teleop_camera PUBLIC include)
+target_compile_definitions(teleop_camera PRIVATE TELEOP_CAMERA_MODULE_DIR="${CMAKE_BINARY_DIR}/lib")
 target_link_libraries(teleop_camera
-  PUBLIC teleop::core teleop::config teleop_opencv_core teleop_opencv_imgproc teleop_opencv_videoio
-         Eigen3::Eigen
-  PRIVATE teleop::warnings)
+  PUBLIC teleop::core teleop::config teleop_opencv_core teleop_opencv_imgproc Eigen3::Eigen
+  PRIVATE teleop::warnings ${CMAKE_DL_LIBS})

@@ -79,6 +79,8 @@ add_dependencies(integration_lab_workflow teleop-collect)
 integration_test(integration_deadman deadman_test.cpp 60 teleop::dds)
 # Paper 2's wrist tracker from a camera (docs/camera-tracker.md): a video the test renders of a
 # SIMULATED wrist band on a known trajectory, tracked by teleop-tracker --source camera --video.
-integration_test(integration_camera_tracker camera_tracker_test.cpp 60 teleop::dds teleop::camera)
+# The test writes its video with OpenCV's VideoWriter itself.
+integration_test(integration_camera_tracker camera_tracker_test.cpp 60 teleop::dds teleop::camera
+                 teleop_opencv_videoio)
 # teleop-monitor --http, the live web view (docs/webview.md): /snapshot, /events, GET only.
 integration_test(integration_webview webview_test.cpp 60 nlohmann_json::nlohmann_json)

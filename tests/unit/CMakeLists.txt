@@ -130,7 +130,8 @@ teleop_test(unit_deadman_evdev_switch SOURCES deadman/evdev_switch_test.cpp LIBS
 teleop_test(unit_camera_band_tracker SOURCES camera/band_tracker_test.cpp LIBS teleop::camera)
 teleop_test(unit_camera_config SOURCES camera/camera_config_test.cpp LIBS teleop::camera)
 target_compile_definitions(unit_camera_config PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-teleop_test(unit_camera_frame_source SOURCES camera/frame_source_test.cpp LIBS teleop::camera)
+teleop_test(unit_camera_frame_source SOURCES camera/frame_source_test.cpp
+            LIBS teleop::camera teleop_opencv_videoio)  # it writes videos to read
 # webview
 teleop_test(unit_webview_web_server SOURCES webview/web_server_test.cpp LIBS teleop::webview
             TIMEOUT 60)

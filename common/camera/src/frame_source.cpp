@@ -1,20 +1,23 @@
 #include "teleop/camera/frame_source.hpp"
 
+#include <dlfcn.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <opencv2/core/utils/logger.hpp>
-#include <opencv2/videoio.hpp>
+#include <filesystem>
 #include <optional>
 #include <utility>
 
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/time.hpp"
+
+#include "capture.hpp"
 
 namespace teleop::camera {
 namespace {
@@ -27,21 +30,47 @@ std::optional<int> device_index(const std::string& device) {
   return index;
 }
 
-/// OpenCV logs every backend it tries and fails (GStreamer's pipeline, the image-sequence
-/// reader, V4L2 by index) as warnings and errors of its own on stderr; the tracker reports what
-/// matters in its own words, one line each. OPENCV_LOG_LEVEL, when set, still decides.
-void quiet_opencv() {
-  static const bool done = [] {
-    if (std::getenv("OPENCV_LOG_LEVEL") == nullptr) {
-      cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+constexpr const char* kModule = "libteleop_camera_videoio.so";
+
+/// Where the module is: $TELEOP_CAMERA_MODULE when set, else lib/ beside the executable's
+/// folder (build/bin -> build/lib; prefix/bin -> prefix/lib), else this build's lib/.
+std::string module_path() {
+  if (const char* env = std::getenv("TELEOP_CAMERA_MODULE"); env != nullptr && *env != '\0') return env;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const char* up : {"../lib", "../../lib"}) {
+      const std::filesystem::path candidate = exe.parent_path() / up / kModule;
+      if (::access(candidate.c_str(), R_OK) == 0) return candidate.lexically_normal().string();
     }
-    return true;
-  }();
-  (void)done;
+  }
+  return std::string(TELEOP_CAMERA_MODULE_DIR) + "/" + kModule;
 }
 
-double reported_fps(cv::VideoCapture& c) {
-  const double fps = c.get(cv::CAP_PROP_FPS);
+/// A new capture of the module, loaded the first time.
+/// @throws teleop::Error naming the module and why it did not load.
+std::unique_ptr<detail::Capture> new_capture() {
+  using Factory = detail::Capture* (*)();
+  static const Factory factory = []() -> Factory {
+    const std::string path = module_path();
+    void* handle = ::dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = ::dlerror();
+      throw Error("camera: cannot load OpenCV's video input, " + path + ": " +
+                  (why != nullptr ? why : "unknown error") +
+                  " (it is built with the tracker; deploy/setup.sh installs libopencv-videoio-dev)");
+    }
+    void* symbol = ::dlsym(handle, "teleop_camera_videoio_new");
+    if (symbol == nullptr) throw Error("camera: " + path + ": no teleop_camera_videoio_new in it");
+    Factory f = nullptr;
+    std::memcpy(&f, &symbol, sizeof f);
+    return f;
+  }();
+  return std::unique_ptr<detail::Capture>(factory());
+}
+
+double reported_fps(detail::Capture& c) {
+  const double fps = c.get(detail::Capture::Property::kFps);
   return std::isfinite(fps) && fps > 0.0 && fps < 10000.0 ? fps : 0.0;
 }
 
@@ -51,9 +80,7 @@ FrameSource::FrameSource(std::string name, bool is_file, std::int64_t retry_ns)
     : name_(std::move(name)),
       is_file_(is_file),
       retry_ns_(retry_ns),
-      capture_(std::make_unique<cv::VideoCapture>()) {
-  quiet_opencv();
-}
+      capture_(new_capture()) {}
 FrameSource::FrameSource(FrameSource&&) noexcept = default;
 FrameSource& FrameSource::operator=(FrameSource&&) noexcept = default;
 FrameSource::~FrameSource() = default;
@@ -67,16 +94,7 @@ FrameSource FrameSource::open_file(const std::string& path) {
   }
   if (!S_ISREG(st.st_mode)) throw Error(path + ": not a video file (not a regular file)");
   FrameSource s(path, true, 0);
-  // FFmpeg, then OpenCV's own MJPG-in-AVI reader; not CAP_ANY: that would also try GStreamer
-  // (whose plugin scan enumerates USB devices and leaves allocations behind at exit) and the
-  // image-sequence reader (a file name with a number in it is then read as a pattern).
-  bool opened = false;
-  for (const int api : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG}) {
-    if (s.capture_->open(path, api) && s.capture_->isOpened()) {
-      opened = true;
-      break;
-    }
-  }
+  const bool opened = s.capture_->open_file(path);
   if (!opened) {
     throw Error(path +
                 ": no OpenCV backend can decode it (expected a video file: what FFmpeg "
@@ -95,9 +113,7 @@ bool FrameSource::try_open_device(std::int64_t now_ns) {
   next_try_ns_ = now_ns + retry_ns_;
   const std::optional<int> index = device_index(name_);
   // V4L2 only: a path that is no camera must not be tried as a file or a stream URL.
-  const bool opened =
-      index ? capture_->open(*index, cv::CAP_V4L2) : capture_->open(name_, cv::CAP_V4L2);
-  if (opened && capture_->isOpened()) {
+  if (capture_->open_v4l2(name_, index)) {
     fps_ = reported_fps(*capture_);
     return true;
   }
@@ -126,8 +142,8 @@ FrameSource::Read FrameSource::read(Frame& out, std::int64_t now_ns) {
     if (now_ns < next_try_ns_ || !try_open_device(now_ns)) return Read::kAway;
     connected_ = true;
     log::info("camera ", name_, (last_problem_.empty() ? " open" : " is back"), " (",
-              capture_->get(cv::CAP_PROP_FRAME_WIDTH), "x",
-              capture_->get(cv::CAP_PROP_FRAME_HEIGHT), " at ", fps_, " Hz as reported)");
+              capture_->get(detail::Capture::Property::kWidth), "x",
+              capture_->get(detail::Capture::Property::kHeight), " at ", fps_, " Hz as reported)");
     last_problem_.clear();
   }
   if (!capture_->read(out.bgr) || out.bgr.empty()) {
@@ -147,7 +163,7 @@ FrameSource::Read FrameSource::read(Frame& out, std::int64_t now_ns) {
   out.capture_stamp = false;
   // V4L2 gives the buffer's capture time, CLOCK_MONOTONIC in ms, as the position. Taken when
   // it is plausibly that (within a second before the read), moved onto CLOCK_REALTIME.
-  const double pos_ms = capture_->get(cv::CAP_PROP_POS_MSEC);
+  const double pos_ms = capture_->get(detail::Capture::Property::kPositionMs);
   if (std::isfinite(pos_ms) && pos_ms > 0.0) {
     const auto captured_mono = static_cast<std::int64_t>(pos_ms * 1e6);
     const std::int64_t age = read_mono - captured_mono;

@@ -7,6 +7,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <opencv2/videoio.hpp>
 #include <string>
 
@@ -90,6 +91,30 @@ TEST(FrameSource, ACameraThatIsNotThereIsAwayNotAnError) {
     EXPECT_EQ(s.read(f, now + 600'000'000), FrameSource::Read::kAway) << device;
     EXPECT_EQ(s.frames(), 0u);
   }
+}
+
+TEST(FrameSource, VideoInputIsLoadedOnlyWhenASourceOpensAndAMissingModuleIsNamed) {
+  // OpenCV's videoio is a module of its own (capture.hpp): nothing of it is mapped before a
+  // source opens. (Each test here runs in a process of its own.)
+  auto videoio_mapped = [] {
+    std::ifstream maps("/proc/self/maps");
+    std::stringstream all;
+    all << maps.rdbuf();
+    return all.str().find("libteleop_camera_videoio.so") != std::string::npos;
+  };
+  EXPECT_FALSE(videoio_mapped());
+  ::setenv("TELEOP_CAMERA_MODULE", "/nonexistent/libteleop_camera_videoio.so", 1);
+  try {
+    (void)FrameSource::open_device("99");
+    ADD_FAILURE() << "a missing module was not noticed";
+  } catch (const Error& ex) {
+    const std::string e = ex.what();
+    EXPECT_NE(e.find("cannot load OpenCV's video input, /nonexistent/libteleop_camera_videoio.so"),
+              std::string::npos) << e;
+  }
+  ::unsetenv("TELEOP_CAMERA_MODULE");
+  (void)FrameSource::open_device("99");
+  EXPECT_TRUE(videoio_mapped());
 }
 
 }  // namespace

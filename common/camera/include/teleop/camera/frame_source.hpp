@@ -6,6 +6,8 @@
 //     says kAway and returns at once.
 //   - a video file: its frames in order, then kEnd; fps() is the file's own rate, the caller
 //     paces them.
+// OpenCV's videoio is loaded (dlopen, libteleop_camera_videoio.so beside the executables'
+// lib/ folder) when the first source is opened, not at the program's start.
 // Single-threaded.
 
 #include <cstdint>
@@ -14,11 +16,11 @@
 
 #include <opencv2/core.hpp>
 
-namespace cv {
-class VideoCapture;
-}
-
 namespace teleop::camera {
+
+namespace detail {
+class Capture;
+}
 
 struct Frame {
   cv::Mat bgr;
@@ -55,7 +57,7 @@ class FrameSource {
   std::string name_;
   bool is_file_ = false;
   std::int64_t retry_ns_ = 0;
-  std::unique_ptr<cv::VideoCapture> capture_;
+  std::unique_ptr<detail::Capture> capture_;  // OpenCV videoio, from its module (capture.hpp)
   bool connected_ = false;
   std::string last_problem_;
   std::int64_t next_try_ns_ = 0;
