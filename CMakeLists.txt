@@ -5,6 +5,9 @@ project(teleop_dds VERSION 0.1.0 LANGUAGES CXX)
 option(TELEOP_WERROR "Treat compiler warnings as errors (CI turns this on)" OFF)
 option(TELEOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TELEOP_BUILD_TESTS "Build the unit and integration tests" ON)
+# OFF: every test but the unit tests (deploy/test.sh's normal tree: its sanitizer tree builds
+# and runs the unit tests, under AddressSanitizer + UndefinedBehaviorSanitizer).
+option(TELEOP_UNIT_TESTS "Build the unit tests (with TELEOP_BUILD_TESTS)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

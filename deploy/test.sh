@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs the tests: every test in a normal build with
-# warnings as errors (g++), then the sanitizer pass: AddressSanitizer + UndefinedBehaviorSanitizer
-# (clang++-14) over the unit tests, in a tree (built beside the normal tests, at idle
-# priority) whose libFuzzer targets then run 5 s each from their seed corpus with a fixed
-# seed (deploy/fuzz.sh). This is what CI runs (.ci/run); README, "CI time", says how long it
-# takes from a clean clone on 2 cores.
+# Installs what is missing, builds, and runs the tests: every test but the unit tests in a
+# normal build with warnings as errors (g++), then the sanitizer pass: the unit tests under
+# AddressSanitizer + UndefinedBehaviorSanitizer (clang++-14, warnings as errors too), in a
+# tree built beside the normal tests at idle priority, whose libFuzzer targets then run 5 s
+# each from their seed corpus with a fixed seed (deploy/fuzz.sh). This is what CI runs
+# (.ci/run); README, "CI time", says how long it takes from a clean clone on 2 cores.
 #   deploy/test.sh [--no-sanitize | --full] [ctest args...]
-#     --no-sanitize   the normal build and its tests only
+#     --no-sanitize   the normal build and its tests only, the unit tests among them
 #     --full          the sanitizer pass over every test (integration, VM and two-host tests
 #                     too: every component built instrumented), then deploy/tsan.sh's
 #                     ThreadSanitizer pass over the threaded unit and integration tests;
@@ -20,7 +20,7 @@ full=0
 case "${1:-}" in
   --no-sanitize) sanitize=0; shift ;;
   --full) full=1; shift ;;
-  -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+  -h|--help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
 esac
 
 t0=$(date +%s)
@@ -49,11 +49,16 @@ launcher=()
 if command -v ccache >/dev/null; then launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache); fi
 phase_done setup
 
-echo "=== build: $TELEOP_ROOT/build (warnings are errors) ==="
+# The unit tests are built and run once: in the sanitizer tree, under AddressSanitizer +
+# UndefinedBehaviorSanitizer, which checks more than a plain run (a fifth of the normal
+# tree's compile time was theirs). With --no-sanitize the normal tree builds and runs them.
+unit_tests=ON
+if [ "$sanitize" = 1 ]; then unit_tests=OFF; fi
+echo "=== build: $TELEOP_ROOT/build (warnings are errors; unit tests: $unit_tests) ==="
 # -g0: the tests need no debug info, and it is a third of the compile time (-O2 stays: the
 # tests' processes run as a user's do).
 teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" "${launcher[@]}"
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DTELEOP_UNIT_TESTS="$unit_tests" "${launcher[@]}"
 phase_done build
 
 asan_targets=()
@@ -85,7 +90,8 @@ if [ "$sanitize" = 1 ]; then
   # process wants one (a waking test preempts it at once, where a nice 19 build only yields
   # most of its share; beside one at nice 19 the suite's timing checks failed now and then).
   # The tests sleep most of their time (waiting for discovery, deadlines, the processes they
-  # drive: about a fifth of their wall time on CPU), so the build takes the idle cycles.
+  # drive: about a fifth of their wall time on CPU in a measured run, the bench test aside,
+  # which keeps a core busy), so the build takes the idle cycles.
   idle=(chrt --idle 0)
   "${idle[@]}" true 2>/dev/null || idle=(nice -n 19)
   echo "=== build beside the tests (${idle[*]}): $TELEOP_ROOT/build-asan (clang++-14: AddressSanitizer + UndefinedBehaviorSanitizer; ${asan_targets[*]:-everything}); log: $asan_log ==="
