@@ -6,7 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <mutex>
 #include <set>
@@ -16,6 +18,7 @@
 #include "support/process.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/mapping/sah.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
 #include "teleop/synthetic/synthetic_glove.hpp"
 
@@ -150,6 +153,101 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Mappings, MapperAndMap,
+                         ::testing::Values("joint", "fuzzy", "hybrid", "gesture", "direct"));
+
+// Garbage on teleop/glove (not-a-number, infinite, too few values, another glove model)
+// gives no hand command: the mapper neither moves the hand on it nor stops mapping.
+class MapperOnTheWire : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MapperOnTheWire, GivesNoCommandForAGloveSampleItCannotMapAndGoesOn) {
+  const std::string mapping = GetParam();
+  const bool paper2 = mapping == "gesture" || mapping == "direct";
+  TestDomain domain;
+  dds::Participant participant({domain.id(), "", "mapper-wire-test"});
+  std::mutex mutex;
+  std::map<std::int64_t, std::vector<double>> commands;  // joints by origin stamp
+  dds::Reader<HandCommandPubSubType> reader(
+      participant, dds::kHandCommand, [&](const HandCommand& c, const dds::SampleMeta&) {
+        const std::lock_guard lock(mutex);
+        commands.emplace(c.header().origin_stamp_ns(),
+                         std::vector<double>(c.joints().begin(), c.joints().end()));
+      });
+  dds::Writer<GloveSamplePubSubType> writer(participant, dds::kGlove);
+  Process mapper("teleop-mapper", {"--domain", domain.str(), "--mapping", mapping});
+  ASSERT_TRUE(eventually([&] { return reader.matched() >= 1 && writer.matched() >= 1; }, 10s));
+  std::this_thread::sleep_for(300ms);
+
+  synthetic::SyntheticGlove glove(synthetic::SyntheticGloveConfig{});
+  synthetic::GestureScript gesture(synthetic::GestureScriptConfig{});
+  const auto good = [&](double t) {
+    if (!paper2) return glove.sample(t);
+    const auto g = gesture.sample(t);
+    return std::vector<double>(g.angles.begin(), g.angles.end());
+  };
+  const GloveModel model = paper2 ? GLOVE_JOINT_ANGLES20 : GLOVE_CYBERGLOVE_RAW22;
+  const GloveModel other = paper2 ? GLOVE_CYBERGLOVE_RAW22 : GLOVE_JOINT_ANGLES20;
+  std::uint64_t seq = 0;
+  const std::int64_t t0 = realtime_ns();
+  std::vector<std::int64_t> sent_good, sent_bad;
+  const auto send = [&](GloveModel m, const std::vector<double>& values, bool is_good) {
+    GloveSample s;
+    const std::int64_t stamp = t0 + static_cast<std::int64_t>(seq) * 10 * kNsPerMs;
+    s.header().seq(seq++);
+    s.header().stamp_ns(stamp);
+    s.header().origin_stamp_ns(stamp);
+    s.model(m);
+    s.values(values);
+    s.performed(-1);
+    ASSERT_TRUE(writer.write(s));
+    (is_good ? sent_good : sent_bad).push_back(stamp);
+    std::this_thread::sleep_for(5ms);
+  };
+  // Channels the mapping reads (paper 1's ignores the glove channels the SAH hand has no
+  // joint for, docs/mapping.md; paper 2's reads all 20 angles).
+  const mapping::GloveLayout layout;
+  const std::size_t nan_at = paper2 ? 3 : layout.index_proximal;
+  const std::size_t inf_at = paper2 ? 19 : layout.ring_medium;
+  const std::size_t minus_inf_at = paper2 ? 0 : layout.thumb_base;
+  for (int round = 0; round < 5; ++round) {
+    const double t = round * 0.3;
+    send(model, good(t), true);
+    std::vector<double> v = good(t);
+    v[nan_at] = std::numeric_limits<double>::quiet_NaN();
+    send(model, v, false);
+    v = good(t);
+    v[inf_at] = std::numeric_limits<double>::infinity();
+    send(model, v, false);
+    v = good(t);
+    v[minus_inf_at] = -std::numeric_limits<double>::infinity();
+    send(model, v, false);
+    v = good(t);
+    v.resize(5);
+    send(model, v, false);
+    send(model, {}, false);
+    v = good(t);
+    v.resize(paper2 ? 22 : 20, 0.5);
+    send(other, v, false);
+    send(model, good(t + 0.1), true);
+  }
+  ASSERT_TRUE(eventually([&] {
+    const std::lock_guard lock(mutex);
+    return commands.count(sent_good.back()) == 1;
+  }, 10s)) << "the mapper stopped mapping after the garbage: " << mapper.stderr_text();
+  EXPECT_TRUE(mapper.running());
+  const std::lock_guard lock(mutex);
+  for (const std::int64_t stamp : sent_good) {
+    EXPECT_EQ(commands.count(stamp), 1u) << "no command for a well-formed sample";
+  }
+  for (const std::int64_t stamp : sent_bad) {
+    EXPECT_EQ(commands.count(stamp), 0u) << "a command from a sample the mapper cannot map";
+  }
+  for (const auto& [stamp, joints] : commands) {
+    for (const double j : joints) EXPECT_TRUE(std::isfinite(j)) << "origin " << stamp;
+  }
+  EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
+}
+
+INSTANTIATE_TEST_SUITE_P(Mappings, MapperOnTheWire,
                          ::testing::Values("joint", "fuzzy", "hybrid", "gesture", "direct"));
 
 }  // namespace
