@@ -191,30 +191,42 @@ def main():
         if model["name"] != "fr3" or model["dof"] != 7:
             fail(f"the page's arm model: {model}")
 
-        # Its forward kinematics against the arm server's, for the same states: a /snapshot
-        # fetched here and the page's record of the snapshot it drew with those joints.
-        matched, worst, positions = 0, 0.0, []
-        end = time.monotonic() + 20
-        while matched < 8 and time.monotonic() < end:
-            s = snapshot()
-            arm = s["arm"]
-            if "ee_pose" not in arm:
-                time.sleep(0.2)
-                continue
-            time.sleep(0.5)  # the page gets the same snapshot over /events
-            history = driver.execute_script("return window.teleopView.armHistory")
-            for h in history:
-                # stamp_ns is beyond 2^53 in JavaScript: match on the joints as well.
-                if abs(h["stamp_ns"] - arm["stamp_ns"]) < 2000 and h["joints"] == arm["joints"]:
-                    e = arm["ee_pose"]["position"]
-                    d = max(abs(a - b) for a, b in zip(h["fk_position"], e))
-                    worst = max(worst, d)
-                    positions.append(e)
-                    matched += 1
-                    break
-            time.sleep(0.2)
+        # Its forward kinematics against the arm server's, for the same states. The test polls
+        # /snapshot (the latest of the snapshots /events pushes) and keeps every arm state it saw;
+        # the page's record of the snapshots it drew is read beside it. On a loaded machine the
+        # page may lag the server by seconds (the stream's bytes wait in the socket), so states
+        # are matched whenever the page gets to them, not within a fixed delay of the fetch.
+        seen = {}       # stamp_ns -> the arm state of a /snapshot
+        found = {}      # stamp_ns -> (the page's fk_position, the arm server's ee_pose)
+        lag = []        # newest /snapshot stamp minus the page's newest, s
+        end = time.monotonic() + 40
+        next_page = 0.0
+        while len(found) < 8 and time.monotonic() < end:
+            arm = snapshot()["arm"]
+            if "ee_pose" in arm:
+                seen.setdefault(int(arm["stamp_ns"]), arm)
+            if time.monotonic() >= next_page:
+                next_page = time.monotonic() + 0.5
+                history = driver.execute_script("return window.teleopView.armHistory")
+                if history and seen:
+                    lag.append((max(seen) - history[-1]["stamp_ns"]) * 1e-9)
+                for h in history:
+                    # stamp_ns is beyond 2^53 in JavaScript: the nearest stamp, and the joints.
+                    stamp = min(seen, key=lambda k: abs(k - h["stamp_ns"]), default=None)
+                    if stamp is None or abs(stamp - h["stamp_ns"]) >= 2000 or stamp in found:
+                        continue
+                    if h["joints"] == seen[stamp]["joints"]:
+                        found[stamp] = (h["fk_position"], seen[stamp]["ee_pose"]["position"])
+            time.sleep(0.1)
+        matched = len(found)
+        positions = [e for _, e in found.values()]
+        worst = max((max(abs(a - b) for a, b in zip(fk, e)) for fk, e in found.values()),
+                    default=0.0)
+        print(f"arm states matched: {matched} of {len(seen)} fetched; the page's lag behind "
+              f"/snapshot: {max(lag, default=0):.2f} s at most", flush=True)
         if matched < 5:
-            fail(f"only {matched} arm states found both in /snapshot and on the page")
+            fail(f"only {matched} arm states found both in /snapshot ({len(seen)} fetched) and "
+                 f"on the page (lag up to {max(lag, default=0):.2f} s)")
         if worst > 1e-3:
             fail(f"the page's forward kinematics is {worst * 1e3:.3f} mm from the arm server's ee_pose")
         spread = max(max(p[i] for p in positions) - min(p[i] for p in positions) for i in range(3))
