@@ -7,6 +7,7 @@ configure_file(src/default_qos.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/default_qos.cp
 
 add_library(teleop_dds STATIC
   src/delay.cpp
+  src/instantiations.cpp
   src/ownership.cpp
   src/participant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/default_qos.cpp)

@@ -360,6 +360,24 @@ class Reader {
   fdds::DataReader* reader_ = nullptr;
 };
 
+// The writers and readers of the project's seven topic types are compiled once, in
+// src/instantiations.cpp: a translation unit that uses them does not instantiate them again
+// (they were about a seventh of each component's compile time).
+#define TELEOP_DDS_ENDPOINTS(X) \
+  X(GloveSample)                \
+  X(WristPose)                  \
+  X(HandCommand)                \
+  X(ArmCommand)                 \
+  X(HandState)                  \
+  X(ArmState)                   \
+  X(CollectPrompt)
+#define TELEOP_DDS_EXTERN(T)                                  \
+  extern template class DelayLine<teleop::T>;                 \
+  extern template class Writer<teleop::T##PubSubType>;        \
+  extern template class Reader<teleop::T##PubSubType>;
+TELEOP_DDS_ENDPOINTS(TELEOP_DDS_EXTERN)
+#undef TELEOP_DDS_EXTERN
+
 /// Waits until `writer` has matched at least `readers` readers, up to `timeout_ns`, returning
 /// early on a shutdown request; logs how long it took, or that it gave up. True when matched.
 template <typename WriterT>
