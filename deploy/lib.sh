@@ -53,6 +53,9 @@ deploy/$role.sh [options]: the $role workstation's components, until Ctrl-C (or 
   --build-dir DIR         where bin/teleop-* are (default build/)                       [TELEOP_BUILD_DIR]
   --config-dir DIR        component YAML files (default config/components/)             [TELEOP_CONFIG_DIR]
   --log-dir DIR           logs and the QoS file used (default BUILD_DIR/deploy/$role-TIME/) [TELEOP_LOG_DIR]
+  --rt-priority N         run every component SCHED_FIFO at priority N (1..99; needs root,
+                          CAP_SYS_NICE or an rtprio limit; docs/deploy.md, "Real-time
+                          priority"); default: the normal scheduler                 [TELEOP_RT_PRIORITY]
 USAGE
   if [ "$role" = operator ]; then
     cat <<USAGE
@@ -119,9 +122,10 @@ teleop_role() {
   local secure="${TELEOP_SECURITY_DIR:-}"
   local arm_config="${TELEOP_ARM_CONFIG:-$TELEOP_ROOT/config/arm/fr3.yaml}"
   local hand="${TELEOP_HAND:-sah}"
+  local rt_priority="${TELEOP_RT_PRIORITY:-}"
   while [ $# -gt 0 ]; do
     case "$1" in
-      --qos|--domain|--peer|--discovery-server|--duration|--build-dir|--config-dir|--log-dir|--mapping|--mapping-config|--secure|--arm-config|--hand)
+      --qos|--domain|--peer|--discovery-server|--duration|--build-dir|--config-dir|--log-dir|--mapping|--mapping-config|--secure|--arm-config|--hand|--rt-priority)
         [ $# -ge 2 ] || { echo "$tag: option $1 needs a value" >&2; return 2; } ;;
     esac
     case "$1" in
@@ -135,6 +139,7 @@ teleop_role() {
       --build-dir) build_dir="$2"; shift 2 ;;
       --config-dir) config_dir="$2"; shift 2 ;;
       --log-dir) log_dir="$2"; shift 2 ;;
+      --rt-priority) rt_priority="$2"; shift 2 ;;
       --mapping) [ "$role" = operator ] || { echo "$tag: --mapping is an operator option" >&2; return 2; }
                  mapping="$2"; shift 2 ;;
       --mapping-config) [ "$role" = operator ] || { echo "$tag: --mapping-config is an operator option" >&2; return 2; }
@@ -159,6 +164,18 @@ teleop_role() {
   if [ -n "$peer" ] && ! teleop_is_ipv4 "$peer"; then
     echo "$tag: FAILED: --peer '$peer': expected an IPv4 address (Fast DDS initial peers take addresses, not names)" >&2
     return 2
+  fi
+  # SCHED_FIFO for every component (their Fast DDS threads inherit it): checked here, so
+  # that a role never starts half real-time.
+  local -a rt=()
+  if [ -n "$rt_priority" ]; then
+    [[ "$rt_priority" =~ ^[0-9]+$ ]] && [ "$rt_priority" -ge 1 ] && [ "$rt_priority" -le 99 ] ||
+      { echo "$tag: FAILED: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; return 2; }
+    command -v chrt >/dev/null ||
+      { echo "$tag: FAILED: --rt-priority needs chrt (Debian util-linux)" >&2; return 1; }
+    chrt -f "$rt_priority" true 2>/dev/null ||
+      { echo "$tag: FAILED: --rt-priority $rt_priority: this user may not use SCHED_FIFO (run as root, give CAP_SYS_NICE, or raise the rtprio limit: LimitRTPRIO= in the systemd unit, /etc/security/limits.conf for a login)" >&2; return 1; }
+    rt=(chrt -f "$rt_priority")
   fi
   local ds_addr="" ds_port=11811
   if [ -n "$ds" ]; then
@@ -229,6 +246,8 @@ teleop_role() {
   _teleop_start() {  # NAME COMMAND...: in the background, its log in log_dir
     local name="$1"
     shift
+    # The discovery server keeps the normal scheduler: it is not on the samples' path.
+    [ "$name" = discovery-server ] || set -- "${rt[@]}" "$@"
     echo "$name: $*" >>"$log_dir/commands.txt"
     "$@" >"$log_dir/$name.log" 2>&1 &
     names+=("$name")
@@ -260,7 +279,7 @@ teleop_role() {
   local stop_requested=0
   trap 'stop_requested=1' INT TERM
   trap '_teleop_stop_all >/dev/null 2>&1 || true' EXIT
-  echo "$tag: domain $domain, QoS $qos -> $qos_used${peer:+, peer $peer}${ds:+, discovery server $ds_addr:$ds_port}${secure:+, secured with $secure}; logs in $log_dir"
+  echo "$tag: domain $domain, QoS $qos -> $qos_used${peer:+, peer $peer}${ds:+, discovery server $ds_addr:$ds_port}${secure:+, secured with $secure}${rt_priority:+, SCHED_FIFO $rt_priority}; logs in $log_dir"
   if [ "${#ds_cmd[@]}" -gt 0 ]; then
     _teleop_start discovery-server "${ds_cmd[@]}"
     sleep 0.5

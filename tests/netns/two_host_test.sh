@@ -134,11 +134,15 @@ dump_network() {  # what each namespace has bound, for a failure's diagnosis
   done
 }
 rb_security="" op_security=""  # the hosts' --secure bundles (the secure phase)
+# The roles run every component SCHED_FIFO (--rt-priority, as a lab's rig would), where this
+# machine permits it (it does as root, which this test needs anyway).
+rt_priority=""
+! chrt -f 10 true 2>/dev/null || rt_priority=10
 start_roles() {  # start_roles TAG QOS
-  ip netns exec "$ns_rb" env TELEOP_SECURITY_DIR="$rb_security" "$src/deploy/robot.sh" --qos "$2" --peer "$addr_op" --domain "$domain" \
+  ip netns exec "$ns_rb" env TELEOP_SECURITY_DIR="$rb_security" TELEOP_RT_PRIORITY="$rt_priority" "$src/deploy/robot.sh" --qos "$2" --peer "$addr_op" --domain "$domain" \
     --build-dir "$build" --log-dir "$work/$1-robot" >"$work/$1-robot.out" 2>&1 &
   robot_pid=$!
-  ip netns exec "$ns_op" env TELEOP_SECURITY_DIR="$op_security" "$src/deploy/operator.sh" --qos "$2" --peer "$addr_rb" --domain "$domain" \
+  ip netns exec "$ns_op" env TELEOP_SECURITY_DIR="$op_security" TELEOP_RT_PRIORITY="$rt_priority" "$src/deploy/operator.sh" --qos "$2" --peer "$addr_rb" --domain "$domain" \
     --build-dir "$build" --log-dir "$work/$1-operator" >"$work/$1-operator.out" 2>&1 &
   op_pid=$!
 }
@@ -179,6 +183,18 @@ check "flow: hand states carry origin stamps" ge "$(v hand/state:count)" 100
 check "flow: arm states carry origin stamps" ge "$(v arm/state:count)" 100
 check "flow: hand status OK" ge "$(v hand/state:status.OK)" 1
 check "flow: arm status TRACKING" ge "$(v arm/state:status.TRACKING)" 1
+if [ -n "$rt_priority" ]; then
+  # Every component of both roles, and every one of its threads (Fast DDS's among them).
+  thread_policies() { local t; for t in /proc/"$1"/task/*; do chrt -p "${t##*/}" | sed -n 's/.*policy: //p'; done; }
+  all_fifo() { [ -n "$1" ] && [ -n "$(thread_policies "$1")" ] && ! thread_policies "$1" | grep -qv '^SCHED_FIFO$'; }
+  for exe in teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper teleop-glove teleop-tracker; do
+    pid=$(pgrep -f "bin/$exe --domain $domain " | head -n 1 || true)
+    got=$([ -z "$pid" ] && echo "no process" || thread_policies "$pid" | sort | uniq -c | tr -s ' ' | paste -sd ';')
+    check "flow: --rt-priority: every thread of $exe SCHED_FIFO (got:$got)" all_fifo "$pid"
+  done
+else
+  echo "  (SCHED_FIFO not permitted here: the roles run on the normal scheduler)"
+fi
 
 # --- down: longer than the participants' lease (5 s) -------------------------------------
 echo "== down (veth $veth_op down)"
