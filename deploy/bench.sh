@@ -3,7 +3,7 @@
 # same run (numbers on a shared machine compare only within one run):
 #   deploy/bench.sh [--quick] [--duration S] [--rates "100 1000"] [--transports "shm udp"]
 #                   [--hands "sah adapt"] [--startup-runs N] [--no-security] [--no-loaded]
-#                   [--out DIR] [--build-dir DIR] [--no-setup] [--no-build]
+#                   [--rt-priority N | --no-rt] [--out DIR] [--build-dir DIR] [--no-setup] [--no-build]
 # - the floor: one DDS hop with the pipeline's classes, type size, QoS files and transports
 #   (tests/bench/teleop-bench-floor), beside two baselines at the same rate: the smallest
 #   Fast DDS pair (tests/bench/teleop-bench-rawpair: default QoS, the same type and size, the
@@ -18,6 +18,10 @@
 # - under load (not with --no-loaded): one busy loop per core beside the pipeline, the delay
 #   line and the pipeline at the last rate over the first transport again, beside the same
 #   figures unloaded and the timer's wake-up error under the same load;
+# - real-time (not with --no-rt; where SCHED_FIFO is permitted): the pipeline at the last rate
+#   over the first transport, first hand, every component SCHED_FIFO (--rt-priority, default
+#   20; deploy/operator.sh and robot.sh --rt-priority), unloaded and beside the busy loops,
+#   each beside the same run on the normal scheduler;
 # - start-up: launch to the first hand state, with the tuned and the stock discovery
 #   announcements (first hand; the others: tuned), beside the floor's launch-to-first-sample;
 # - training (with adapt): teleop-train --data on SIMULATED operators' labelled data sets of
@@ -43,6 +47,8 @@ setup=1
 build=1
 security=1
 loaded=1
+rt_priority=20
+rt=1
 
 usage() { sed -n '4,6p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
@@ -55,6 +61,8 @@ while [ $# -gt 0 ]; do
     --startup-runs) startup_runs="$2"; shift 2 ;;
     --no-security) security=0; shift ;;
     --no-loaded) loaded=0; shift ;;
+    --rt-priority) rt_priority="$2"; rt=1; shift 2 ;;
+    --no-rt) rt=0; shift ;;
     --out) out="$(realpath -m "$2")"; shift 2 ;;
     --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
     --no-setup) setup=0; shift ;;
@@ -76,6 +84,12 @@ for h in $hands; do
   seen_hands+="$h "
 done
 read -r first_hand _ <<<"$hands"
+[[ "$rt_priority" =~ ^[0-9]+$ ]] && [ "$rt_priority" -ge 1 ] && [ "$rt_priority" -le 99 ] ||
+  { echo "bench: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; exit 2; }
+if [ "$rt" = 1 ] && ! chrt -f "$rt_priority" true 2>/dev/null; then
+  echo "bench: SCHED_FIFO is not permitted here (root, CAP_SYS_NICE or an rtprio limit): no real-time variant" >&2
+  rt=0
+fi
 for r in $rates; do
   [[ "$r" =~ ^[0-9]+$ ]] && [ "$r" -ge 10 ] && [ "$r" -le 5000 ] ||
     { echo "bench: --rates: '$r' is not an integer rate in [10, 5000] Hz" >&2; exit 2; }
@@ -221,6 +235,7 @@ hand_options() {  # hand_options HAND: the options of each component for one han
     glove_opts=(--operator gesture)
   fi
 }
+sched=()  # the pipeline's components run under it: empty, or chrt -f N (the real-time variant)
 pipeline() {  # pipeline DIR QOS RATE SECONDS TAIL HAND: the hand and arm pipelines, recorded; TAIL s for the last commands
   local dir="$1" qos="$2" rate="$3" secs="$4" c=(--domain "$domain" --qos "$2")
   hand_options "$6"
@@ -229,14 +244,14 @@ pipeline() {  # pipeline DIR QOS RATE SECONDS TAIL HAND: the hand and arm pipeli
   # The recorder syncs its files every second: on tmpfs, so the disk stays out of the figures.
   local session="$dir/session"
   [ ! -w /dev/shm ] || session="/dev/shm/teleop-bench-$$-$(basename "$dir")"
-  start "$dir" hand-sim "$bin/teleop-hand-sim" "${c[@]}" "${hand_opts[@]}"; sleep 0.1
-  start "$dir" hand-server "$bin/teleop-hand-server" "${c[@]}" "${hand_opts[@]}" --stats "$dir/hand_server_stats.json"; sleep 0.1
-  start "$dir" arm-server "$bin/teleop-arm-server" "${c[@]}"; sleep 0.1
-  start "$dir" mapper "$bin/teleop-mapper" "${c[@]}" "${mapper_opts[@]}"; sleep 0.1
-  start "$dir" record "$bin/teleop-record" "${c[@]}" --out "$session"
+  start "$dir" hand-sim "${sched[@]}" "$bin/teleop-hand-sim" "${c[@]}" "${hand_opts[@]}"; sleep 0.1
+  start "$dir" hand-server "${sched[@]}" "$bin/teleop-hand-server" "${c[@]}" "${hand_opts[@]}" --stats "$dir/hand_server_stats.json"; sleep 0.1
+  start "$dir" arm-server "${sched[@]}" "$bin/teleop-arm-server" "${c[@]}"; sleep 0.1
+  start "$dir" mapper "${sched[@]}" "$bin/teleop-mapper" "${c[@]}" "${mapper_opts[@]}"; sleep 0.1
+  start "$dir" record "${sched[@]}" "$bin/teleop-record" "${c[@]}" --out "$session"
   sleep 1  # let discovery match the servers before the operator starts
-  start "$dir" glove "$bin/teleop-glove" "${c[@]}" "${glove_opts[@]}" --rate "$rate" --duration "$secs" --wait-readers 2
-  start "$dir" tracker "$bin/teleop-tracker" "${c[@]}" --rate "$rate" --duration "$secs" --wait-readers 2
+  start "$dir" glove "${sched[@]}" "$bin/teleop-glove" "${c[@]}" "${glove_opts[@]}" --rate "$rate" --duration "$secs" --wait-readers 2
+  start "$dir" tracker "${sched[@]}" "$bin/teleop-tracker" "${c[@]}" --rate "$rate" --duration "$secs" --wait-readers 2
   cpu_window "$dir" "$secs"
   await "$dir" glove $(( secs + 12 ))
   await "$dir" tracker 5
@@ -268,10 +283,13 @@ await "$out/timer" timer $(( duration + 5 ))
 # the first of --transports, first hand, while nproc busy loops run at the pipeline's priority.
 if [ "$loaded" = 1 ]; then
   loaded_t="${transports%% *}"; loaded_r="${rates##* }"
-  # TELEOP_BENCH_HOG_NICE: the busy loops' niceness (default 0, the pipeline's). The bench's
-  # own test sets 19: it checks the report's flow, not the figures, and must not starve the
-  # tests that run beside it.
-  for ((i = 0; i < $(nproc); i++)); do nice -n "${TELEOP_BENCH_HOG_NICE:-0}" bash -c 'while :; do :; done' & hogs+=($!); done
+  # TELEOP_BENCH_HOG_NICE: the busy loops' niceness (default 0, the pipeline's), or "idle"
+  # (SCHED_IDLE: only what no other process wants). The bench's own test sets idle: it checks
+  # the report's flow, not the figures, and must not take the cores of the tests, or of the
+  # idle-priority build, beside it.
+  hog=(nice -n "${TELEOP_BENCH_HOG_NICE:-0}")
+  [ "${TELEOP_BENCH_HOG_NICE:-0}" != idle ] || hog=(chrt --idle 0)
+  for ((i = 0; i < $(nproc); i++)); do "${hog[@]}" bash -c 'while :; do :; done' & hogs+=($!); done
   echo "bench: under load ($(nproc) busy loops): delay line 100 Hz; pipeline $first_hand hand, $loaded_t, $loaded_r Hz"
   pipeline "$out/loaded-delay" "$qos_dir/delay_1s.xml" 100 "$duration" 1.5 "$first_hand"
   mkdir -p "$out/loaded-timer"
@@ -279,7 +297,26 @@ if [ "$loaded" = 1 ]; then
   await "$out/loaded-timer" timer $(( duration + 5 ))
   pipeline "$out/loaded-pipeline" "$(qos_of "$loaded_t")" "$loaded_r" "$duration" 0.5 "$first_hand"
   echo "$loaded_t $loaded_r" >"$out/loaded-pipeline/corner"
+  if [ "$rt" = 1 ]; then
+    echo "bench: under load, every component SCHED_FIFO $rt_priority: pipeline $first_hand hand, $loaded_t, $loaded_r Hz"
+    sched=(chrt -f "$rt_priority")
+    pipeline "$out/loaded-rt-pipeline" "$(qos_of "$loaded_t")" "$loaded_r" "$duration" 0.5 "$first_hand"
+    sched=()
+    echo "$loaded_t $loaded_r $rt_priority" >"$out/loaded-rt-pipeline/corner"
+  fi
   stop_hogs
+fi
+
+# --- Real-time: every component of the pipeline SCHED_FIFO --------------------------------
+# The components' Fast DDS threads inherit the policy. Beside the same corner on the normal
+# scheduler, run above (and, under load, beside the loaded run).
+if [ "$rt" = 1 ]; then
+  rt_t="${transports%% *}"; rt_r="${rates##* }"
+  echo "bench: every component SCHED_FIFO $rt_priority: pipeline $first_hand hand, $rt_t, $rt_r Hz"
+  sched=(chrt -f "$rt_priority")
+  pipeline "$out/rt-pipeline" "$(qos_of "$rt_t")" "$rt_r" "$duration" 0.5 "$first_hand"
+  sched=()
+  echo "$rt_t $rt_r $rt_priority" >"$out/rt-pipeline/corner"
 fi
 
 # --- Start-up: launch -> first hand state, tuned and stock discovery announcements ---------

@@ -489,30 +489,51 @@ def analyse(run_dir, plots=True):
         rep.out("  delay line 1000 ms: " + ", ".join(cells))
         goals.append(f"  loaded: delay error mean {fmt(ld.get('error_mean_ms'))} ms, p99 {fmt(ld.get('error_p99_ms'))} ms "
                      f"(goal <= 0.5 / 1 ms: {'met' if (ld.get('error_mean_ms') or 9) <= 0.5 and (ld.get('error_p99_ms') or 9) <= 1.0 else 'NOT met'})")
-    lrun = os.path.join(run_dir, "loaded-pipeline")
-    if os.path.isdir(lrun) and os.path.exists(os.path.join(lrun, "corner")):
-        lt, lr = open(os.path.join(lrun, "corner")).read().split()
-        lr = int(lr)
-        hand_file = os.path.join(lrun, "hand")
-        lh = open(hand_file).read().strip() if os.path.exists(hand_file) else "sah"
-        lstages, llosses, _, _ = pipeline_stages(lrun)
-        quiet_dir = next((os.path.join(run_dir, e) for h, t, r, e in pipeline_runs(run_dir)
-                          if (h, t, r) == (lh, lt, lr)), None)
-        qstages = {(c, n): v for c, n, _, v in pipeline_stages(quiet_dir)[0]} if quiet_dir else {}
-        rep.out(f"  pipeline {lh.upper()} {lt} {lr} Hz, end to end, ms, value (baseline: unloaded in this run):")
-        for chain, name, _, vals in lstages:
+    # The end-to-end stages of a variant of one corner (loaded, real-time, both), each beside a
+    # baseline run of this bench: loaded -> unloaded; real-time -> the normal scheduler.
+    def variant(entry, group, what, baseline_dir, baseline_what):
+        vrun = os.path.join(run_dir, entry)
+        if not (os.path.isdir(vrun) and os.path.exists(os.path.join(vrun, "corner"))):
+            return
+        corner = open(os.path.join(vrun, "corner")).read().split()
+        if len(corner) < 2:
+            raise BenchError(f"{vrun}/corner: expected 'TRANSPORT RATE [PRIORITY]'")
+        vt, vr = corner[0], int(corner[1])
+        hand_file = os.path.join(vrun, "hand")
+        vh = open(hand_file).read().strip() if os.path.exists(hand_file) else "sah"
+        vstages, vlosses, _, _ = pipeline_stages(vrun)
+        base_dir = baseline_dir(vh, vt, vr)
+        bstages = {(c, n): v for c, n, _, v in pipeline_stages(base_dir)[0]} if base_dir else {}
+        label = what.format(prio=corner[2] if len(corner) > 2 else "?")
+        rep.out(f"  pipeline {vh.upper()} {vt} {vr} Hz, {label}, end to end, ms, value (baseline: {baseline_what} in this run):")
+        for chain, name, _, vals in vstages:
             if "end to end" not in name:
                 continue
-            s_, q = summary(vals), summary(qstages.get((chain, name), []))
+            s_, q = summary(vals), summary(bstages.get((chain, name), []))
             for k in ("p50", "p99", "max"):
-                rep.figure(f"loaded/pipeline/{lh}/{lt}/{lr}Hz/{chain}/{name}/{k}", s_[k], "ms", q[k],
-                           f"the same stage unloaded ({lt}, {lr} Hz), {k}")
+                rep.figure(f"{group}/pipeline/{vh}/{vt}/{vr}Hz/{chain}/{name}/{k}", s_[k], "ms", q[k],
+                           f"the same stage {baseline_what} ({vt}, {vr} Hz), {k}")
             rep.out(f"    {chain + ': ' + name:48} " + " ".join(f"{k} {fmt(s_[k])} ({fmt(q[k])})" for k in ("p50", "p99", "max")))
-            if lr >= 1000:
-                goals.append(f"  loaded: {lh:5} {lt} {lr} Hz: {name} p99 {fmt(s_['p99'])} ms "
+            if vr >= 1000:
+                goals.append(f"  {group}: {vh:5} {vt} {vr} Hz: {name} p99 {fmt(s_['p99'])} ms "
                              f"(goal <= 2 ms: {'met' if s_['p99'] is not None and s_['p99'] <= 2.0 else 'NOT met'})")
-        rep.out("  samples lost: " + ", ".join(f"{k} {v if v is not None else '-'}" for k, v in llosses.items()))
+        rep.out("  samples lost: " + ", ".join(f"{k} {v if v is not None else '-'}" for k, v in vlosses.items()))
         rep.out()
+
+    def unloaded(h, t, r):
+        return next((os.path.join(run_dir, e) for h_, t_, r_, e in pipeline_runs(run_dir)
+                     if (h_, t_, r_) == (h, t, r)), None)
+
+    def loaded_run(h, t, r):
+        d = os.path.join(run_dir, "loaded-pipeline")
+        return d if os.path.isdir(d) else None
+
+    variant("loaded-pipeline", "loaded", "beside the busy loops", unloaded, "unloaded")
+    variant("loaded-rt-pipeline", "loaded-rt", "beside the busy loops, every component SCHED_FIFO {prio}",
+            loaded_run, "beside the busy loops on the normal scheduler")
+    if os.path.isdir(os.path.join(run_dir, "rt-pipeline")):
+        rep.out("REAL-TIME: every component of the pipeline SCHED_FIFO (their Fast DDS threads inherit it)")
+    variant("rt-pipeline", "rt", "every component SCHED_FIFO {prio}", unloaded, "the normal scheduler")
     # End to end at 1 kHz, unloaded: operator sample to hand (arm) state received, p99 at most 2 ms.
     for h, t, r, _ in pipeline_runs(run_dir):
         if r < 1000:

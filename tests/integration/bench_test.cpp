@@ -34,9 +34,10 @@ TEST(Bench, QuickRunWritesOneObjectPerFigureWithItsBaseline) {
   GTEST_SKIP() << "benchmark figures under AddressSanitizer mean nothing; the normal build runs it";
 #endif
   const std::string out = temp_path("bench");
-  // The loaded variant's busy loops at nice 19: this test checks the report's flow, and the
-  // tests beside it must keep their cores (a CI run at -j4 lost two beside loops at nice 0).
-  ::setenv("TELEOP_BENCH_HOG_NICE", "19", 1);
+  // The loaded variant's busy loops at SCHED_IDLE: this test checks the report's flow, and the
+  // tests beside it must keep their cores (a CI run at -j4 lost two beside loops at nice 0),
+  // as must the sanitizer build deploy/test.sh runs at idle priority beside the tests.
+  ::setenv("TELEOP_BENCH_HOG_NICE", "idle", 1);
   Process bench(source_dir() + "/deploy/bench.sh",
                 {"--quick", "--no-setup", "--no-build", "--build-dir",
                  std::string(TELEOP_BIN_DIR) + "/..", "--rates", "100", "--transports", "udp",
@@ -72,8 +73,31 @@ TEST(Bench, QuickRunWritesOneObjectPerFigureWithItsBaseline) {
     const std::string name = f["name"];
     groups.insert(name.substr(0, name.find('/')));
   }
-  EXPECT_EQ(groups, (std::set<std::string>{"floor", "rawpair", "pipeline", "goal", "delay", "startup",
-                                           "training", "kernel", "loaded", "camera"}));
+  // The real-time variant runs where SCHED_FIFO is permitted (root in CI), and says when not.
+  const bool fifo = std::system("chrt -f 1 true >/dev/null 2>&1") == 0;
+  std::set<std::string> expected{"floor", "rawpair", "pipeline", "goal", "delay", "startup",
+                                 "training", "kernel", "loaded", "camera"};
+  if (fifo) {
+    expected.insert({"rt", "loaded-rt"});
+  } else {
+    EXPECT_NE(bench.stderr_text().find("SCHED_FIFO is not permitted here"), std::string::npos)
+        << bench.stderr_text();
+  }
+  EXPECT_EQ(groups, expected);
+  if (fifo) {
+    for (const char* name :
+         {"rt/pipeline/sah/udp/100Hz/hand/operator -> hand state received (end to end)/p99",
+          "loaded-rt/pipeline/sah/udp/100Hz/arm/operator -> arm state received (end to end)/p99"}) {
+      const auto it = std::find_if(r.begin(), r.end(), [&](const auto& f) { return f["name"] == name; });
+      ASSERT_NE(it, r.end()) << name;
+      EXPECT_TRUE((*it)["value"].is_number()) << *it;
+      EXPECT_TRUE((*it)["baseline"].is_number()) << *it;
+    }
+    EXPECT_NE(table.find("every component SCHED_FIFO 20, end to end"), std::string::npos) << table;
+    // The components really ran under it: the bench's own record of each command.
+    EXPECT_NE(read_all(out + "/rt-pipeline/commands.txt").find("hand-server: chrt -f 20 "),
+              std::string::npos);
+  }
   // Flow, not timing: the end-to-end stages of both hands, their goals, the floor, the delay
   // line, the start-up and the training from data sets have figures and baselines.
   for (const char* name : {"pipeline/sah/udp/100Hz/hand/operator -> hand state received (end to end)/p50",
