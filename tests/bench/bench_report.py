@@ -421,6 +421,13 @@ def analyse(run_dir, plots=True):
         goals.append(f"  one hop {t} {r} Hz: pipeline hop p50 {fmt(fv)} ms / raw best-effort pair {fmt(rv)} ms = "
                      f"x{fmt(x, 2)} (goal <= x1.2: {'met' if x is not None and x <= 1.2 else 'NOT met'});"
                      f" ddsperf {fmt(dv)} ms: x{fmt(fv / dv if fv is not None and dv else None, 2)}")
+        # The pipeline's hop is RELIABLE (docs/qos.md): what Fast DDS's reliable pair costs
+        # is the part of the goal's gap the project's own code does not add.
+        rel = raws.get(("reliable", t, r))
+        if rel:
+            lv = rel["summary"]["p50"]
+            goals.append(f"    the raw reliable pair {fmt(lv)} ms: the pipeline's hop x"
+                         f"{fmt(fv / lv if fv is not None and lv else None, 2)} of it")
     for h, t, r, _ in pipeline_runs(run_dir):
         f = floors.get((t, r))
         p = f"pipeline/{h}/{t}/{r}Hz"
