@@ -121,34 +121,13 @@ std::string mcap_path(const std::string& out) {
 }
 
 /// The session being written: a folder of CSV files or one MCAP file.
-class SessionSink {
- public:
-  SessionSink(const std::string& format, const std::string& out, session::RecordingInfo info) {
-    if (format == "mcap") {
-      mcap_ = std::make_unique<session::McapSessionWriter>(mcap_path(out), std::move(info));
-    } else {
-      csv_ = std::make_unique<session::SessionWriter>(out, std::move(info));
-    }
+std::unique_ptr<session::SessionSink> open_session(const std::string& format, const std::string& out,
+                                                   session::RecordingInfo info) {
+  if (format == "mcap") {
+    return std::make_unique<session::McapSessionWriter>(mcap_path(out), std::move(info));
   }
-  template <typename Sample>
-  void add(const Sample& s, std::int64_t recv_ns) {
-    if (mcap_) {
-      mcap_->add(s, recv_ns);
-    } else {
-      csv_->add(s, recv_ns);
-    }
-  }
-  void flush() { mcap_ ? mcap_->flush() : csv_->flush(); }
-  std::vector<session::TopicSummary> finish() { return mcap_ ? mcap_->finish() : csv_->finish(); }
-  std::vector<session::TopicSummary> summary() const {
-    return mcap_ ? mcap_->summary() : csv_->summary();
-  }
-  const std::string& dir() const { return mcap_ ? mcap_->path() : csv_->dir(); }
-
- private:
-  std::unique_ptr<session::SessionWriter> csv_;
-  std::unique_ptr<session::McapSessionWriter> mcap_;
-};
+  return std::make_unique<session::SessionWriter>(out, std::move(info));
+}
 
 /// The observer of the wire: every selected topic into one session.
 class RecordComponent {
@@ -156,10 +135,11 @@ class RecordComponent {
   RecordComponent(const RecordConfig& config, const std::vector<session::TopicId>& topics,
                   const std::string& out_dir, const dds::ParticipantOptions& options)
       : config_(config),
-        session_(config.format, out_dir,
-                 {app::hostname("unknown"),
-                  options.qos_file.empty() ? "built-in default.xml" : options.qos_file,
-                  PROJECT_VERSION, options.domain, topics}),
+        session_(open_session(
+            config.format, out_dir,
+            {app::hostname("unknown"),
+             options.qos_file.empty() ? "built-in default.xml" : options.qos_file,
+             PROJECT_VERSION, options.domain, topics})),
         participant_(options) {
     for (session::TopicId id : topics) subscribe(id);
   }
@@ -167,7 +147,7 @@ class RecordComponent {
   RecordComponent& operator=(const RecordComponent&) = delete;
 
   void run() {
-    log::info("recording ", topic_list(), " into ", session_.dir(),
+    log::info("recording ", topic_list(), " into ", session_->location(),
               " (QoS: ", participant_.qos_source(), ")");
     const std::int64_t start = monotonic_ns();
     const std::int64_t flush_ns = duration_ns(config_.flush_interval_s);
@@ -179,11 +159,11 @@ class RecordComponent {
       if (wait_for_shutdown(std::min(flush_ns, std::max<std::int64_t>(end - monotonic_ns(), 0)))) {
         break;
       }
-      session_.flush();
+      session_->flush();
       if (monotonic_ns() >= next_progress) {
         next_progress += 5 * kNsPerS;
         std::ostringstream line;
-        for (const auto& t : session_.summary()) {
+        for (const auto& t : session_->summary()) {
           line << ' '
                << (config_.format == "mcap" ? session::info(t.id).topic : session::info(t.id).file)
                << ' ' << t.samples;
@@ -192,8 +172,8 @@ class RecordComponent {
       }
     }
     stop_readers();
-    const auto summary = session_.finish();
-    print_summary(summary, "session " + session_.dir() + " (complete)");
+    const auto summary = session_->finish();
+    print_summary(summary, "session " + session_->location() + " (complete)");
   }
 
  private:
@@ -201,7 +181,7 @@ class RecordComponent {
     using session::TopicId;
     constexpr dds::ReaderOptions kWire{.apply_delay = false};  // record the wire as it is
     const auto add = [this](const auto& s, const dds::SampleMeta& m) {
-      session_.add(s, m.reception_stamp_ns);
+      session_->add(s, m.reception_stamp_ns);
     };
     switch (id) {
       case TopicId::kGlove: glove_.emplace(participant_, dds::kGlove, add, kWire); break;
@@ -230,12 +210,12 @@ class RecordComponent {
   }
   std::string topic_list() {
     std::string s;
-    for (const auto& t : session_.summary()) s += (s.empty() ? "" : ", ") + std::string(session::info(t.id).topic);
+    for (const auto& t : session_->summary()) s += (s.empty() ? "" : ", ") + std::string(session::info(t.id).topic);
     return s;
   }
 
   RecordConfig config_;
-  SessionSink session_;
+  std::unique_ptr<session::SessionSink> session_;
   // DDS entities last: the readers write into session_ and are destroyed first.
   dds::Participant participant_;
   std::optional<dds::Reader<GloveSamplePubSubType>> glove_;

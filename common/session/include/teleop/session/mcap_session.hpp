@@ -39,31 +39,32 @@ std::string_view idl_text();
 
 /// Writes a session as an MCAP file. Thread-safe: samples may arrive from several reader
 /// threads; the disk sync of flush() is made without blocking them.
-class McapSessionWriter {
+class McapSessionWriter final : public SessionSink {
  public:
   /// Creates the file `path` (which must not exist) with the schemas and channels of
   /// `recording.topics`. @throws teleop::Error naming the path.
   McapSessionWriter(std::string path, RecordingInfo recording);
   /// Finishes the file if finish() was not called (errors are logged, not thrown).
-  ~McapSessionWriter();
+  ~McapSessionWriter() override;
   McapSessionWriter(const McapSessionWriter&) = delete;
   McapSessionWriter& operator=(const McapSessionWriter&) = delete;
 
   /// Appends one sample received at `recv_ns` (CLOCK_REALTIME ns): it reaches the file at the
   /// next flush (or once its chunk holds 1 MiB). @throws teleop::Error on a write error.
-  void add(const GloveSample& s, std::int64_t recv_ns);
-  void add(const WristPose& s, std::int64_t recv_ns);
-  void add(const HandCommand& s, std::int64_t recv_ns);
-  void add(const ArmCommand& s, std::int64_t recv_ns);
-  void add(const HandState& s, std::int64_t recv_ns);
-  void add(const ArmState& s, std::int64_t recv_ns);
+  void add(const GloveSample& s, std::int64_t recv_ns) override;
+  void add(const WristPose& s, std::int64_t recv_ns) override;
+  void add(const HandCommand& s, std::int64_t recv_ns) override;
+  void add(const ArmCommand& s, std::int64_t recv_ns) override;
+  void add(const HandState& s, std::int64_t recv_ns) override;
+  void add(const ArmState& s, std::int64_t recv_ns) override;
 
   /// Writes the open chunk and syncs the file. @throws teleop::Error on a write error.
-  void flush();
+  void flush() override;
   /// Flushes and closes the file with its summary and index. Idempotent.
-  std::vector<TopicSummary> finish();
-  std::vector<TopicSummary> summary() const;
+  std::vector<TopicSummary> finish() override;
+  std::vector<TopicSummary> summary() const override;
   const std::string& path() const { return path_; }
+  const std::string& location() const override { return path_; }
 
  private:
   template <typename PubSubType, typename Sample>

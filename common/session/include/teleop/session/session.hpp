@@ -78,32 +78,55 @@ struct TopicSummary {
   double rate_hz() const;
 };
 
+/// Where a recorder writes a session: a folder of CSV files (SessionWriter) or one MCAP file
+/// (McapSessionWriter, mcap_session.hpp), both flushed and crash-safe the same way. Thread-safe:
+/// samples may arrive from several reader threads.
+class SessionSink {
+ public:
+  virtual ~SessionSink() = default;
+  /// Appends one sample received at `recv_ns`: it reaches the disk at the next flush.
+  virtual void add(const GloveSample& s, std::int64_t recv_ns) = 0;
+  virtual void add(const WristPose& s, std::int64_t recv_ns) = 0;
+  virtual void add(const HandCommand& s, std::int64_t recv_ns) = 0;
+  virtual void add(const ArmCommand& s, std::int64_t recv_ns) = 0;
+  virtual void add(const HandState& s, std::int64_t recv_ns) = 0;
+  virtual void add(const ArmState& s, std::int64_t recv_ns) = 0;
+  /// Writes what is pending and syncs it. @throws teleop::Error on a write error.
+  virtual void flush() = 0;
+  /// Flushes and closes the session, marked complete. Idempotent.
+  virtual std::vector<TopicSummary> finish() = 0;
+  virtual std::vector<TopicSummary> summary() const = 0;
+  /// The session folder, or the MCAP file.
+  virtual const std::string& location() const = 0;
+};
+
 /// Writes a session folder. Thread-safe: samples may arrive from several reader threads.
-class SessionWriter {
+class SessionWriter final : public SessionSink {
  public:
   /// Creates `dir` (which must not exist, or be an empty folder) and its manifest with
   /// status "recording". @throws teleop::Error naming the path.
   SessionWriter(std::string dir, RecordingInfo recording);
   /// Finishes the session if finish() was not called (errors are logged, not thrown).
-  ~SessionWriter();
+  ~SessionWriter() override;
   SessionWriter(const SessionWriter&) = delete;
   SessionWriter& operator=(const SessionWriter&) = delete;
 
   /// Appends one sample received at `recv_ns`. The row reaches the file at the next flush.
-  void add(const GloveSample& s, std::int64_t recv_ns);
-  void add(const WristPose& s, std::int64_t recv_ns);
-  void add(const HandCommand& s, std::int64_t recv_ns);
-  void add(const ArmCommand& s, std::int64_t recv_ns);
-  void add(const HandState& s, std::int64_t recv_ns);
-  void add(const ArmState& s, std::int64_t recv_ns);
+  void add(const GloveSample& s, std::int64_t recv_ns) override;
+  void add(const WristPose& s, std::int64_t recv_ns) override;
+  void add(const HandCommand& s, std::int64_t recv_ns) override;
+  void add(const ArmCommand& s, std::int64_t recv_ns) override;
+  void add(const HandState& s, std::int64_t recv_ns) override;
+  void add(const ArmState& s, std::int64_t recv_ns) override;
 
   /// Writes every pending row and syncs the files. @throws teleop::Error on a write error.
-  void flush();
+  void flush() override;
   /// Flushes, closes the files and rewrites the manifest with status "complete" and the
   /// figures. Idempotent. @throws teleop::Error on a write error.
-  std::vector<TopicSummary> finish();
-  std::vector<TopicSummary> summary() const;
+  std::vector<TopicSummary> finish() override;
+  std::vector<TopicSummary> summary() const override;
   const std::string& dir() const { return dir_; }
+  const std::string& location() const override { return dir_; }
 
  private:
   struct TopicFile;
