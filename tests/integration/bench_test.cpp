@@ -38,8 +38,11 @@ TEST(Bench, QuickRunWritesOneObjectPerFigureWithItsBaseline) {
   // tests beside it must keep their cores (a CI run at -j4 lost two beside loops at nice 0),
   // as must the sanitizer build deploy/test.sh runs at idle priority beside the tests.
   ::setenv("TELEOP_BENCH_HOG_NICE", "idle", 1);
-  Process bench(source_dir() + "/deploy/bench.sh",
-                {"--quick", "--no-setup", "--no-build", "--build-dir",
+  // At nice 10: its training and kernels keep a core busy for tens of seconds, and the tests
+  // beside it (a real-time data collection, say) must keep theirs.
+  Process bench("/usr/bin/nice",
+                {"-n", "10", source_dir() + "/deploy/bench.sh",
+                 "--quick", "--no-setup", "--no-build", "--build-dir",
                  std::string(TELEOP_BIN_DIR) + "/..", "--rates", "100", "--transports", "udp",
                  "--no-security", "--out", out});
   const auto code = bench.wait(300s);

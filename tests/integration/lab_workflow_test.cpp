@@ -18,6 +18,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
@@ -217,7 +218,9 @@ TEST(LabWorkflow, CollectTrainEvaluateAndRunOnTheSimulatedAdaptHand) {
     tool.type("wwwwwlb[[[[c");
     ASSERT_TRUE(tool.wait_for("captured power p=1", 5s, at)) << tool.output().substr(at);
     tool.type("s");
-    ASSERT_TRUE(tool.wait_for("written " + waypoints_file + " (18 waypoints)", 5s, at));
+    // The file is written atomically, fsync'd: on a disk busy with a build, seconds.
+    ASSERT_TRUE(tool.wait_for("written " + waypoints_file + " (18 waypoints)", 30s, at))
+        << tool.output().substr(at);
     tool.type("q");
     ASSERT_EQ(tool.wait(scaled(10s)), 0) << tool.stderr_text();
   }
@@ -251,12 +254,17 @@ TEST(LabWorkflow, CollectTrainEvaluateAndRunOnTheSimulatedAdaptHand) {
   // The gesture the mapper recognises against the one the script performs (the glove sample
   // a command derives from: its origin_stamp_ns), where the command says the hand is more
   // than half closed (the open hand is every gesture's start).
-  std::size_t judged = 0, right = 0, closed_power = 0;
+  std::size_t judged = 0, right = 0, closed_power = 0, power = 0;
+  double power_max_progress = 0;
   for (const HandCommand& c : rec.commands) {
     if (std::string(c.header().source().c_str()) != "mapper-lab") continue;
     ++from_mapper;
     EXPECT_EQ(c.mode(), MODE_GESTURE);
     ASSERT_EQ(c.joints().size(), 12u);
+    if (c.grasp_type() == 1) {
+      ++power;
+      power_max_progress = std::max(power_max_progress, c.progress());
+    }
     if (c.grasp_type() == 1 && c.progress() >= 0.9) {
       // Near the closed power grasp, where the captured waypoint is 0.1 to 0.2 below the
       // built-in one: the captured table, played back at the command's progress.
@@ -269,9 +277,14 @@ TEST(LabWorkflow, CollectTrainEvaluateAndRunOnTheSimulatedAdaptHand) {
     ++judged;
     if (c.grasp_type() == g->second) ++right;
   }
+  std::printf("run: %zu commands from the mapper, %zu power grasp (highest progress %.3f), %zu at "
+              "0.9 or more; %zu of %zu judged name the gesture performed\n",
+              from_mapper, power, power_max_progress, closed_power, right, judged);
   EXPECT_GT(from_mapper, 500u) << mapper.stderr_text();
   EXPECT_GT(ok, 100u) << "hand states OK under the mapper's commands";
-  EXPECT_GT(closed_power, 10u) << "commands of the power grasp at progress 0.9 or more";
+  EXPECT_GT(closed_power, 10u) << "commands of the power grasp at progress 0.9 or more; of "
+                                << power << " power-grasp commands, the highest progress "
+                                << power_max_progress;
   ASSERT_GT(judged, 100u);
   EXPECT_GT(static_cast<double>(right) / static_cast<double>(judged), 0.7)
       << right << " of " << judged << " commands name the gesture performed";
