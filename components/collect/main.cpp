@@ -151,8 +151,9 @@ class CollectComponent {
                            [](const CollectPrompt&, const dds::SampleMeta&) {});
     // Last: the reader calls back into everything above.
     glove_reader_.emplace(participant_, dds::kGlove,
-                          [this](const GloveSample& s, const dds::SampleMeta& m) {
-                            on_glove(s, m.reception_stamp_ns);
+                          // Stamped at delivery, as teleop-record does (its comment says why).
+                          [this](const GloveSample& s, const dds::SampleMeta&) {
+                            on_glove(s, realtime_ns());
                           },
                           dds::ReaderOptions{.apply_delay = false});
   }

@@ -180,8 +180,12 @@ class RecordComponent {
   void subscribe(session::TopicId id) {
     using session::TopicId;
     constexpr dds::ReaderOptions kWire{.apply_delay = false};  // record the wire as it is
-    const auto add = [this](const auto& s, const dds::SampleMeta& m) {
-      session_->add(s, m.reception_stamp_ns);
+    // recv_ns: when the sample is delivered here, not Fast DDS's reception time. A reliable
+    // reader delivers in sequence order, so a sample repaired after a loss (or one in flight
+    // when the reader matched) comes before a later one that arrived first: the reception
+    // times would go back, the delivery times do not.
+    const auto add = [this](const auto& s, const dds::SampleMeta&) {
+      session_->add(s, realtime_ns());
     };
     switch (id) {
       case TopicId::kGlove: glove_.emplace(participant_, dds::kGlove, add, kWire); break;
