@@ -29,6 +29,7 @@ PACKAGES=(
   libjs-three                               # teleop-monitor --http: the web view's arm in 3-D (three.js)
   chromium chromium-driver python3-selenium  # tests/browser: the web view in headless Chromium
   procps bc python3 iproute2                # used by the scripts and the two-host test
+  nftables                                  # tests/netns: a lossy link (random drops) for the repair test
   cyclonedds-tools gnuplot-nox              # deploy/bench.sh: ddsperf (the outside DDS peer), PNG plots
   openssl                                   # DDS Security certificates (deploy/security/)
   cyclonedds-dev                            # tests/ros2: a Cyclone DDS reader of the ROS 2 mode (docs/ros2.md)

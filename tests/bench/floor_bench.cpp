@@ -82,6 +82,10 @@ int run_pub(const Options& o, const dds::ParticipantOptions& p) {
     if (!writer.write(sample)) ++failed;
   }
   log::info("published ", seq, " samples at ", o.rate_hz, " Hz (", failed, " refused)");
+  // As the components do at exit: a reliable reader may still be repairing the last samples.
+  if (!writer.wait_for_acknowledgments(2 * kNsPerS)) {
+    log::warn("not every sample was acknowledged within 2 s");
+  }
   return failed == 0 ? app::kExitOk : app::kExitFailure;
 }
 

@@ -9,6 +9,10 @@
 //     --reliable: RELIABLE on both) and, with --transport shm or udp, data-sharing OFF as in
 //     config/qos/*_only.xml (it would bypass the transport); history KEEP_LAST 1, no
 //     deadline, no liveliness settings, no ownership;
+//   - for bisecting the floor's gap to this pair, and only when asked: --deadline-ms (the
+//     deadline on both), --liveliness-ms (AUTOMATIC liveliness with that lease on both, the
+//     writer announcing at a quarter of it) and --nack-suppression-ms (the reliable writer's
+//     nackSupressionDuration), the QoS the pipeline's files set; bench.sh never sets them;
 //   - the reader: a DataReaderListener whose on_data_available takes the samples on Fast
 //     DDS's receive thread and stamps them there.
 //   --role pub    publishes at --rate Hz, stamped with CLOCK_REALTIME (as teleop-bench-floor),
@@ -29,10 +33,12 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -63,7 +69,30 @@ struct Options {
   std::string transport = "default";  // default (Fast DDS's built-in ones), shm or udp
   std::string data_sharing;           // auto or off; empty: off with shm/udp, auto with default
   int domain = 0;
+  double deadline_ms = 0;             // 0: none (Fast DDS's default, infinite)
+  double liveliness_ms = 0;           // 0: Fast DDS's default (infinite lease)
+  double nack_suppression_ms = 0;     // 0: Fast DDS's default (0)
 };
+
+/// A duration of `ms` milliseconds as Fast DDS's Duration_t.
+eprosima::fastrtps::Duration_t duration_ms(double ms) {
+  const auto ns = static_cast<int64_t>(ms * 1e6);
+  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
+                                        static_cast<uint32_t>(ns % 1000000000));
+}
+
+/// The bisecting options (all off by default) on a writer's or reader's QoS.
+template <class Qos>
+void apply_bisect(const Options& o, Qos& qos) {
+  if (o.deadline_ms > 0) qos.deadline().period = duration_ms(o.deadline_ms);
+  if (o.liveliness_ms > 0) {
+    qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    qos.liveliness().lease_duration = duration_ms(o.liveliness_ms);
+    if constexpr (std::is_same_v<Qos, fdds::DataWriterQos>) {
+      qos.liveliness().announcement_period = duration_ms(o.liveliness_ms / 4);
+    }
+  }
+}
 
 /// One participant, one topic, and the publisher and subscriber to hang endpoints on.
 class RawParticipant {
@@ -104,6 +133,10 @@ class RawParticipant {
     fdds::DataWriterQos qos = publisher_->get_default_datawriter_qos();
     qos.reliability().kind = o.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
     if (o.data_sharing == "off") qos.data_sharing().off();
+    apply_bisect(o, qos);
+    if (o.nack_suppression_ms > 0) {
+      qos.reliable_writer_qos().times.nackSupressionDuration = duration_ms(o.nack_suppression_ms);
+    }
     fdds::DataWriter* w = publisher_->create_datawriter(topic_, qos);
     if (w == nullptr) throw ResourceError("cannot create the DataWriter");
     return w;
@@ -112,6 +145,7 @@ class RawParticipant {
     fdds::DataReaderQos qos = subscriber_->get_default_datareader_qos();
     qos.reliability().kind = o.reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
     if (o.data_sharing == "off") qos.data_sharing().off();
+    apply_bisect(o, qos);
     fdds::DataReader* r = subscriber_->create_datareader(topic_, qos, listener);
     if (r == nullptr) throw ResourceError("cannot create the DataReader");
     return r;
@@ -251,6 +285,15 @@ int main(int argc, char** argv) {
                  "auto (Fast DDS's default) or off (default: off with --transport shm or udp, "
                  "as config/qos/*_only.xml; auto with --transport default)")
       ->check(CLI::IsMember({"auto", "off"}));
+  cli.add_option("--deadline-ms", o.deadline_ms,
+                 "bisecting: this deadline on writer and reader (default: none)")
+      ->check(CLI::Range(0.1, 10000.0));
+  cli.add_option("--liveliness-ms", o.liveliness_ms,
+                 "bisecting: AUTOMATIC liveliness with this lease on both (default: Fast DDS's)")
+      ->check(CLI::Range(1.0, 100000.0));
+  cli.add_option("--nack-suppression-ms", o.nack_suppression_ms,
+                 "bisecting: the reliable writer's nackSupressionDuration (default: 0)")
+      ->check(CLI::Range(0.1, 1000.0));
   cli.add_option("--domain", common.domain, "DDS domain id")->default_val(0)->check(CLI::Range(0, 232));
   cli.add_flag("--verbose", common.verbose, "log debug messages");
   return app::run(cli, argc, argv, "bench-rawpair", common, [&] {

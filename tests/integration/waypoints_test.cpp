@@ -324,8 +324,8 @@ TEST_F(Waypoints, PreviewsAGesturesPlaybackOnTheHand) {
     rising_max = std::max(rising_max, c.progress);
   }
   // 3 s at 50 Hz is 150 commands; on a loaded machine (seen: load 11 on 2 cores) a stall of
-  // the tool, or of this test's reader (KEEP_LAST 20), costs some or most of them; the sweep
-  // itself, 0 -> 1 -> 0 in time, is the editor's unit test.
+  // the tool, or of this test's reader (KEEP_LAST, as default.xml), costs some or most of them; the
+  // sweep itself, 0 -> 1 -> 0 in time, is the editor's unit test.
   EXPECT_GT(in_preview, 10u);
   EXPECT_GT(exact, in_preview * 3 / 4)
       << exact << " of " << in_preview << " preview commands are the playback at their p";
