@@ -51,7 +51,7 @@
          newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
     <data_writer profile_name="teleop_default_writer" is_default_profile="true">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -66,20 +66,19 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
-      <!-- Reliable timings (docs/qos.md, "Repairs"): a heartbeat every 5 ms while samples are
-           unacknowledged, so a loss is known within 5 ms; a NACK answered after 1 ms; a sent
-           sample's NACKs ignored for 3 ms instead of none, which keeps a timer wake-up per
-           sample off the hop (docs/bench.md). -->
+      <!-- Reliable timings (docs/qos.md, "Repairs"): a NACK answered at once (Fast DDS's
+           default: 5 ms), so a repair comes before the lost sample leaves the 20-sample
+           history; a sent sample's NACKs ignored for 3 ms instead of none, which keeps a
+           timer wake-up per sample off the hop (docs/bench.md). -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_reader profile_name="teleop_default_reader" is_default_profile="true">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -93,9 +92,9 @@
           <lease_duration><sec>1</sec></lease_duration>
         </liveliness>
       </qos>
-      <!-- A heartbeat answered after 1 ms (Fast DDS's default: 5 ms). -->
+      <!-- A heartbeat answered at once (Fast DDS's default: 5 ms): see the writer's times. -->
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
 
@@ -104,7 +103,7 @@
          with a copy of this file whose strength is lower (50), a supervisor higher (200). -->
     <data_writer profile_name="teleop/hand/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -122,15 +121,14 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_writer profile_name="teleop/arm/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -148,15 +146,14 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_reader profile_name="teleop/hand/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <!-- One command writer at a time: the owner (docs/qos.md). -->
@@ -173,7 +170,7 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
       <!-- Fast DDS 2.9.1 reads propertiesPolicy only as a direct child of data_reader. -->
       <propertiesPolicy>
@@ -189,7 +186,7 @@
 
     <data_reader profile_name="teleop/arm/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <!-- One command writer at a time: the owner (docs/qos.md). -->
@@ -206,7 +203,7 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
       <!-- Fast DDS 2.9.1 reads propertiesPolicy only as a direct child of data_reader. -->
       <propertiesPolicy>

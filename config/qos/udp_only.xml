@@ -35,7 +35,7 @@
          newest samples matter, so a short KEEP_LAST history never blocks the writer. -->
     <data_writer profile_name="teleop_default_writer" is_default_profile="true">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -50,20 +50,19 @@
           <announcement_period><sec>0</sec><nanosec>250000000</nanosec></announcement_period>
         </liveliness>
       </qos>
-      <!-- Reliable timings (docs/qos.md, "Repairs"): a heartbeat every 5 ms while samples are
-           unacknowledged, so a loss is known within 5 ms; a NACK answered after 1 ms; a sent
-           sample's NACKs ignored for 3 ms instead of none, which keeps a timer wake-up per
-           sample off the hop (docs/bench.md). -->
+      <!-- Reliable timings (docs/qos.md, "Repairs"): a NACK answered at once (Fast DDS's
+           default: 5 ms), so a repair comes before the lost sample leaves the 20-sample
+           history; a sent sample's NACKs ignored for 3 ms instead of none, which keeps a
+           timer wake-up per sample off the hop (docs/bench.md). -->
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_reader profile_name="teleop_default_reader" is_default_profile="true">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
@@ -77,9 +76,9 @@
           <lease_duration><sec>1</sec></lease_duration>
         </liveliness>
       </qos>
-      <!-- A heartbeat answered after 1 ms (Fast DDS's default: 5 ms). -->
+      <!-- A heartbeat answered at once (Fast DDS's default: 5 ms): see the writer's times. -->
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
 
@@ -88,7 +87,7 @@
          with a copy of this file whose strength is lower (50), a supervisor higher (200). -->
     <data_writer profile_name="teleop/hand/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -106,15 +105,14 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_writer profile_name="teleop/arm/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <ownership><kind>EXCLUSIVE</kind></ownership>
@@ -132,15 +130,14 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatPeriod><sec>0</sec><nanosec>5000000</nanosec></heartbeatPeriod>
-        <nackResponseDelay><sec>0</sec><nanosec>1000000</nanosec></nackResponseDelay>
+        <nackResponseDelay><sec>0</sec><nanosec>0</nanosec></nackResponseDelay>
         <nackSupressionDuration><sec>0</sec><nanosec>3000000</nanosec></nackSupressionDuration>
       </times>
     </data_writer>
 
     <data_reader profile_name="teleop/hand/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <!-- One command writer at a time: the owner (docs/qos.md). -->
@@ -157,13 +154,13 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
 
     <data_reader profile_name="teleop/arm/command">
       <topic>
-        <historyQos><kind>KEEP_LAST</kind><depth>50</depth></historyQos>
+        <historyQos><kind>KEEP_LAST</kind><depth>20</depth></historyQos>
       </topic>
       <qos>
         <!-- One command writer at a time: the owner (docs/qos.md). -->
@@ -180,7 +177,7 @@
         </liveliness>
       </qos>
       <times>
-        <heartbeatResponseDelay><sec>0</sec><nanosec>1000000</nanosec></heartbeatResponseDelay>
+        <heartbeatResponseDelay><sec>0</sec><nanosec>0</nanosec></heartbeatResponseDelay>
       </times>
     </data_reader>
     </profiles>

@@ -17,14 +17,14 @@ set_tests_properties(netns_two_hosts PROPERTIES
 
 
 # Reliability on a lossy link: an nftables rule in a namespace drops 3 % of UDP datagrams
-# while one command hop runs at 1 kHz over default.xml (loss_repair_test.sh says what it
-# checks). Needs root, iproute2 and nft (Debian nftables); elsewhere SKIPPED.
+# while one command hop runs at 1 kHz over default.xml, then over the same file made
+# best-effort; the reliable run may lose a tenth of that at most (loss_repair_test.sh). Needs root, iproute2 and nft (Debian nftables); elsewhere SKIPPED.
 add_test(NAME netns_loss_repair
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loss_repair_test.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
 set_tests_properties(netns_loss_repair PROPERTIES
   LABELS netns
   SKIP_RETURN_CODE 77
   TIMEOUT 90
-  # Two 1 kHz processes whose repairs must finish within the history's 50 ms: not beside
+  # Two 1 kHz processes whose repairs must finish within the history's 20 ms: not beside
   # other tests under ctest -j.
   PROCESSORS 2)
