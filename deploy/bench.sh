@@ -84,7 +84,7 @@ for h in $hands; do
   seen_hands+="$h "
 done
 read -r first_hand _ <<<"$hands"
-[[ "$rt_priority" =~ ^[0-9]+$ ]] && [ "$rt_priority" -ge 1 ] && [ "$rt_priority" -le 99 ] ||
+teleop_is_rt_priority "$rt_priority" ||
   { echo "bench: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; exit 2; }
 if [ "$rt" = 1 ] && ! chrt -f "$rt_priority" true 2>/dev/null; then
   echo "bench: SCHED_FIFO is not permitted here (root, CAP_SYS_NICE or an rtprio limit): no real-time variant" >&2
@@ -99,7 +99,11 @@ if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh"; fi
 if [ "$build" = 1 ]; then
   echo "bench: building in $build_dir"
   # Only what the bench runs (not the tests): a clean clone builds in minutes.
-  { { [ -f "$build_dir/build.ninja" ] || cmake -S "$TELEOP_ROOT" -B "$build_dir" -G Ninja; } &&
+  # The bench's programs live under tests/: a folder configured without them (deploy/demo.sh
+  # does that) is configured again with them.
+  { { { [ -f "$build_dir/build.ninja" ] &&
+        grep -q '^TELEOP_BUILD_TESTS:BOOL=ON' "$build_dir/CMakeCache.txt" 2>/dev/null; } ||
+      cmake -S "$TELEOP_ROOT" -B "$build_dir" -G Ninja -DTELEOP_BUILD_TESTS=ON; } &&
     cmake --build "$build_dir" --target teleop-hand-sim teleop-hand-server teleop-arm-server \
       teleop-mapper teleop-glove teleop-tracker teleop-record teleop-monitor teleop-dataset teleop-train \
       bench; } >"$TELEOP_ROOT/.bench-build.log" 2>&1 ||

@@ -89,10 +89,12 @@ if [ "$build" = 1 ]; then
   demo_targets=(teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper
                 teleop-glove teleop-tracker teleop-record)
   # The flags of deploy/test.sh's tree (-O2, no debug info: a third of the compile time), so
-  # that the two scripts share build/ without rebuilding each other's objects.
+  # that the two scripts share build/ without rebuilding each other's objects. Without the
+  # tests: their packages (GoogleTest, ...) are not in setup.sh --runtime's list, and a fresh
+  # machine has only that one; deploy/test.sh configures the same folder again with them.
   { { [ -f "$build_dir/build.ninja" ] ||
       cmake -S "$TELEOP_ROOT" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG"; } &&
+        -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DTELEOP_BUILD_TESTS=OFF; } &&
     cmake --build "$build_dir" --target "${demo_targets[@]}"; } >"$TELEOP_ROOT/.demo-build.log" 2>&1 ||
     { tail -n 30 "$TELEOP_ROOT/.demo-build.log" >&2; echo "demo: FAILED: build (log: $TELEOP_ROOT/.demo-build.log)" >&2; exit 1; }
 fi

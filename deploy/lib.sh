@@ -103,6 +103,10 @@ teleop_is_ipv4() {
   for i in 1 2 3 4; do [ "${BASH_REMATCH[$i]}" -le 255 ] || return 1; done
 }
 
+teleop_is_rt_priority() {  # a SCHED_FIFO priority: an integer in [1, 99]
+  [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 1 ] && [ "$1" -le 99 ]
+}
+
 teleop_role() {
   local role="$1"
   shift
@@ -169,7 +173,7 @@ teleop_role() {
   # that a role never starts half real-time.
   local -a rt=()
   if [ -n "$rt_priority" ]; then
-    [[ "$rt_priority" =~ ^[0-9]+$ ]] && [ "$rt_priority" -ge 1 ] && [ "$rt_priority" -le 99 ] ||
+    teleop_is_rt_priority "$rt_priority" ||
       { echo "$tag: FAILED: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; return 2; }
     command -v chrt >/dev/null ||
       { echo "$tag: FAILED: --rt-priority needs chrt (Debian util-linux)" >&2; return 1; }

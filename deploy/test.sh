@@ -58,7 +58,7 @@ echo "=== build: $TELEOP_ROOT/build (warnings are errors; unit tests: $unit_test
 # -g0: the tests need no debug info, and it is a third of the compile time (-O2 stays: the
 # tests' processes run as a user's do).
 teleop_build "$TELEOP_ROOT/build" -DTELEOP_WERROR=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DTELEOP_UNIT_TESTS="$unit_tests" "${launcher[@]}"
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -DNDEBUG" -DTELEOP_BUILD_TESTS=ON -DTELEOP_UNIT_TESTS="$unit_tests" "${launcher[@]}"
 phase_done build
 
 asan_targets=()
