@@ -265,24 +265,35 @@ TEST(LabWorkflow, CollectTrainEvaluateAndRunOnTheSimulatedAdaptHand) {
       ++power;
       power_max_progress = std::max(power_max_progress, c.progress());
     }
-    if (c.grasp_type() == 1 && c.progress() >= 0.9) {
-      // Near the closed power grasp, where the captured waypoint is 0.1 to 0.2 below the
-      // built-in one: the captured table, played back at the command's progress.
-      ++closed_power;
+    if (c.grasp_type() == 1) {
+      // Near the closed power grasp, where the captured waypoint is below the built-in one:
+      // every power command at a progress where the two tables differ by more than 0.03 (the
+      // tolerance below is 0.02) must
+      // be the captured table played back at its progress (so the check tells them apart,
+      // whatever progress the trained regression reaches in this run).
       const gesture::Motors want = gesture::playback(captured, gesture::gesture_at(0), c.progress());
-      EXPECT_NEAR(c.joints()[11], want[11], 0.02) << "progress " << c.progress();
+      const gesture::Motors builtin =
+          gesture::playback(gesture::default_adapt_waypoints(), gesture::gesture_at(0), c.progress());
+      if (std::abs(want[11] - builtin[11]) > 0.03) {
+        ++closed_power;
+        EXPECT_NEAR(c.joints()[11], want[11], 0.02) << "progress " << c.progress();
+      }
     }
     const auto g = rec.performed.find(c.header().origin_stamp_ns());
     if (g == rec.performed.end() || g->second < 1 || c.progress() < 0.5) continue;
     ++judged;
     if (c.grasp_type() == g->second) ++right;
   }
-  std::printf("run: %zu commands from the mapper, %zu power grasp (highest progress %.3f), %zu at "
-              "0.9 or more; %zu of %zu judged name the gesture performed\n",
+  std::printf("run: %zu commands from the mapper, %zu power grasp (highest progress %.3f), %zu "
+              "where the captured and built-in waypoints differ by more than 0.03; %zu of %zu "
+              "judged name the gesture performed\n",
               from_mapper, power, power_max_progress, closed_power, right, judged);
   EXPECT_GT(from_mapper, 500u) << mapper.stderr_text();
   EXPECT_GT(ok, 100u) << "hand states OK under the mapper's commands";
-  EXPECT_GT(closed_power, 10u) << "commands of the power grasp at progress 0.9 or more; of "
+  // A few suffice (each is checked above); in a normal run there are a few hundred, but a
+  // collection starved of CPU trains a regression that may top out near 0.93 (seen in CI).
+  EXPECT_GE(closed_power, 5u) << "power-grasp commands where the captured waypoints differ from "
+                                   "the built-in ones by more than 0.03; of "
                                 << power << " power-grasp commands, the highest progress "
                                 << power_max_progress;
   ASSERT_GT(judged, 100u);
