@@ -33,7 +33,6 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 
-#include <cstdint>
 #include <cstdlib>
 #include <memory>
 #include <mutex>
@@ -74,11 +73,9 @@ struct Options {
   double nack_suppression_ms = 0;     // 0: Fast DDS's default (0)
 };
 
-/// A duration of `ms` milliseconds as Fast DDS's Duration_t.
+/// A duration of `ms` milliseconds (Fast DDS's Duration_t takes seconds).
 eprosima::fastrtps::Duration_t duration_ms(double ms) {
-  const auto ns = static_cast<int64_t>(ms * 1e6);
-  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
-                                        static_cast<uint32_t>(ns % 1000000000));
+  return eprosima::fastrtps::Duration_t(static_cast<long double>(ms) / 1000.0L);
 }
 
 /// The bisecting options (all off by default) on a writer's or reader's QoS.

@@ -35,6 +35,7 @@ done
 [[ "$drop" =~ ^[0-9]+$ ]] && [ "$drop" -ge 1 ] && [ "$drop" -le 50 ] ||
   { echo "loss_repair_test.sh: DROP_PERCENT must be 1..50, not '$drop'" >&2; exit 2; }
 
+source "$(dirname "$(realpath "${BASH_SOURCE[0]}")")/netns_lib.sh"
 skip() { echo "SKIPPED: $*"; exit "$kSkip"; }
 [ "$(id -u)" -eq 0 ] || skip "network namespaces and nftables need root"
 command -v ip >/dev/null || skip "no ip (iproute2)"
@@ -47,12 +48,9 @@ work="$build/netns/loss-$(date +%Y%m%d-%H%M%S)-$$"
 mkdir -p "$work"
 made=0
 cleanup() {
-  local rc=$? pid
+  local rc=$?
   trap - EXIT INT TERM
-  if [ "$made" = 1 ]; then
-    ip netns pids "$ns" 2>/dev/null | while read -r pid; do kill -KILL "$pid" 2>/dev/null || true; done
-    ip netns del "$ns" 2>/dev/null || echo "loss: could not delete namespace $ns" >&2
-  fi
+  [ "$made" = 0 ] || netns_remove "$ns" loss
   echo "loss: work folder $work"
   exit "$rc"
 }

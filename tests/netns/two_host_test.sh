@@ -23,6 +23,7 @@ readonly kSkip=77
 src="$(realpath "$1")"
 build="$(realpath "$2")"
 here="$(dirname "$(realpath "${BASH_SOURCE[0]}")")"
+source "$here/netns_lib.sh"
 
 skip() { echo "SKIPPED: $*"; exit "$kSkip"; }
 [ "$(id -u)" -eq 0 ] || skip "network namespaces need root"
@@ -55,19 +56,15 @@ done
 robot_pid="" op_pid=""
 made_op=0 made_rb=0
 cleanup() {
-  local rc=$? pid t ns
+  local rc=$? pid t
   trap - EXIT INT TERM
   for pid in $op_pid $robot_pid; do kill -TERM "$pid" 2>/dev/null || true; done
   for pid in $op_pid $robot_pid; do
     for ((t = 0; t < 80; t++)); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
     kill -KILL "$pid" 2>/dev/null || true
   done
-  # Whatever still runs inside our namespaces is ours.
-  for ns in "$ns_op" "$ns_rb"; do
-    ip netns pids "$ns" 2>/dev/null | while read -r pid; do kill -KILL "$pid" 2>/dev/null || true; done
-  done
-  [ "$made_op" = 0 ] || ip netns del "$ns_op" 2>/dev/null || echo "netns: could not delete $ns_op" >&2
-  [ "$made_rb" = 0 ] || ip netns del "$ns_rb" 2>/dev/null || echo "netns: could not delete $ns_rb" >&2
+  [ "$made_op" = 0 ] || netns_remove "$ns_op" netns
+  [ "$made_rb" = 0 ] || netns_remove "$ns_rb" netns
   echo "netns: work folder $work ($((SECONDS - start_s)) s)"
   exit "$rc"
 }
