@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -56,6 +58,15 @@ std::string temp_path(const std::string& name) {
       c = '_';
     }
   }
+  // The directory is named by this process's PID, which the kernel reuses: one left by an
+  // earlier run (same PID, same test) would hand this test its stale files, such as a
+  // component's stderr with the port it logged then. Emptied on this process's first use.
+  static std::mutex mutex;
+  static std::set<std::string> fresh;
+  {
+    const std::lock_guard lock(mutex);
+    if (fresh.insert(dir).second) std::filesystem::remove_all(dir);
+  }
   std::filesystem::create_directories(dir);
   return dir + "/" + name;
 }
@@ -83,6 +94,15 @@ Process::Process(const std::string& executable, std::vector<std::string> args)
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // Created (emptied) here, not in the child: a read right after the fork sees an empty
+  // file, never what an earlier process of the same name left.
+  const int out = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  const int err = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (out < 0 || err < 0) {
+    if (out >= 0) close(out);
+    if (err >= 0) close(err);
+    throw std::runtime_error("cannot create " + base + ".out/.err");
+  }
   const pid_t parent = getpid();
   pid_ = fork();
   if (pid_ == 0) {
@@ -92,13 +112,13 @@ Process::Process(const std::string& executable, std::vector<std::string> args)
     // test's main thread, whose end is what this signal follows.)
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (getppid() != parent) _exit(127);  // the test died before the line above
-    const int out = open(out_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = open(err_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     dup2(out, STDOUT_FILENO);
     dup2(err, STDERR_FILENO);
     execv(path.c_str(), argv.data());
     _exit(127);
   }
+  close(out);
+  close(err);
   if (pid_ < 0) throw std::runtime_error("fork failed");
 }
 
