@@ -241,8 +241,11 @@ teleop_role() {
     local id ids
     [ "$role" = operator ] && ids="mapper glove tracker" || ids="hand-server arm-server"
     for id in $ids; do
+      # Two hosts: a base that discovers by multicast is secured with unicast discovery to
+      # --peer, which it then needs (deploy/security/secure_qos.py; docs/security.md).
       python3 "$TELEOP_ROOT/deploy/security/secure_qos.py" --dir "$secure" --identity "$id" \
-        --base "$qos_used" --out "$log_dir/qos-$id.xml" || { echo "$tag: FAILED: --secure $secure" >&2; return 2; }
+        --base "$qos_used" --out "$log_dir/qos-$id.xml" --need-peer ${peer:+--peer "$peer"} ||
+        { echo "$tag: FAILED: --secure $secure" >&2; return 2; }
       qos_of[$id]="$log_dir/qos-$id.xml"
     done
   fi

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Adds the DDS Security properties of one identity to a teleop-dds QoS file.
 
-    secure_qos.py --dir DIR --identity NAME --base QOS.xml --out FILE
+    secure_qos.py --dir DIR --identity NAME --base QOS.xml --out FILE [--peer ADDR]... [--need-peer]
 
 Copies QOS.xml (any file of config/qos/, or one of the launch scripts' filled copies) to FILE
 with the participant profile "teleop_participant" given the properties that switch on
@@ -9,10 +9,20 @@ authentication (builtin.PKI-DH), access control (builtin.Access-Permissions) and
 (builtin.AES-GCM-GMAC), with absolute file:// paths into DIR, the directory that
 teleop-security.sh generate made (or a host's bundle of it). Writer and reader profiles are
 left as they are, so every transport, discovery and delay profile can be secured.
+
+A base that discovers by UDP multicast (default.xml, lan_multicast.xml, ...) is secured with
+unicast discovery instead: Fast DDS 2.9 sometimes never authenticates a peer whose
+announcement reaches it twice at once, by multicast and by unicast (two receive threads race
+on the same participant data, and the handshake is never started). The copy announces to
+127.0.0.1 and to each --peer ADDR (the other host), on the well-known discovery ports of
+participant indices 0..9 (docs/security.md, "Discovery"). --need-peer refuses such a base
+without --peer (the launch scripts of two hosts). Bases with locators or initial peers of
+their own, or a discovery server, are left as they are.
 Exit: 0 written; 1 a file is missing or the base cannot be secured (one line on stderr).
 """
 
 import argparse
+import ipaddress
 import os
 import sys
 import tempfile
@@ -20,6 +30,8 @@ import xml.etree.ElementTree as ET
 
 NS = "http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"
 PARTICIPANT_PROFILE = "teleop_participant"
+# Participant indices a unicast announcement reaches on each initial peer (Fast DDS: 4).
+INITIAL_PEERS_RANGE = 10
 
 
 def fail(msg):
@@ -31,13 +43,75 @@ def tag(name, ns):
     return f"{{{ns}}}{name}" if ns else name
 
 
+def multicast_udp_discovery(profiles, rtps, ns):
+    """The UDPv4 transport descriptors of a participant that discovers by the default multicast
+    locator (SIMPLE discovery, no locators or initial peers of its own), else None."""
+    builtin = rtps.find(tag("builtin", ns))
+    if builtin is not None:
+        protocol = builtin.findtext(f"{tag('discovery_config', ns)}/{tag('discoveryProtocol', ns)}")
+        if protocol is not None and protocol.strip().upper() != "SIMPLE":
+            return None
+        for own in ("metatrafficUnicastLocatorList", "metatrafficMulticastLocatorList",
+                    "initialPeersList"):
+            if builtin.find(tag(own, ns)) is not None:
+                return None
+    if (rtps.findtext(tag("useBuiltinTransports", ns)) or "true").strip().lower() != "false":
+        return None  # UDPv4 and shared memory both: left as it is
+    ids = [t.text.strip() for t in rtps.findall(f"{tag('userTransports', ns)}/{tag('transport_id', ns)}")
+           if t.text]
+    descriptors = []
+    for d in profiles.findall(f"{tag('transport_descriptors', ns)}/{tag('transport_descriptor', ns)}"):
+        if (d.findtext(tag("transport_id", ns)) or "").strip() in ids:
+            descriptors.append(d)
+    if not ids or len(descriptors) != len(ids):
+        return None
+    if any((d.findtext(tag("type", ns)) or "").strip() != "UDPv4" for d in descriptors):
+        return None
+    return descriptors
+
+
+def to_unicast_discovery(rtps, descriptors, ns, peers):
+    """Discovery by unicast: a discovery locator of our own on every interface (port 0: the
+    well-known port of this participant's index) in place of the multicast one, and
+    announcements to this host and to each peer."""
+    for d in descriptors:
+        if d.find(tag("maxInitialPeersRange", ns)) is None:
+            ET.SubElement(d, tag("maxInitialPeersRange", ns)).text = str(INITIAL_PEERS_RANGE)
+    builtin = rtps.find(tag("builtin", ns))
+    if builtin is None:
+        builtin = ET.Element(tag("builtin", ns))
+        rtps.insert(0, builtin)
+    builtin.append(ET.Comment(
+        " Secured: discovery by unicast, not multicast (deploy/security/secure_qos.py; "
+        "docs/security.md, Discovery) "))
+
+    def locator_list(name, addresses):
+        lst = ET.SubElement(builtin, tag(name, ns))
+        for address in addresses:
+            loc = ET.SubElement(lst, tag("locator", ns))
+            ET.SubElement(ET.SubElement(loc, tag("udpv4", ns)), tag("address", ns)).text = address
+
+    locator_list("metatrafficUnicastLocatorList", ["0.0.0.0"])
+    locator_list("initialPeersList", ["127.0.0.1"] + [p for p in peers if p != "127.0.0.1"])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--dir", required=True)
     ap.add_argument("--identity", required=True)
     ap.add_argument("--base", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--peer", action="append", default=[],
+                    help="another host's IPv4 address, for a base that discovers by multicast")
+    ap.add_argument("--need-peer", action="store_true",
+                    help="refuse a base that discovers by multicast when no --peer is given")
     a = ap.parse_args()
+    for peer in a.peer:
+        try:
+            ipaddress.IPv4Address(peer)
+        except ValueError:
+            fail(f"--peer '{peer}': expected an IPv4 address (Fast DDS initial peers take "
+                 f"addresses, not names)")
 
     sec = os.path.realpath(a.dir)
     files = {
@@ -83,6 +157,14 @@ def main():
         name = prop.findtext(tag("name", ns)) or ""
         if name.startswith("dds.sec."):
             fail(f"{a.base}: participant profile already has security property {name}")
+
+    multicast = multicast_udp_discovery(profiles, rtps, ns)
+    if multicast is not None:
+        if a.need_peer and not a.peer:
+            fail(f"{a.base} discovers by multicast, and a secured participant discovers by unicast "
+                 f"(Fast DDS 2.9 can miss a peer it hears both ways; docs/security.md): give the "
+                 f"other host's address (--peer ADDR)")
+        to_unicast_discovery(rtps, multicast, ns, a.peer)
 
     def uri(path):
         return "file://" + path

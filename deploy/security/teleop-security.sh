@@ -9,9 +9,11 @@
 #       --renew or --renew-ca).
 #   deploy/security/teleop-security.sh identity --dir DIR --name NAME [--publish T,...] [--subscribe T,...] [--days N]
 #       One more identity (a lab tool, a second monitor); re-issued if it exists.
-#   deploy/security/teleop-security.sh qos --dir DIR --identity NAME --base QOS.xml --out FILE
-#       QOS.xml with the security properties of NAME added to its participant profile.
-#   deploy/security/teleop-security.sh profiles --dir DIR [--base QOS.xml]
+#   deploy/security/teleop-security.sh qos --dir DIR --identity NAME --base QOS.xml --out FILE [--peer ADDR]...
+#       QOS.xml with the security properties of NAME added to its participant profile. A base
+#       that discovers by multicast gets unicast discovery to this host and each --peer
+#       (deploy/security/secure_qos.py; docs/security.md, "Discovery").
+#   deploy/security/teleop-security.sh profiles --dir DIR [--base QOS.xml] [--peer ADDR]...
 #       `qos` for every identity: DIR/qos/<identity>.xml (base: config/qos/default.xml).
 #   deploy/security/teleop-security.sh bundle --dir DIR --to OUT IDENTITY...
 #       What one host needs (CA certificate, governance, its identities), without the CA key.
@@ -259,32 +261,36 @@ cmd_identity() {
 
 cmd_qos() {
   local dir="" identity="" base="" out=""
+  local -a peers=()
   while [ $# -gt 0 ]; do
     case "$1" in
-      --dir|--identity|--base|--out) [ $# -ge 2 ] || bad "option $1 needs a value" ;;
+      --dir|--identity|--base|--out|--peer) [ $# -ge 2 ] || bad "option $1 needs a value" ;;
     esac
     case "$1" in
       --dir) dir="$2"; shift 2 ;;
       --identity) identity="$2"; shift 2 ;;
       --base) base="$2"; shift 2 ;;
       --out) out="$2"; shift 2 ;;
+      --peer) peers+=(--peer "$2"); shift 2 ;;
       *) bad "qos: unknown option '$1'" ;;
     esac
   done
   require_dir "$dir"
   [ -n "$identity" ] && [ -n "$base" ] && [ -n "$out" ] || bad "qos: --identity, --base and --out are required"
-  python3 "$SELF_DIR/secure_qos.py" --dir "$(realpath "$dir")" --identity "$identity" --base "$base" --out "$out"
+  python3 "$SELF_DIR/secure_qos.py" --dir "$(realpath "$dir")" --identity "$identity" --base "$base" --out "$out" "${peers[@]}"
 }
 
 cmd_profiles() {
   local dir="" base="$ROOT/config/qos/default.xml"
+  local -a peers=()
   while [ $# -gt 0 ]; do
     case "$1" in
-      --dir|--base) [ $# -ge 2 ] || bad "option $1 needs a value" ;;
+      --dir|--base|--peer) [ $# -ge 2 ] || bad "option $1 needs a value" ;;
     esac
     case "$1" in
       --dir) dir="$2"; shift 2 ;;
       --base) base="$2"; shift 2 ;;
+      --peer) peers+=(--peer "$2"); shift 2 ;;
       *) bad "profiles: unknown option '$1'" ;;
     esac
   done
@@ -294,7 +300,7 @@ cmd_profiles() {
   local id
   for id in "$dir"/identities/*/; do
     id="$(basename "$id")"
-    python3 "$SELF_DIR/secure_qos.py" --dir "$dir" --identity "$id" --base "$base" --out "$dir/qos/$id.xml"
+    python3 "$SELF_DIR/secure_qos.py" --dir "$dir" --identity "$id" --base "$base" --out "$dir/qos/$id.xml" "${peers[@]}"
   done
   echo "$tag: profiles in $dir/qos/ (from $base)"
 }

@@ -363,6 +363,82 @@ TEST_F(Security, RoguesCannotMoveTheHand) {
       << forged->stdout_text();
 }
 
+/// secure_qos.py on `base` for the lab's mapper, with `extra` options: its exit code, the
+/// file it wrote (empty when none) and its stderr.
+struct Secured {
+  int code = -1;
+  std::string xml, err;
+};
+Secured secure_qos(const std::string& base, std::vector<std::string> extra = {}) {
+  const std::string out = temp_path("secured-" + std::to_string(std::rand()) + ".xml");
+  std::vector<std::string> args{source_dir() + "/deploy/security/secure_qos.py",
+                                "--dir", Security::lab(), "--identity", "mapper",
+                                "--base", base, "--out", out};
+  args.insert(args.end(), extra.begin(), extra.end());
+  Process p("/usr/bin/python3", args);
+  const auto code = p.wait(30s);
+  return {code.value_or(-1), slurp(out), p.stderr_text()};
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST_F(Security, AMulticastBaseIsSecuredWithUnicastDiscoveryToThisHostAndThePeer) {
+  // Fast DDS 2.9 sometimes never starts the handshake with a peer whose announcement reaches
+  // it by multicast and unicast at once; secured copies of a multicast base discover by
+  // unicast (docs/security.md, "Discovery").
+  const std::string qos = source_dir() + "/config/qos/";
+  const Secured local = secure_qos(qos + "default.xml");
+  ASSERT_EQ(local.code, 0) << local.err;
+  EXPECT_EQ(count(local.xml, "<metatrafficUnicastLocatorList>"), 1u) << local.xml;
+  EXPECT_EQ(count(local.xml, "<initialPeersList>"), 1u) << local.xml;
+  EXPECT_EQ(count(local.xml, "<address>127.0.0.1</address>"), 1u) << local.xml;
+  EXPECT_EQ(count(local.xml, "<maxInitialPeersRange>10</maxInitialPeersRange>"), 1u);
+  EXPECT_EQ(count(local.xml, "dds.sec.auth.plugin"), 1u);
+
+  const Secured two = secure_qos(qos + "lan_multicast.xml", {"--need-peer", "--peer", "10.1.2.3"});
+  ASSERT_EQ(two.code, 0) << two.err;
+  EXPECT_EQ(count(two.xml, "<address>127.0.0.1</address>"), 1u) << two.xml;
+  EXPECT_EQ(count(two.xml, "<address>10.1.2.3</address>"), 1u) << two.xml;
+
+  // Two hosts without the other's address: refused, naming the way out.
+  const Secured alone = secure_qos(qos + "lan_multicast.xml", {"--need-peer"});
+  EXPECT_EQ(alone.code, 1);
+  EXPECT_TRUE(alone.xml.empty());
+  EXPECT_NE(alone.err.find("lan_multicast.xml discovers by multicast"), std::string::npos)
+      << alone.err;
+  EXPECT_NE(alone.err.find("--peer ADDR"), std::string::npos) << alone.err;
+  const Secured named = secure_qos(qos + "default.xml", {"--peer", "robot.local"});
+  EXPECT_EQ(named.code, 1);
+  EXPECT_NE(named.err.find("--peer 'robot.local': expected an IPv4 address"), std::string::npos)
+      << named.err;
+
+  // Bases with discovery of their own are left as they are: unicast peers (filled), a
+  // discovery server, shared memory.
+  for (const char* file : {"unicast_peers.xml", "discovery_server.xml", "shm_only.xml"}) {
+    SCOPED_TRACE(file);
+    std::string text = slurp(qos + file);
+    for (const char* placeholder : {"@TELEOP_PEER@", "@TELEOP_DISCOVERY_ADDR@"}) {
+      for (auto at = text.find(placeholder); at != std::string::npos; at = text.find(placeholder))
+        text.replace(at, std::string(placeholder).size(), "10.1.2.3");
+    }
+    for (auto at = text.find("@TELEOP_DISCOVERY_PORT@"); at != std::string::npos;
+         at = text.find("@TELEOP_DISCOVERY_PORT@"))
+      text.replace(at, 23, "11811");
+    const std::string filled = temp_path(std::string("filled-") + file);
+    std::ofstream(filled) << text;
+    const Secured kept = secure_qos(filled, {"--need-peer"});
+    ASSERT_EQ(kept.code, 0) << kept.err;
+    EXPECT_EQ(count(kept.xml, "Secured: discovery by unicast"), 0u) << kept.xml;
+    EXPECT_EQ(count(kept.xml, "<metatrafficUnicastLocatorList>"),
+              count(text, "<metatrafficUnicastLocatorList>"));
+    EXPECT_EQ(count(kept.xml, "<initialPeersList>"), count(text, "<initialPeersList>"));
+  }
+}
+
 TEST_F(Security, DemoRunsSecuredAndSaysSo) {
   TestDomain domain;
   const std::string report = temp_path("report.json");
