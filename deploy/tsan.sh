@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # ThreadSanitizer pass over the tests that run threads: the delay line and the DDS listeners
 # (unit_dds_delay), the session writer (unit_session_session), the logger, the shutdown flag,
-# the UDP CAN bus, and the servers' integration tests (pipeline, hand faults, arm, delay,
+# the UDP CAN bus, the web view's server (its ticker and HTTP threads), and the servers' integration tests (pipeline, hand faults, arm, delay,
 # ownership, hand restart) and the terminal tools' (waypoints, the lab workflow with
 # teleop-collect), whose child processes (every component) are instrumented too.
 #   deploy/tsan.sh [--build-only] [--unit-only] [ctest args...]
@@ -28,7 +28,7 @@ done
 "$TELEOP_ROOT/deploy/setup.sh"
 build="$TELEOP_ROOT/build-tsan"
 unit_tests=(unit_dds_delay unit_session_session unit_core_log unit_core_shutdown
-            unit_can_udp_loopback_bus)
+            unit_can_udp_loopback_bus unit_webview_web_server)
 integration_tests=(integration_pipeline integration_hand_faults integration_arm integration_delay
                    integration_ownership integration_hand_restart integration_waypoints
                    integration_lab_workflow)

@@ -14,6 +14,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
@@ -523,6 +524,52 @@ TEST(WebView, ServesTheArmModelItIsToldAndTheArmServersStateToDrawIt) {
   EXPECT_EQ(builtin["name"], "tx90");
   EXPECT_EQ(builtin["joints"], model["joints"]) << "config/arm/tx90.yaml equals the built-in";
   EXPECT_EQ(named.stop(5s), 0) << named.stderr_text();
+}
+
+std::size_t open_fds(pid_t pid) {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& e :
+       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/fd"))
+    ++n;
+  return n;
+}
+
+TEST(WebView, AFloodOfIdleConnectionsIsHeldInTheBacklogNotInTheMonitor) {
+  TestDomain domain;
+  const std::string report = temp_path("report.json");
+  Process monitor("teleop-monitor",
+                  {"--domain", domain.str(), "--http", "0", "--report", report, "--duration", "40"});
+  int port = 0;
+  ASSERT_TRUE(eventually([&] { return (port = logged_port(monitor)) > 0; }, 10s))
+      << monitor.stderr_text();
+  ASSERT_EQ(request(port, "GET", "/snapshot").status, 200);
+  const std::size_t before = open_fds(monitor.pid());
+
+  // 400 connections that send nothing: each accepted one would hold a descriptor in the
+  // monitor until its 5 s read timeout.
+  std::vector<int> flood;
+  for (int i = 0; i < 400; ++i) {
+    const int fd = socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+    ASSERT_GE(fd, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));  // EINPROGRESS: not waited for
+    flood.push_back(fd);
+  }
+  std::this_thread::sleep_for(scaled(1500ms));
+  const std::size_t during = open_fds(monitor.pid());
+  // 12 HTTP threads (8 event streams + 4) and 32 waiting, and the one the listener holds.
+  EXPECT_LE(during, before + 12 + 32 + 1 + 4) << "before the flood: " << before;
+  EXPECT_GE(during, before + 12) << "the flood did not reach the server";
+  for (int fd : flood) close(fd);
+
+  // Once the flood is gone the backlog drains (each closed connection reads as ended) and
+  // the view answers again; the run ends as usual, its report written.
+  EXPECT_TRUE(eventually([&] { return request(port, "GET", "/snapshot").status == 200; }, 20s));
+  EXPECT_EQ(monitor.stop(10s), 0) << monitor.stderr_text();
+  EXPECT_TRUE(nlohmann::json::parse(slurp(report), nullptr, false).is_object()) << report;
 }
 
 TEST(WebView, WithoutDebiansThreeJsItIsRefusedAtStart) {

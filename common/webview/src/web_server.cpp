@@ -7,12 +7,14 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <fstream>
 #include <iterator>
 #include <mutex>
 #include <sstream>
 #include <thread>
 #include <utility>
+#include <vector>
 
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
@@ -33,6 +35,64 @@ bool is_loopback(const std::string& name) {
   in_addr a{};
   return inet_pton(AF_INET, name.c_str(), &a) == 1 && (ntohl(a.s_addr) >> 24) == 127;
 }
+
+/// httplib's thread pool with a bounded queue. httplib 0.11's own queues every accepted
+/// connection without limit, each holding its socket: a flood of connections that send
+/// nothing would take the process's file descriptors (and with them the monitor's report).
+/// Here the listener waits while `max_queued` connections are waiting for a thread, so the
+/// rest stay in the kernel's listen backlog, unaccepted.
+class BoundedPool final : public httplib::TaskQueue {
+ public:
+  BoundedPool(std::size_t threads, std::size_t max_queued) : max_queued_(max_queued) {
+    for (std::size_t i = 0; i < threads; ++i) threads_.emplace_back([this] { work(); });
+  }
+  ~BoundedPool() override = default;
+  BoundedPool(const BoundedPool&) = delete;
+  BoundedPool& operator=(const BoundedPool&) = delete;
+
+  void enqueue(std::function<void()> job) override {
+    std::unique_lock lock(mutex_);
+    // At shutdown the job is queued all the same: the workers run every job before they
+    // end, and each job closes its connection's socket.
+    room_.wait(lock, [this] { return jobs_.size() < max_queued_ || shutdown_; });
+    jobs_.push_back(std::move(job));
+    lock.unlock();
+    ready_.notify_one();
+  }
+
+  void shutdown() override {
+    {
+      const std::lock_guard lock(mutex_);
+      shutdown_ = true;
+    }
+    ready_.notify_all();
+    room_.notify_all();
+    for (auto& t : threads_) t.join();
+  }
+
+ private:
+  void work() {
+    for (;;) {
+      std::function<void()> job;
+      {
+        std::unique_lock lock(mutex_);
+        ready_.wait(lock, [this] { return !jobs_.empty() || shutdown_; });
+        if (jobs_.empty()) return;  // shutting down, nothing left
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      room_.notify_one();
+      job();
+    }
+  }
+
+  const std::size_t max_queued_;
+  std::mutex mutex_;
+  std::condition_variable ready_, room_;
+  std::deque<std::function<void()>> jobs_;
+  bool shutdown_ = false;
+  std::vector<std::thread> threads_;
+};
 
 }  // namespace
 
@@ -214,7 +274,7 @@ WebServer::WebServer(WebServerOptions options, std::function<std::string()> snap
   // Each event stream holds a thread while it is open: room for all of them and a few
   // more for the page, /snapshot and a refused stream's 503.
   const auto threads = static_cast<std::size_t>(d.options.max_clients + 4);
-  d.server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  d.server.new_task_queue = [threads] { return new BoundedPool(threads, kMaxQueuedConnections); };
   d.server.set_keep_alive_timeout(2);
   d.server.set_read_timeout(5);
   d.server.set_write_timeout(5);  // a stalled client is dropped, its thread freed

@@ -5,11 +5,14 @@
 //
 // Memory is bounded however long it runs: the server keeps only the latest snapshot (one
 // string, replaced at each tick) and serves at most `max_clients` event streams at once
-// (503 beyond). The snapshot is built on the server's own ticker thread by `snapshot()`,
+// (503 beyond), with at most kMaxQueuedConnections accepted connections waiting for a
+// thread (the listener accepts no more until one is taken, so a flood of connections stays in
+// the kernel's backlog and never takes the process's file descriptors). The snapshot is built on the server's own ticker thread by `snapshot()`,
 // which takes whatever locks its owner needs for a moment; the HTTP threads only copy the
 // latest string and write it, so a slow or vanished client never blocks the caller's
 // threads (the owner's DDS listeners included).
 
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -20,6 +23,9 @@ namespace teleop::webview {
 inline constexpr const char* kDebianChartJs = "/usr/share/javascript/chart.js/chart.min.js";
 /// Where Debian's libjs-three installs three.js (the build that defines the global THREE).
 inline constexpr const char* kDebianThreeJs = "/usr/share/javascript/three/three.min.js";
+
+/// Accepted connections that may wait for an HTTP thread.
+inline constexpr std::size_t kMaxQueuedConnections = 32;
 
 struct WebServerOptions {
   std::string bind = "127.0.0.1";         // loopback by default: the page shows the rig
