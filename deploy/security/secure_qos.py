@@ -17,7 +17,8 @@ on the same participant data, and the handshake is never started). The copy anno
 127.0.0.1 and to each --peer ADDR (the other host), on the well-known discovery ports of
 participant indices 0..9 (docs/security.md, "Discovery"). --need-peer refuses such a base
 without --peer (the launch scripts of two hosts). Bases with locators or initial peers of
-their own, or a discovery server, are left as they are.
+their own, or a discovery server, are left as they are, and so are bases on other transports
+(shared memory, Fast DDS's builtin transports), with a note on stderr.
 Exit: 0 written; 1 a file is missing or the base cannot be secured (one line on stderr).
 """
 
@@ -43,20 +44,21 @@ def tag(name, ns):
     return f"{{{ns}}}{name}" if ns else name
 
 
-def multicast_udp_discovery(profiles, rtps, ns):
-    """The UDPv4 transport descriptors of a participant that discovers by the default multicast
-    locator (SIMPLE discovery, no locators or initial peers of its own), else None."""
+def multicast_discovery(profiles, rtps, ns):
+    """How the participant discovers: ("own", None) with locators, initial peers or a discovery
+    server of its own; ("udp", descriptors) by the default multicast locator over UDPv4 alone
+    (its transport descriptors); ("other", None) by multicast over other transports."""
     builtin = rtps.find(tag("builtin", ns))
     if builtin is not None:
         protocol = builtin.findtext(f"{tag('discovery_config', ns)}/{tag('discoveryProtocol', ns)}")
         if protocol is not None and protocol.strip().upper() != "SIMPLE":
-            return None
+            return "own", None
         for own in ("metatrafficUnicastLocatorList", "metatrafficMulticastLocatorList",
                     "initialPeersList"):
             if builtin.find(tag(own, ns)) is not None:
-                return None
+                return "own", None
     if (rtps.findtext(tag("useBuiltinTransports", ns)) or "true").strip().lower() != "false":
-        return None  # UDPv4 and shared memory both: left as it is
+        return "other", None  # Fast DDS's builtin UDPv4 and shared memory
     ids = [t.text.strip() for t in rtps.findall(f"{tag('userTransports', ns)}/{tag('transport_id', ns)}")
            if t.text]
     descriptors = []
@@ -64,10 +66,10 @@ def multicast_udp_discovery(profiles, rtps, ns):
         if (d.findtext(tag("transport_id", ns)) or "").strip() in ids:
             descriptors.append(d)
     if not ids or len(descriptors) != len(ids):
-        return None
+        return "other", None
     if any((d.findtext(tag("type", ns)) or "").strip() != "UDPv4" for d in descriptors):
-        return None
-    return descriptors
+        return "other", None
+    return "udp", descriptors
 
 
 def to_unicast_discovery(rtps, descriptors, ns, peers):
@@ -158,13 +160,17 @@ def main():
         if name.startswith("dds.sec."):
             fail(f"{a.base}: participant profile already has security property {name}")
 
-    multicast = multicast_udp_discovery(profiles, rtps, ns)
-    if multicast is not None:
+    discovery, descriptors = multicast_discovery(profiles, rtps, ns)
+    if discovery == "other":
+        print(f"secure_qos: note: {a.base} discovers by multicast over transports other than "
+              f"UDPv4 alone; left as it is (the race of docs/security.md, \"Discovery\", may occur "
+              f"there: a secured peer that is never authenticated)", file=sys.stderr)
+    if discovery == "udp":
         if a.need_peer and not a.peer:
             fail(f"{a.base} discovers by multicast, and a secured participant discovers by unicast "
                  f"(Fast DDS 2.9 can miss a peer it hears both ways; docs/security.md): give the "
                  f"other host's address (--peer ADDR)")
-        to_unicast_discovery(rtps, multicast, ns, a.peer)
+        to_unicast_discovery(rtps, descriptors, ns, a.peer)
 
     def uri(path):
         return "file://" + path
