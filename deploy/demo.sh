@@ -120,7 +120,7 @@ if [ "$secure" = 1 ]; then
   fi
   for id in monitor hand-server arm-server mapper glove tracker; do
     python3 "$TELEOP_ROOT/deploy/security/secure_qos.py" --dir "$security_dir" --identity "$id" \
-      --base "${qos:-$TELEOP_ROOT/config/qos/default.xml}" --out "$run_dir/qos-$id.xml" ||
+      --base "${qos:-$TELEOP_ROOT/config/qos/default.xml}" --out "$run_dir/qos-$id.xml" --local ||
       { echo "demo: FAILED: securing the QoS of $id" >&2; exit 1; }
     qos_of[$id]="$run_dir/qos-$id.xml"
   done

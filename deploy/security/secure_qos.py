@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Adds the DDS Security properties of one identity to a teleop-dds QoS file.
 
-    secure_qos.py --dir DIR --identity NAME --base QOS.xml --out FILE [--peer ADDR]... [--need-peer]
+    secure_qos.py --dir DIR --identity NAME --base QOS.xml --out FILE [--peer ADDR]... [--need-peer | --local]
 
 Copies QOS.xml (any file of config/qos/, or one of the launch scripts' filled copies) to FILE
 with the participant profile "teleop_participant" given the properties that switch on
@@ -15,8 +15,9 @@ unicast discovery instead: Fast DDS 2.9 sometimes never authenticates a peer who
 announcement reaches it twice at once, by multicast and by unicast (two receive threads race
 on the same participant data, and the handshake is never started). The copy announces to
 127.0.0.1 and to each --peer ADDR (the other host), on the well-known discovery ports of
-participant indices 0..9 (docs/security.md, "Discovery"). --need-peer refuses such a base
-without --peer (the launch scripts of two hosts). Bases with locators or initial peers of
+participant indices 0..9 (docs/security.md, "Discovery"). Without --peer it says on stderr
+that the copy discovers on this host only, unless --local (the demo) says that is meant;
+--need-peer refuses such a base without --peer (the launch scripts of two hosts). Bases with locators or initial peers of
 their own, or a discovery server, are left as they are, and so are bases on other transports
 (shared memory, Fast DDS's builtin transports), with a note on stderr.
 Exit: 0 written; 1 a file is missing or the base cannot be secured (one line on stderr).
@@ -77,8 +78,14 @@ def to_unicast_discovery(rtps, descriptors, ns, peers):
     well-known port of this participant's index) in place of the multicast one, and
     announcements to this host and to each peer."""
     for d in descriptors:
-        if d.find(tag("maxInitialPeersRange", ns)) is None:
-            ET.SubElement(d, tag("maxInitialPeersRange", ns)).text = str(INITIAL_PEERS_RANGE)
+        r = d.find(tag("maxInitialPeersRange", ns))
+        if r is None:
+            r = ET.SubElement(d, tag("maxInitialPeersRange", ns))
+        try:
+            kept = int((r.text or "").strip())
+        except ValueError:
+            kept = 0
+        r.text = str(max(kept, INITIAL_PEERS_RANGE))
     builtin = rtps.find(tag("builtin", ns))
     if builtin is None:
         builtin = ET.Element(tag("builtin", ns))
@@ -94,7 +101,7 @@ def to_unicast_discovery(rtps, descriptors, ns, peers):
             ET.SubElement(ET.SubElement(loc, tag("udpv4", ns)), tag("address", ns)).text = address
 
     locator_list("metatrafficUnicastLocatorList", ["0.0.0.0"])
-    locator_list("initialPeersList", ["127.0.0.1"] + [p for p in peers if p != "127.0.0.1"])
+    locator_list("initialPeersList", ["127.0.0.1"] + peers)
 
 
 def main():
@@ -107,13 +114,23 @@ def main():
                     help="another host's IPv4 address, for a base that discovers by multicast")
     ap.add_argument("--need-peer", action="store_true",
                     help="refuse a base that discovers by multicast when no --peer is given")
+    ap.add_argument("--local", action="store_true",
+                    help="every participant is on this host (the demo): no --peer, no note")
     a = ap.parse_args()
+    if a.local and (a.peer or a.need_peer):
+        fail("--local is for one host: not with --peer or --need-peer")
+    peers = []
     for peer in a.peer:
         try:
-            ipaddress.IPv4Address(peer)
+            address = ipaddress.IPv4Address(peer)
         except ValueError:
             fail(f"--peer '{peer}': expected an IPv4 address (Fast DDS initial peers take "
                  f"addresses, not names)")
+        if address.is_multicast or address.is_unspecified or peer == "255.255.255.255":
+            fail(f"--peer '{peer}': expected the other host's own address (not a multicast, "
+                 f"broadcast or unspecified one)")
+        if peer != "127.0.0.1" and peer not in peers:
+            peers.append(peer)
 
     sec = os.path.realpath(a.dir)
     files = {
@@ -166,11 +183,15 @@ def main():
               f"UDPv4 alone; left as it is (the race of docs/security.md, \"Discovery\", may occur "
               f"there: a secured peer that is never authenticated)", file=sys.stderr)
     if discovery == "udp":
-        if a.need_peer and not a.peer:
+        if a.need_peer and not peers:
             fail(f"{a.base} discovers by multicast, and a secured participant discovers by unicast "
                  f"(Fast DDS 2.9 can miss a peer it hears both ways; docs/security.md): give the "
                  f"other host's address (--peer ADDR)")
-        to_unicast_discovery(rtps, descriptors, ns, a.peer)
+        if not peers and not a.local:
+            print(f"secure_qos: note: {a.base} discovers by multicast; the secured copy discovers "
+                  f"by unicast, on this host only (127.0.0.1): give --peer ADDR for each other "
+                  f"host (docs/security.md, \"Discovery\")", file=sys.stderr)
+        to_unicast_discovery(rtps, descriptors, ns, peers)
 
     def uri(path):
         return "file://" + path

@@ -415,6 +415,26 @@ TEST_F(Security, AMulticastBaseIsSecuredWithUnicastDiscoveryToThisHostAndThePeer
   EXPECT_EQ(named.code, 1);
   EXPECT_NE(named.err.find("--peer 'robot.local': expected an IPv4 address"), std::string::npos)
       << named.err;
+  const Secured group = secure_qos(qos + "default.xml", {"--peer", "239.255.0.1"});
+  EXPECT_EQ(group.code, 1);
+  EXPECT_NE(group.err.find("not a multicast"), std::string::npos) << group.err;
+  // Without --peer and without --local: converted for this host, and said so.
+  EXPECT_NE(local.err.find("on this host only (127.0.0.1)"), std::string::npos) << local.err;
+  const Secured demo = secure_qos(qos + "default.xml", {"--local"});
+  ASSERT_EQ(demo.code, 0) << demo.err;
+  EXPECT_EQ(demo.err, "");
+
+  // The robot's role, secured on its multicast default without --peer, refuses to start.
+  TestDomain domain;
+  Process robot(source_dir() + "/deploy/robot.sh",
+                {"--build-dir", std::string(TELEOP_BIN_DIR) + "/..", "--domain", domain.str(),
+                 "--duration", "2", "--log-dir", temp_path("robot-log"), "--secure", lab()});
+  const auto code = robot.wait(60s);
+  ASSERT_TRUE(code.has_value()) << "the robot role started anyway";
+  EXPECT_EQ(*code, 2) << robot.stderr_text();
+  EXPECT_NE(robot.stderr_text().find("discovers by multicast"), std::string::npos)
+      << robot.stderr_text();
+  EXPECT_NE(robot.stderr_text().find("(--peer ADDR)"), std::string::npos);
 
   // Bases with discovery of their own are left as they are: unicast peers (filled), a
   // discovery server, shared memory.

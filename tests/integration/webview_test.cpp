@@ -534,7 +534,7 @@ std::size_t open_fds(pid_t pid) {
   return n;
 }
 
-TEST(WebView, AFloodOfIdleConnectionsIsHeldInTheBacklogNotInTheMonitor) {
+TEST(WebView, AFloodOfIdleConnectionsTakesNoMoreDescriptorsThanTheQueueHolds) {
   TestDomain domain;
   const std::string report = temp_path("report.json");
   Process monitor("teleop-monitor",

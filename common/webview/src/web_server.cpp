@@ -40,7 +40,7 @@ bool is_loopback(const std::string& name) {
 /// connection without limit, each holding its socket: a flood of connections that send
 /// nothing would take the process's file descriptors (and with them the monitor's report).
 /// Here the listener waits while `max_queued` connections are waiting for a thread, so the
-/// rest stay in the kernel's listen backlog, unaccepted.
+/// rest stay with the kernel, unaccepted (in the listen backlog, or retried by the client).
 class BoundedPool final : public httplib::TaskQueue {
  public:
   BoundedPool(std::size_t threads, std::size_t max_queued) : max_queued_(max_queued) {
@@ -52,8 +52,9 @@ class BoundedPool final : public httplib::TaskQueue {
 
   void enqueue(std::function<void()> job) override {
     std::unique_lock lock(mutex_);
-    // At shutdown the job is queued all the same: the workers run every job before they
-    // end, and each job closes its connection's socket.
+    // httplib calls enqueue and shutdown from its listener thread alone, so a wait never
+    // meets a shutdown; `shutdown_` guards another caller. A job is always queued: the
+    // workers run every job before they end, and each job closes its connection's socket.
     room_.wait(lock, [this] { return jobs_.size() < max_queued_ || shutdown_; });
     jobs_.push_back(std::move(job));
     lock.unlock();

@@ -65,7 +65,8 @@ std::string temp_path(const std::string& name) {
   static std::set<std::string> fresh;
   {
     const std::lock_guard lock(mutex);
-    if (fresh.insert(dir).second) std::filesystem::remove_all(dir);
+    std::error_code ignored;  // what cannot be removed (another user's) is overwritten
+    if (fresh.insert(dir).second) std::filesystem::remove_all(dir, ignored);
   }
   std::filesystem::create_directories(dir);
   return dir + "/" + name;
@@ -114,6 +115,9 @@ Process::Process(const std::string& executable, std::vector<std::string> args)
     if (getppid() != parent) _exit(127);  // the test died before the line above
     dup2(out, STDOUT_FILENO);
     dup2(err, STDERR_FILENO);
+    // dup2 onto itself (a test run with stdout or stderr closed) keeps close-on-exec.
+    if (out == STDOUT_FILENO) fcntl(out, F_SETFD, 0);
+    if (err == STDERR_FILENO) fcntl(err, F_SETFD, 0);
     execv(path.c_str(), argv.data());
     _exit(127);
   }
