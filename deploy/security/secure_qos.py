@@ -17,9 +17,10 @@ on the same participant data, and the handshake is never started). The copy anno
 127.0.0.1 and to each --peer ADDR (the other host), on the well-known discovery ports of
 participant indices 0..9 (docs/security.md, "Discovery"). Without --peer it says on stderr
 that the copy discovers on this host only, unless --local (the demo) says that is meant;
---need-peer refuses such a base without --peer (the launch scripts of two hosts). Bases with locators or initial peers of
-their own, or a discovery server, are left as they are, and so are bases on other transports
-(shared memory, Fast DDS's builtin transports), with a note on stderr.
+--need-peer refuses such a base without --peer (the launch scripts of two hosts). Bases with
+locators or initial peers of their own, or a discovery server, are left as they are, and so
+are bases on other transports (shared memory, Fast DDS's builtin transports), with a note on
+stderr.
 Exit: 0 written; 1 a file is missing or the base cannot be secured (one line on stderr).
 """
 

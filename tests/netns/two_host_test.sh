@@ -9,8 +9,9 @@
 #          the participants' 5 s lease, so the link's return needs rediscovery
 #   up     the link up again: OK / TRACKING again, with nothing restarted
 #   delay  two_host_delay_1s.xml (multicast LAN + delay_1s.xml): hand-state latency p50 1000..1100 ms
-#   secure unicast_peers.xml with DDS Security (docs/security.md): certificates generated,
-#          one bundle per host, both roles --secure, a secured monitor: the flow as above
+#   secure lan_multicast.xml (the roles' default) with DDS Security (docs/security.md):
+#          certificates generated, one bundle per host, both roles --secure --peer (a secured
+#          copy of a multicast profile discovers by unicast), a secured monitor: the flow as above
 #
 #   two_host_test.sh SOURCE_DIR BUILD_DIR
 # Exit 0 passed, 1 failed, 77 skipped (not root, or namespaces or veth cannot be made: ctest's
@@ -249,7 +250,7 @@ check "delay: hand status OK ($(v hand/state:status.OK)), STALE_COMMAND ($(v han
 stop_roles delay
 
 # --- secure: DDS Security across the hosts, as docs/security.md sets it up -----------------
-echo "== secure (config/qos/unicast_peers.xml, --secure)"
+echo "== secure (config/qos/lan_multicast.xml, --secure: unicast discovery to --peer)"
 sec="$src/deploy/security/teleop-security.sh"
 { "$sec" generate --dir "$work/security" &&
   "$sec" bundle --dir "$work/security" --to "$work/security-operator" glove tracker mapper &&
@@ -258,12 +259,14 @@ sec="$src/deploy/security/teleop-security.sh"
 check "secure: no host bundle holds the CA key" \
   [ "$(find "$work/security-operator" "$work/security-robot" -name ca.key | wc -l)" -eq 0 ]
 op_security="$work/security-operator" rb_security="$work/security-robot"
-start_roles secure "$src/config/qos/unicast_peers.xml"
+start_roles secure "$src/config/qos/lan_multicast.xml"
 op_security="" rb_security=""
 sleep 3.5  # discovery and the authentication handshakes
 roles_alive || { tail_role secure; exit 1; }
 "$sec" qos --dir "$work/security-robot" --identity monitor --base "$work/secure-robot/qos.xml" \
-  --out "$work/secure-robot/qos-monitor.xml" || exit 1
+  --peer "$addr_op" --out "$work/secure-robot/qos-monitor.xml" || exit 1
+check "secure: the secured copies of the multicast profile discover by unicast to the other host" \
+  [ "$(grep -l "<address>$addr_op</address>" "$work"/secure-robot/qos-*.xml | wc -l)" -eq 3 ]
 monitor secure secure 6 "$work/secure-robot/qos-monitor.xml"
 load secure
 check "secure: the monitor ran secured" grep -q '"secured": true' "$work/secure.json"

@@ -7,10 +7,11 @@
 // string, replaced at each tick) and serves at most `max_clients` event streams at once
 // (503 beyond), with at most kMaxQueuedConnections accepted connections waiting for a
 // thread (the listener accepts no more until one is taken, so a flood of connections stays
-// with the kernel, delayed, and never takes the process's file descriptors). The snapshot is built on the server's own ticker thread by `snapshot()`,
-// which takes whatever locks its owner needs for a moment; the HTTP threads only copy the
-// latest string and write it, so a slow or vanished client never blocks the caller's
-// threads (the owner's DDS listeners included).
+// with the kernel, delayed, and never takes the process's file descriptors). The snapshot is
+// built on the server's own ticker thread by `snapshot()`, which takes whatever locks its
+// owner needs for a moment; the HTTP threads only copy the latest string and write it, so a
+// slow or vanished client never blocks the caller's threads (the owner's DDS listeners
+// included).
 
 #include <cstddef>
 #include <functional>
