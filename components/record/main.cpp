@@ -159,7 +159,13 @@ class RecordComponent {
       if (wait_for_shutdown(std::min(flush_ns, std::max<std::int64_t>(end - monotonic_ns(), 0)))) {
         break;
       }
-      session_->flush();
+      try {
+        session_->flush();
+      } catch (const Error& e) {  // a full disk, a removed drive: the recording ends here
+        throw Error(std::string("recording stopped: ") + e.what() +
+                    "; the session keeps what reached the disk before, whole samples only "
+                    "(teleop-record --inspect " + session_->location() + ")");
+      }
       if (monotonic_ns() >= next_progress) {
         next_progress += 5 * kNsPerS;
         std::ostringstream line;
