@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -123,63 +124,69 @@ TEST(Session, ARecorderKilledWithSigkillLeavesAReadableSession) {
   EXPECT_NE(inspect.stdout_text().find("(recording)"), std::string::npos);
 }
 
-TEST(Session, AFullDiskStopsTheRecorderNamingTheFileAndKeepsEveryWholeRow) {
-  // A 256 KiB tmpfs in a private mount namespace (root only) fills while the glove publishes
-  // at 1 kHz; the session is copied out of it before the namespace ends.
+/// What a recording into a full disk left: the recorder's exit code and stderr, and a copy
+/// of the session, `copy`.
+struct FullDiskRun {
+  std::optional<int> code;
+  std::string err;
+};
+
+/// teleop-record --out MNT/NAME (with `format_args`) into a tmpfs of `size` in a private mount
+/// namespace (root only) while the glove publishes at 1 kHz; the session is copied to `copy`
+/// before the namespace ends. nullopt when this machine cannot make the namespace.
+std::optional<FullDiskRun> record_into_full_disk(const std::string& size, const std::string& name,
+                                                 std::vector<std::string> format_args,
+                                                 const std::string& copy) {
   Process probe("/usr/bin/unshare", {"--mount", "true"});
-  if (probe.wait(5s) != 0) GTEST_SKIP() << "no mount namespace here (not root)";
+  if (probe.wait(5s) != 0) return std::nullopt;
   TestDomain domain;
-  const std::string mnt = temp_path("mnt"), copy = temp_path("copy");
+  const std::string mnt = temp_path("mnt");
   fs::create_directories(mnt);
+  std::string formats;
+  for (const auto& a : format_args) formats += " " + a;
   Process recorder("/usr/bin/unshare",
                    {"--mount", "sh", "-c",
-                    "mount -t tmpfs -o size=256k none \"$0\" || exit 9; \"$1\" --domain \"$2\" "
-                    "--out \"$0/s\" --topics glove; rc=$?; cp -r \"$0/s\" \"$3\"; exit $rc",
+                    "mount -t tmpfs -o size=" + size + " none \"$0\" || exit 9; \"$1\" --domain "
+                    "\"$2\"" + formats + " --out \"$0/" + name + "\" --topics glove; rc=$?; "
+                    "cp -r \"$0/" + name + "\" \"$3\"; exit $rc",
                     mnt, bin("teleop-record"), domain.str(), copy});
   Process glove(bin("teleop-glove"), {"--domain", domain.str(), "--rate", "1000",
-                                      "--duration", "20", "--wait-readers", "1"});
-  const auto code = recorder.wait(40s);
-  ASSERT_TRUE(code.has_value()) << "the recorder went on with a full disk";
-  EXPECT_EQ(*code, 1) << recorder.stderr_text();
-  const std::string err = recorder.stderr_text();
-  EXPECT_NE(err.find("recording stopped: "), std::string::npos) << err;
-  EXPECT_NE(err.find("glove.csv: write failed: No space left on device"), std::string::npos)
-      << err;
+                                      "--duration", "30", "--wait-readers", "1"});
+  FullDiskRun run{recorder.wait(60s), recorder.stderr_text()};
+  EXPECT_EQ(glove.stop(5s), 0) << glove.stderr_text();
+  return run;
+}
+
+TEST(Session, AFullDiskStopsTheRecorderNamingTheFileAndKeepsEveryWholeRow) {
+  const std::string copy = temp_path("copy");
+  const auto run = record_into_full_disk("256k", "s", {}, copy);
+  if (!run) GTEST_SKIP() << "no mount namespace here (not root)";
+  ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
+  EXPECT_EQ(*run->code, 1) << run->err;
+  EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
+  EXPECT_NE(run->err.find("glove.csv: write failed: No space left on device"), std::string::npos)
+      << run->err;
   // Every row that reached the disk, whole, in order; the last, cut, line is not one.
   const auto rows = session::read_glove(copy);
   EXPECT_GT(rows.size(), 100u);
   for (std::size_t i = 1; i < rows.size(); ++i) ASSERT_GT(rows[i].header.seq, rows[i - 1].header.seq);
   EXPECT_EQ(session::inspect(copy).status, "recording");  // the manifest could not be finished
-  EXPECT_EQ(glove.stop(5s), 0) << glove.stderr_text();
 }
 
 TEST(Session, AFullDiskStopsAnMcapRecordingAndKeepsItsWholeChunks) {
-  // As above with --format mcap, 2 MiB: a chunk is written at each flush (every second), so
-  // the samples of the chunk the disk could not hold are lost, those of the earlier ones kept.
-  Process probe("/usr/bin/unshare", {"--mount", "true"});
-  if (probe.wait(5s) != 0) GTEST_SKIP() << "no mount namespace here (not root)";
-  TestDomain domain;
-  const std::string mnt = temp_path("mnt"), copy = temp_path("copy.mcap");
-  fs::create_directories(mnt);
-  Process recorder("/usr/bin/unshare",
-                   {"--mount", "sh", "-c",
-                    "mount -t tmpfs -o size=2m none \"$0\" || exit 9; \"$1\" --domain \"$2\" "
-                    "--format mcap --out \"$0/s.mcap\" --topics glove; rc=$?; "
-                    "cp \"$0/s.mcap\" \"$3\"; exit $rc",
-                    mnt, bin("teleop-record"), domain.str(), copy});
-  Process glove(bin("teleop-glove"), {"--domain", domain.str(), "--rate", "1000",
-                                      "--duration", "30", "--wait-readers", "1"});
-  const auto code = recorder.wait(60s);
-  ASSERT_TRUE(code.has_value()) << "the recorder went on with a full disk";
-  EXPECT_EQ(*code, 1) << recorder.stderr_text();
-  const std::string err = recorder.stderr_text();
-  EXPECT_NE(err.find("recording stopped: "), std::string::npos) << err;
-  EXPECT_NE(err.find("s.mcap: write failed: No space left on device"), std::string::npos) << err;
-  const auto glove_rec = session::load_glove(copy);
-  EXPECT_GT(glove_rec.samples.size(), 500u);  // a whole second at least
-  for (std::size_t i = 1; i < glove_rec.samples.size(); ++i)
-    ASSERT_GT(glove_rec.samples[i].header.seq, glove_rec.samples[i - 1].header.seq);
-  EXPECT_EQ(glove.stop(5s), 0) << glove.stderr_text();
+  // 2 MiB: a chunk is written at each flush (every second), so the samples of the chunk the
+  // disk could not hold are lost, those of the earlier ones kept.
+  const std::string copy = temp_path("copy.mcap");
+  const auto run = record_into_full_disk("2m", "s.mcap", {"--format", "mcap"}, copy);
+  if (!run) GTEST_SKIP() << "no mount namespace here (not root)";
+  ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
+  EXPECT_EQ(*run->code, 1) << run->err;
+  EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
+  EXPECT_NE(run->err.find("s.mcap: write failed: No space left on device"), std::string::npos)
+      << run->err;
+  const auto rows = session::load_glove(copy).samples;
+  EXPECT_GT(rows.size(), 500u);  // a whole second at least
+  for (std::size_t i = 1; i < rows.size(); ++i) ASSERT_GT(rows[i].header.seq, rows[i - 1].header.seq);
 }
 
 TEST(Session, AReplayOfACorruptedFileFailsNamingFileAndLine) {
