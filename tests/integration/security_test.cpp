@@ -29,6 +29,7 @@
 #include <random>
 #include <sstream>
 #include <thread>
+#include <utility>
 
 #include "support/process.hpp"
 #include "teleop/dds/participant.hpp"
@@ -441,13 +442,13 @@ TEST_F(Security, AMulticastBaseIsSecuredWithUnicastDiscoveryToThisHostAndThePeer
   for (const char* file : {"unicast_peers.xml", "discovery_server.xml", "shm_only.xml"}) {
     SCOPED_TRACE(file);
     std::string text = slurp(qos + file);
-    for (const char* placeholder : {"@TELEOP_PEER@", "@TELEOP_DISCOVERY_ADDR@"}) {
+    for (const auto& [placeholder, value] :
+         {std::pair<std::string, std::string>{"@TELEOP_PEER@", "10.1.2.3"},
+          {"@TELEOP_DISCOVERY_ADDR@", "10.1.2.3"},
+          {"@TELEOP_DISCOVERY_PORT@", "11811"}}) {
       for (auto at = text.find(placeholder); at != std::string::npos; at = text.find(placeholder))
-        text.replace(at, std::string(placeholder).size(), "10.1.2.3");
+        text.replace(at, placeholder.size(), value);
     }
-    for (auto at = text.find("@TELEOP_DISCOVERY_PORT@"); at != std::string::npos;
-         at = text.find("@TELEOP_DISCOVERY_PORT@"))
-      text.replace(at, 23, "11811");
     const std::string filled = temp_path(std::string("filled-") + file);
     std::ofstream(filled) << text;
     const Secured kept = secure_qos(filled, {"--need-peer"});
