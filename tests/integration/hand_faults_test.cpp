@@ -11,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "support/process.hpp"
@@ -176,18 +177,32 @@ TEST_F(HandFaults, BusOffStopsTheSetpointsAndTheControllerRestartResumesThem) {
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
-  // While bus-off nothing reached the hand: the applied command stayed what it was.
+  // While bus-off the server sends nothing. Setpoints it sent before it read the bus-off frame
+  // may still be applied and confirmed in the first BUS_OFF states (how many depends on how
+  // late the server's CAN thread ran); after that the applied command stays what it was for
+  // the rest of the window. A server that kept sending would move it about 100 times a second.
   const auto all = states();
-  std::uint64_t before = 0;
-  bool in_off = false;
+  constexpr std::int64_t kInFlightNs = 250 * kNsPerMs;
+  std::int64_t off_since = 0;
+  std::optional<std::uint64_t> settled;
+  std::size_t after_settle = 0;
   for (const auto& s : all) {
-    if (s.status == HAND_BUS_OFF && !in_off) in_off = true;
-    if (!in_off && s.origin != 0) before = s.applied;
-    if (in_off && s.status == HAND_BUS_OFF && s.origin != 0) {
-      EXPECT_LE(s.applied, before + 1) << "a command reached the hand while the bus was off";
-    }
-    if (in_off && s.status != HAND_BUS_OFF) break;
+    if (s.status == HAND_BUS_OFF && off_since == 0) off_since = s.t_ns;
+    if (off_since == 0) continue;
+    if (s.status != HAND_BUS_OFF) break;
+    if (s.origin == 0 || s.t_ns < off_since + kInFlightNs) continue;
+    ++after_settle;
+    if (!settled) settled = s.applied;
+    EXPECT_EQ(s.applied, *settled) << "a command reached the hand while the bus was off, "
+                                   << (s.t_ns - off_since) / kNsPerMs << " ms into it";
   }
+  ASSERT_GT(after_settle, 10u) << "too few states late in the 0.6 s bus-off to check it";
+  // And the server says so: the commands of the window were held back, not sent.
+  const std::string err = server.stderr_text();
+  const std::size_t at = err.find(" held back while bus-off");
+  ASSERT_NE(at, std::string::npos) << err;
+  const std::size_t from = err.rfind(' ', at - 1) + 1;
+  EXPECT_GE(std::stoul(err.substr(from, at - from)), 20u) << err;
 }
 
 TEST_F(HandFaults, DroppedFramesNeverApplyAPartialVector) {

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <map>
 #include <mutex>
 #include <set>
@@ -98,12 +99,34 @@ TEST_P(PipelineTest, HandStateFollowsGloveWithOriginStampsAndNoGaps) {
   // (The mapper may match the glove before this test's reader does: skip what came earlier.)
   ASSERT_FALSE(glove_stamps.empty());
   const std::int64_t first_seen = glove_stamps.begin()->first;
-  std::size_t matched_origins = 0;
+  // This test's reader is one more subscriber and may itself miss a sample the mapper got
+  // (its history of 20 outlived on a stalled 2-core machine). An origin it never saw is then
+  // accepted only inside a gap of its glove seqs, and no more of them than the gap's size: an
+  // origin from anywhere else (another glove, a garbled stamp) still fails.
+  std::map<std::int64_t, std::uint64_t> unexplained;  // gap's upper stamp -> origins left
+  for (auto it = std::next(glove_stamps.begin()); it != glove_stamps.end(); ++it) {
+    const auto prev = std::prev(it);
+    if (it->second > prev->second + 1) unexplained[it->first] = it->second - prev->second - 1;
+  }
+  std::size_t matched_origins = 0, in_gaps = 0;
   for (const auto& [seq, origin] : states.origin) {
     if (origin < first_seen) continue;
     ++matched_origins;
-    EXPECT_TRUE(glove_stamps.count(origin)) << "command " << seq << " has origin " << origin
-                                             << ", which no glove sample carried";
+    if (glove_stamps.count(origin)) continue;
+    // The received stamp just above the origin closes the gap the origin lies in, if any.
+    const auto above = glove_stamps.upper_bound(origin);
+    const auto gap = above == glove_stamps.end() ? unexplained.end() : unexplained.find(above->first);
+    if (gap != unexplained.end() && gap->second > 0) {
+      --gap->second;
+      ++in_gaps;
+      continue;
+    }
+    ADD_FAILURE() << "command " << seq << " has origin " << origin
+                  << ", which no glove sample carried";
+  }
+  if (in_gaps > 0) {
+    RecordProperty("origins_in_reader_gaps", static_cast<int>(in_gaps));
+    std::cerr << in_gaps << " origins fell in gaps of this test's own glove reader\n";
   }
   EXPECT_GE(matched_origins, kMinFlowing);
   // Once the stream flows, no command is missing and none is out of order.

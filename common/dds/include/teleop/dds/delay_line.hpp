@@ -49,6 +49,9 @@ class DelayLine {
  public:
   using Deliver = std::function<void(const Sample&, const SampleMeta&)>;
   static constexpr std::size_t kMaxInFlight = 200'000;
+  /// The most that a slewing CLOCK_REALTIME can lag behind a wait on CLOCK_MONOTONIC and still
+  /// be waited for (500 ppm of a 4 s delay); see run().
+  static constexpr std::int64_t kMaxSlewWaitNs = 2'000'000;
 
   DelayLine(const DelayPolicy& policy, Deliver deliver)
       : schedule_(policy), deliver_(std::move(deliver)), thread_([this] { run(); }) {}
@@ -118,6 +121,15 @@ class DelayLine {
         wake_.wait_until(lock, deadline, [this] { return stop_; });
         if (stop_) return;
         if (monotonic_ns() < due_mono) continue;
+      }
+      // CLOCK_REALTIME may run slower than CLOCK_MONOTONIC while NTP slews it (by at most
+      // 500 ppm: 0.1 ms over a 200 ms delay). Wait out such a remainder, so that a sample is
+      // never released before its due time on the clock that stamped it; a larger gap is a
+      // step of the clock, which is not waited for.
+      const std::int64_t remainder = queue_.front().due_ns - realtime_ns();
+      if (remainder > 0 && remainder <= kMaxSlewWaitNs) {
+        queue_.front().due_mono_ns = monotonic_ns() + remainder;
+        continue;
       }
       Item item = std::move(queue_.front());
       queue_.pop_front();
