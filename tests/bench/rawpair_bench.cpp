@@ -14,12 +14,16 @@
 //     writer announcing at a quarter of it) and --nack-suppression-ms (the reliable writer's
 //     nackSupressionDuration), the QoS the pipeline's files set; bench.sh never sets them;
 //   - the reader: a DataReaderListener whose on_data_available takes the samples on Fast
-//     DDS's receive thread and stamps them there.
+//     DDS's receive thread and stamps them there; --waitset instead: a thread of this program
+//     waits on a WaitSet for the reader's DATA_AVAILABLE and takes and stamps them (one more
+//     thread hand-off, the other way a DDS application reads).
 //   --role pub    publishes at --rate Hz, stamped with CLOCK_REALTIME (as teleop-bench-floor),
 //                 once --wait-readers readers have matched
 //   --role sub    receives and writes one CSV line per sample: seq,stamp_ns,recv_ns (the
 //                 one-way latency of one hop, same host, same clock): teleop-bench-floor's CSV
 
+#include <fastdds/dds/core/condition/StatusCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -71,6 +75,7 @@ struct Options {
   double deadline_ms = 0;             // 0: none (Fast DDS's default, infinite)
   double liveliness_ms = 0;           // 0: Fast DDS's default (infinite lease)
   double nack_suppression_ms = 0;     // 0: Fast DDS's default (0)
+  bool waitset = false;               // sub: a WaitSet thread takes, not the listener
 };
 
 /// A duration of `ms` milliseconds (Fast DDS's Duration_t takes seconds).
@@ -207,7 +212,9 @@ class StampingListener : public fdds::DataReaderListener {
     rows_.reserve(capacity);
     seqs_.reserve(capacity);
   }
-  void on_data_available(fdds::DataReader* reader) override {
+  void on_data_available(fdds::DataReader* reader) override { take_all(reader); }
+  /// Takes and stamps every sample the reader holds (one thread at a time).
+  void take_all(fdds::DataReader* reader) {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
@@ -236,21 +243,36 @@ class StampingListener : public fdds::DataReaderListener {
   std::mutex mutex_;
   std::vector<std::pair<std::int64_t, std::int64_t>> rows_;
   std::vector<std::uint64_t> seqs_;
-  HandCommand sample_;  // reused: one listener thread takes
+  HandCommand sample_;  // reused: one thread takes (the listener's or the WaitSet's)
 };
 
 int run_sub(const Options& o, const std::string& name) {
   StampingListener listener(static_cast<std::size_t>(o.rate_hz * o.duration_s * 1.2) + 16);
   {
     RawParticipant participant(o, name);
-    fdds::DataReader* reader = participant.reader(o, &listener);
+    fdds::DataReader* reader = participant.reader(o, o.waitset ? nullptr : &listener);
     const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(o.duration_s * 1e9);
-    while (!shutdown_requested() && monotonic_ns() < end) (void)wait_for_shutdown(50 * kNsPerMs);
-    reader->set_listener(nullptr);
+    if (o.waitset) {
+      fdds::StatusCondition& condition = reader->get_statuscondition();
+      condition.set_enabled_statuses(fdds::StatusMask::data_available());
+      fdds::WaitSet waitset;
+      waitset.attach_condition(condition);
+      fdds::ConditionSeq active;
+      while (!shutdown_requested() && monotonic_ns() < end) {
+        if (waitset.wait(active, duration_ms(50)) == ReturnCode_t::RETCODE_OK) {
+          listener.take_all(reader);
+        }
+      }
+      waitset.detach_condition(condition);
+    } else {
+      while (!shutdown_requested() && monotonic_ns() < end) (void)wait_for_shutdown(50 * kNsPerMs);
+      reader->set_listener(nullptr);
+    }
   }  // the participant and its entities are gone: no more callbacks
   write_file_atomic(o.out, listener.csv());
   log::info("received ", listener.size(), " samples (", o.reliable ? "RELIABLE" : "BEST_EFFORT",
-            ", transport ", o.transport, ", data-sharing ", o.data_sharing, "); ", o.out);
+            ", transport ", o.transport, ", data-sharing ", o.data_sharing,
+            o.waitset ? ", WaitSet" : ", listener", "); ", o.out);
   return app::kExitOk;
 }
 
@@ -291,6 +313,8 @@ int main(int argc, char** argv) {
   cli.add_option("--nack-suppression-ms", o.nack_suppression_ms,
                  "bisecting: the reliable writer's nackSupressionDuration (default: 0)")
       ->check(CLI::Range(0.1, 1000.0));
+  cli.add_flag("--waitset", o.waitset,
+               "sub: take samples on a WaitSet thread instead of the listener (default: listener)");
   cli.add_option("--domain", common.domain, "DDS domain id")->default_val(0)->check(CLI::Range(0, 232));
   cli.add_flag("--verbose", common.verbose, "log debug messages");
   return app::run(cli, argc, argv, "bench-rawpair", common, [&] {
