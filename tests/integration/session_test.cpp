@@ -157,6 +157,13 @@ std::optional<FullDiskRun> record_into_full_disk(const std::string& size, const 
   return run;
 }
 
+/// How many times `needle` occurs in `text`.
+std::size_t occurrences(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (auto at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
+  return n;
+}
+
 TEST(Session, AFullDiskStopsTheRecorderNamingTheFileAndKeepsEveryWholeRow) {
   const std::string copy = temp_path("copy");
   const auto run = record_into_full_disk("256k", "s", {}, copy);
@@ -164,6 +171,8 @@ TEST(Session, AFullDiskStopsTheRecorderNamingTheFileAndKeepsEveryWholeRow) {
   ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
   EXPECT_EQ(*run->code, 1) << run->err;
   EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
+  // Said once: the writer closing after the failed flush does not repeat it.
+  EXPECT_EQ(occurrences(run->err, "write failed"), 1u) << run->err;
   EXPECT_NE(run->err.find("glove.csv: write failed: No space left on device"), std::string::npos)
       << run->err;
   // Every row that reached the disk, whole, in order; the last, cut, line is not one.
@@ -182,6 +191,8 @@ TEST(Session, AFullDiskStopsAnMcapRecordingAndKeepsItsWholeChunks) {
   ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
   EXPECT_EQ(*run->code, 1) << run->err;
   EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
+  // Said once: the writer closing after the failed flush does not repeat it.
+  EXPECT_EQ(occurrences(run->err, "write failed"), 1u) << run->err;
   EXPECT_NE(run->err.find("s.mcap: write failed: No space left on device"), std::string::npos)
       << run->err;
   const auto rows = session::load_glove(copy).samples;

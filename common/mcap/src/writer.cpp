@@ -192,11 +192,15 @@ void Writer::close_chunk() {
 }
 
 void Writer::write_out(std::string& bytes) {
+  // After a failed write the file may end in part of a record: writing more after it would
+  // only make a file whose end no reader can find.
+  if (write_failed_) throw Error(path_ + ": an earlier write failed; nothing more is written");
   std::size_t done = 0;
   while (done < bytes.size()) {
     const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n < 0) {
       if (errno == EINTR) continue;
+      write_failed_ = true;
       throw Error(path_ + ": write failed: " + std::strerror(errno));
     }
     done += static_cast<std::size_t>(n);
@@ -226,7 +230,7 @@ void Writer::write_pending() {
 }
 
 void Writer::close() {
-  if (closed_ || fd_ < 0) return;
+  if (closed_ || fd_ < 0 || write_failed_) return;
   close_chunk();
   write_out(pending_);
   closed_ = true;

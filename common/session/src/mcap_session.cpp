@@ -94,7 +94,8 @@ McapSessionWriter::~McapSessionWriter() {
   try {
     finish();
   } catch (const std::exception& e) {
-    log::error(e.what());
+    // After a failed flush() (a full disk) the caller reported that error; this is its echo.
+    if (!failed_) log::error(e.what());
   }
 }
 
@@ -140,13 +141,18 @@ void McapSessionWriter::add(const ArmState& s, std::int64_t t) {
 }
 
 void McapSessionWriter::flush() {
-  {
-    const std::lock_guard lock(mutex_);
-    if (finished_) return;
-    if (error_) throw Error(*error_);
-    writer_->write_pending();
+  try {
+    {
+      const std::lock_guard lock(mutex_);
+      if (finished_) return;
+      if (error_) throw Error(*error_);
+      writer_->write_pending();
+    }
+    writer_->sync();  // outside the lock: readers keep adding samples meanwhile
+  } catch (const Error&) {
+    failed_ = true;
+    throw;
   }
-  writer_->sync();  // outside the lock: readers keep adding samples meanwhile
 }
 
 std::vector<TopicSummary> McapSessionWriter::finish() {

@@ -210,7 +210,8 @@ SessionWriter::~SessionWriter() {
   try {
     finish();
   } catch (const std::exception& e) {
-    log::error("session ", dir_, ": ", e.what());
+    // After a failed flush() (a full disk) the caller reported that error; this is its echo.
+    if (!failed_) log::error("session ", dir_, ": ", e.what());
   }
 }
 
@@ -246,8 +247,13 @@ void SessionWriter::add(const HandState& s, std::int64_t t) { add_row(TopicId::k
 void SessionWriter::add(const ArmState& s, std::int64_t t) { add_row(TopicId::kArmState, s, t); }
 
 void SessionWriter::flush() {
-  for (auto& f : files_) {
-    if (f) f->write_pending();
+  try {
+    for (auto& f : files_) {
+      if (f) f->write_pending();
+    }
+  } catch (const Error&) {
+    failed_ = true;
+    throw;
   }
 }
 

@@ -137,7 +137,9 @@ class Writer {
   /// the file. @throws teleop::Error.
   void sync();
   /// flush(), then DataEnd, the Summary section, Summary Offsets, Footer and magic; the file
-  /// is closed. Idempotent. @throws teleop::Error on a write error.
+  /// is closed. Idempotent. @throws teleop::Error on a write error. After a write error
+  /// (thrown once, by whichever call met it) the file stays as the disk has it: close() and
+  /// the destructor write nothing more and report nothing again.
   void close();
 
   const std::string& path() const { return path_; }
@@ -153,6 +155,7 @@ class Writer {
   WriterOptions options_;
   std::atomic<int> fd_{-1};
   bool closed_ = false;
+  bool write_failed_ = false;  // a write error was thrown: nothing more is written
   std::uint64_t offset_ = 0;    // bytes written to the file
   std::uint32_t data_crc_ = 0;  // CRC of every byte written, up to DataEnd
   std::string pending_;         // whole records, written at the next write_out

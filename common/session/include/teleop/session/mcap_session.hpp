@@ -16,6 +16,7 @@
 // its last flush.
 
 #include <array>
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -78,6 +79,7 @@ class McapSessionWriter final : public SessionSink {
   std::unique_ptr<mcap::Writer> writer_;
   bool finished_ = false;
   std::optional<std::string> error_;  // a write error on a reader's thread, for flush()
+  std::atomic<bool> failed_{false};   // flush() threw: the caller has the error to report
   struct Topic;
   std::array<std::unique_ptr<Topic>, kTopicCount> topics_;
 };

@@ -19,6 +19,7 @@
 // every file ending at a line boundary up to its last flush, readable as it is.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -140,6 +141,7 @@ class SessionWriter final : public SessionSink {
   std::array<std::unique_ptr<TopicFile>, kTopicCount> files_;
   std::mutex finish_mutex_;
   bool finished_ = false;
+  std::atomic<bool> failed_{false};  // flush() threw: the caller has the error to report
 };
 
 // ---- Reading ----
