@@ -1,14 +1,18 @@
 #!/usr/bin/env bash
 # A soak of the whole pipeline on this machine, for N minutes:
-#   deploy/soak.sh [--minutes N] [--rate HZ] [--build-dir DIR] [--out DIR] [--no-build]
+#   deploy/soak.sh [--minutes N] [--rate HZ] [--rt-priority N] [--build-dir DIR] [--out DIR] [--no-build]
 # Glove and tracker at HZ (default 1000), mapper, simulated hand (at most one state per 2 ms,
 # the bus load docs/can-protocol.md asks for at 1 kHz), hand server, arm server and monitor.
 # Once a minute it prints what each topic delivered in that minute (samples, lost), the
 # latency percentiles of the minute (the monitor's fixed-bin histograms, within 1 %) and each
-# component's resident set (VmRSS). At the end a verdict: PASS when no sample was lost and no
-# component's RSS grew by 1 MB or more from the end of minute 2 to the end; else FAIL, naming
-# what failed. Exit 0 on PASS, 1 on FAIL (or a component died), 2 on a bad option, 130 on
-# Ctrl-C (every component it started is stopped first).
+# component's resident set (VmRSS). At the end, the control path's own counts (what the glove
+# and tracker published, the mapper mapped, the hand server sent, the hand applied and the arm
+# server received, from their exit lines: samples the monitor alone missed are not lost to
+# the robot), and a verdict: PASS when no sample was lost and no component's RSS grew by 1 MB
+# or more from the end of minute 2 to the end; else FAIL, naming what failed. --rt-priority N
+# runs every component SCHED_FIFO at N, as deploy/operator.sh and robot.sh do (root).
+# Exit 0 on PASS, 1 on FAIL (or a component died), 2 on a bad option, 130 on Ctrl-C (every
+# component it started is stopped first).
 # Writes BUILD_DIR/soak/<time>/: minutes.jsonl (the monitor's per-minute report), rss.tsv,
 # report.json (the monitor's whole-run report), table.txt, the components' logs.
 set -euo pipefail
@@ -19,6 +23,7 @@ rate=1000
 build_dir="$TELEOP_ROOT/build"
 out=""
 build=1
+rt_priority=""
 
 usage() { sed -n '2,3p' "$0" | sed 's/^# \{0,1\}//'; }
 while [ $# -gt 0 ]; do
@@ -28,7 +33,8 @@ while [ $# -gt 0 ]; do
     --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
     --out) out="$(realpath -m "$2")"; shift 2 ;;
     --no-build) build=0; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --rt-priority) rt_priority="${2:-}"; shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
@@ -36,6 +42,14 @@ done
   { echo "soak: --minutes '$minutes': expected whole minutes in [1, 600]" >&2; exit 2; }
 [[ "$rate" =~ ^[0-9]+$ ]] && [ "$rate" -ge 10 ] && [ "$rate" -le 2000 ] ||
   { echo "soak: --rate '$rate': expected an integer rate in [10, 2000] Hz" >&2; exit 2; }
+sched=()
+if [ -n "$rt_priority" ]; then
+  teleop_is_rt_priority "$rt_priority" ||
+    { echo "soak: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; exit 2; }
+  chrt -f "$rt_priority" true 2>/dev/null ||
+    { echo "soak: --rt-priority $rt_priority: SCHED_FIFO is not allowed here (needs root or CAP_SYS_NICE)" >&2; exit 2; }
+  sched=(chrt -f "$rt_priority")
+fi
 command -v python3 >/dev/null || { echo "soak: FAILED: python3 is missing (deploy/setup.sh)" >&2; exit 1; }
 
 bin="$build_dir/bin"
@@ -75,7 +89,7 @@ start() {  # start NAME ARGS...: in the background, its log in out/NAME.log
   local name="$1"
   shift
   echo "$name: $*" >>"$out/commands.txt"
-  "$@" >"$out/$name.log" 2>&1 &
+  "${sched[@]}" "$@" >"$out/$name.log" 2>&1 &
   pids[$name]=$!
 }
 rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
@@ -92,7 +106,7 @@ check_alive() {
 
 printf 'min_state_period_ms: 2\n' >"$out/hand_sim.yaml"
 c=(--domain "$domain")
-echo "soak: $minutes min, glove and tracker at $rate Hz, domain $domain; output in $out"
+echo "soak: $minutes min, glove and tracker at $rate Hz, domain $domain, ${sched[*]:-the normal scheduler}; output in $out"
 echo "soak: machine load at start: $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min) on $(nproc) cores"
 start hand-sim "$bin/teleop-hand-sim" "${c[@]}" --config "$out/hand_sim.yaml"
 start hand-server "$bin/teleop-hand-server" "${c[@]}"
@@ -161,8 +175,8 @@ for name in glove tracker mapper arm-server hand-server hand-sim monitor; do
 done
 trap - EXIT
 
-python3 - "$out/minutes.jsonl" "$out/rss.tsv" "$minutes" <<'PY' | tee -a "$out/table.txt"
-import json, sys
+python3 - "$out/minutes.jsonl" "$out/rss.tsv" "$minutes" "$out" <<'PY' | tee -a "$out/table.txt"
+import json, re, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()][: int(sys.argv[3])]
 rss = [l.rstrip("\n").split("\t") for l in open(sys.argv[2])]
 head, rows = rss[0][1:], [[int(v) for v in r[1:]] for r in rss[1:]]
@@ -185,6 +199,38 @@ print("RSS growth from the end of minute %d to the end, kB: %s" %
       (first + 1, ", ".join(f"{h} {kb:+d}" for h, kb in growth.items())))
 print("lost over %d min: %s" % (len(lines), ", ".join(f"{t} {n}" for t, n in lost.items())))
 print("latency percentiles: the monitor's fixed-bin histograms, within 1 % (count, min, max exact)")
+
+# The control path by the components' own counts (their exit lines), beside the monitor's view.
+def count(name, pattern):
+    try:
+        m = re.search(pattern, open(f"{sys.argv[4]}/{name}.log", errors="replace").read())
+    except OSError:
+        return None
+    return tuple(int(g) for g in m.groups()) if m else None
+glove = count("glove", r"published (\d+) samples")
+tracker = count("tracker", r"published (\d+) samples")
+mapper = count("mapper", r"mapped (\d+) glove samples .*? and (\d+) wrist samples; rejected (\d+) glove")
+server = count("hand-server", r"sent (\d+) commands \((\d+) rejected, \d+ saturated, (\d+) held back "
+               r"while bus-off, (\d+) held back for another host on the bus, (\d+) held back for want")
+hand = count("hand-sim", r"applied (\d+) commands")
+arm = count("arm-server", r"received (\d+) commands")
+if None in (glove, tracker, mapper, server, hand, arm):
+    failed.append("control path: a component's exit line is missing or unreadable (its log in " + sys.argv[4] + ")")
+else:
+    at_server = server[0] + sum(server[1:])  # sent, or refused or held back by the server's checks
+    print(f"control path: glove published {glove[0]}, mapper took {mapper[0] + mapper[2]} "
+          f"({mapper[2]} rejected), hand server took {at_server} ({server[0]} sent to the hand), "
+          f"the hand applied {hand[0]}; tracker published {tracker[0]}, mapper mapped {mapper[1]}, "
+          f"arm server received {arm[0]}")
+    path_lost = {"glove -> mapper": glove[0] - mapper[0] - mapper[2],
+                 "mapper -> hand server": mapper[0] - at_server,
+                 "tracker -> mapper": tracker[0] - mapper[1],
+                 "mapper -> arm server": mapper[1] - arm[0]}
+    for hop, n in path_lost.items():
+        if n:
+            failed.append(f"control path {hop}: {n} samples lost")
+    if not any(path_lost.values()) and any(lost.values()):
+        print("control path: nothing lost; what was lost above, only the monitor missed")
 if len(rows) < 2:
     print("note: with --minutes 1 there is no minute 2: the RSS check is over minute 1 only")
 if failed:
