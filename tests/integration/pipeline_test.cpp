@@ -8,7 +8,6 @@
 #include <iostream>
 #include <map>
 #include <mutex>
-#include <set>
 #include <thread>
 
 #include "support/process.hpp"
@@ -46,6 +45,49 @@ struct StateLog {
     if (origin.emplace(seq, origin_ns).second) applied.push_back(seq);
   }
 };
+
+/// Every applied command's origin is an operator sample's stamp: origin_stamp_ns travelled.
+/// `stamps` (stamp -> seq) are the operator samples this test's own reader received, from the
+/// first it saw (the mapper may match the operator before this reader does: origins earlier
+/// than that are skipped). That reader is one more subscriber and may itself miss a sample the
+/// mapper got (the writer's history of 20 outlived on a stalled 2-core machine). An origin it
+/// never saw is accepted only inside a gap of its seqs, and no more of them than the gap's
+/// size: an origin from anywhere else (another operator, a garbled stamp) fails the test.
+/// Returns how many origins were checked.
+std::size_t check_origins(const std::map<std::int64_t, std::uint64_t>& stamps,
+                          const std::map<std::uint64_t, std::int64_t>& origins,
+                          const std::string& what) {
+  if (stamps.empty()) {
+    ADD_FAILURE() << "this test's reader received no " << what << " sample";
+    return 0;
+  }
+  std::map<std::int64_t, std::uint64_t> unexplained;  // gap's upper stamp -> origins left
+  for (auto it = std::next(stamps.begin()); it != stamps.end(); ++it) {
+    const auto prev = std::prev(it);
+    if (it->second > prev->second + 1) unexplained[it->first] = it->second - prev->second - 1;
+  }
+  std::size_t checked = 0, in_gaps = 0;
+  for (const auto& [seq, origin] : origins) {
+    if (origin < stamps.begin()->first) continue;
+    ++checked;
+    if (stamps.count(origin)) continue;
+    // The received stamp just above the origin closes the gap the origin lies in, if any.
+    const auto above = stamps.upper_bound(origin);
+    const auto gap = above == stamps.end() ? unexplained.end() : unexplained.find(above->first);
+    if (gap != unexplained.end() && gap->second > 0) {
+      --gap->second;
+      ++in_gaps;
+      continue;
+    }
+    ADD_FAILURE() << "command " << seq << " has origin " << origin << ", which no " << what
+                  << " sample carried";
+  }
+  if (in_gaps > 0) {
+    ::testing::Test::RecordProperty("origins_in_reader_gaps", static_cast<int>(in_gaps));
+    std::cerr << in_gaps << " origins fell in gaps of this test's own " << what << " reader\n";
+  }
+  return checked;
+}
 
 class PipelineTest : public ::testing::TestWithParam<Transport> {};
 
@@ -95,39 +137,7 @@ TEST_P(PipelineTest, HandStateFollowsGloveWithOriginStampsAndNoGaps) {
   // second or so on a loaded machine (start-up time is a benchmark's figure, not a test's).
   EXPECT_GE(glove_stamps.size(), kMinFlowing);
   ASSERT_GE(states.applied.size(), kMinFlowing) << "hand states carried too few commands";
-  // Every applied command's origin is a glove sample's stamp: origin_stamp_ns travelled.
-  // (The mapper may match the glove before this test's reader does: skip what came earlier.)
-  ASSERT_FALSE(glove_stamps.empty());
-  const std::int64_t first_seen = glove_stamps.begin()->first;
-  // This test's reader is one more subscriber and may itself miss a sample the mapper got
-  // (its history of 20 outlived on a stalled 2-core machine). An origin it never saw is then
-  // accepted only inside a gap of its glove seqs, and no more of them than the gap's size: an
-  // origin from anywhere else (another glove, a garbled stamp) still fails.
-  std::map<std::int64_t, std::uint64_t> unexplained;  // gap's upper stamp -> origins left
-  for (auto it = std::next(glove_stamps.begin()); it != glove_stamps.end(); ++it) {
-    const auto prev = std::prev(it);
-    if (it->second > prev->second + 1) unexplained[it->first] = it->second - prev->second - 1;
-  }
-  std::size_t matched_origins = 0, in_gaps = 0;
-  for (const auto& [seq, origin] : states.origin) {
-    if (origin < first_seen) continue;
-    ++matched_origins;
-    if (glove_stamps.count(origin)) continue;
-    // The received stamp just above the origin closes the gap the origin lies in, if any.
-    const auto above = glove_stamps.upper_bound(origin);
-    const auto gap = above == glove_stamps.end() ? unexplained.end() : unexplained.find(above->first);
-    if (gap != unexplained.end() && gap->second > 0) {
-      --gap->second;
-      ++in_gaps;
-      continue;
-    }
-    ADD_FAILURE() << "command " << seq << " has origin " << origin
-                  << ", which no glove sample carried";
-  }
-  if (in_gaps > 0) {
-    RecordProperty("origins_in_reader_gaps", static_cast<int>(in_gaps));
-    std::cerr << in_gaps << " origins fell in gaps of this test's own glove reader\n";
-  }
+  const std::size_t matched_origins = check_origins(glove_stamps, states.origin, "glove");
   EXPECT_GE(matched_origins, kMinFlowing);
   // Once the stream flows, no command is missing and none is out of order.
   for (std::size_t i = 1; i < states.applied.size(); ++i) {
@@ -147,11 +157,11 @@ TEST_P(PipelineTest, ArmStateFollowsWristWithOriginStampsAndNoGaps) {
 
   dds::Participant participant({domain.id(), qos_path(GetParam()), "pipeline-test"});
   std::mutex wrist_mutex;
-  std::set<std::int64_t> wrist_stamps;
+  std::map<std::int64_t, std::uint64_t> wrist_stamps;  // stamp -> seq
   dds::Reader<WristPosePubSubType> wrist_reader(
       participant, dds::kWrist, [&](const WristPose& s, const dds::SampleMeta&) {
         const std::lock_guard lock(wrist_mutex);
-        wrist_stamps.insert(s.header().stamp_ns());
+        wrist_stamps.emplace(s.header().stamp_ns(), s.header().seq());
       });
   StateLog states;
   dds::Reader<ArmStatePubSubType> state_reader(
@@ -175,12 +185,7 @@ TEST_P(PipelineTest, ArmStateFollowsWristWithOriginStampsAndNoGaps) {
   EXPECT_GE(wrist_stamps.size(), kMinFlowing);
   ASSERT_GE(states.applied.size(), kMinFlowing);
   ASSERT_FALSE(wrist_stamps.empty());
-  std::size_t matched_origins = 0;
-  for (const auto& [seq, origin] : states.origin) {
-    if (origin < *wrist_stamps.begin()) continue;
-    ++matched_origins;
-    EXPECT_TRUE(wrist_stamps.count(origin)) << "arm command " << seq << " origin " << origin;
-  }
+  const std::size_t matched_origins = check_origins(wrist_stamps, states.origin, "wrist");
   EXPECT_GE(matched_origins, kMinFlowing);
   for (std::size_t i = 1; i < states.applied.size(); ++i) {
     ASSERT_EQ(states.applied[i], states.applied[i - 1] + 1)
