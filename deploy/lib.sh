@@ -19,13 +19,13 @@ teleop_claim_domain() {
   local tag="$1" n d
   mkdir -p /tmp/teleop-dds-test-domains
   domain=""
-  for ((n = 0; n < 133; n++)); do
-    d=$(( 100 + ($$ + n) % 133 ))
+  for ((n = 0; n < 100; n++)); do
+    d=$(( 1 + ($$ + n) % 100 ))
     exec {lock_fd}>"/tmp/teleop-dds-test-domains/$d.lock"
     if flock -n "$lock_fd"; then domain="$d"; return 0; fi
     exec {lock_fd}>&-
   done
-  echo "$tag: FAILED: no free DDS domain in 100..232" >&2
+  echo "$tag: FAILED: no free DDS domain in 1..100" >&2
   return 1
 }
 

@@ -44,15 +44,15 @@ def test_domain():
     """A DDS domain no other test holds: the flock scheme of tests/integration/support."""
     folder = "/tmp/teleop-dds-test-domains"
     os.makedirs(folder, exist_ok=True)
-    for n in range(133):
-        domain = 100 + (os.getpid() + n) % 133
+    for n in range(100):
+        domain = 1 + (os.getpid() + n) % 100
         fd = os.open(f"{folder}/{domain}.lock", os.O_RDWR | os.O_CREAT, 0o666)
         try:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             return domain, fd
         except OSError:
             os.close(fd)
-    fail("no free DDS test domain in 100..232")
+    fail("no free DDS test domain in 1..100")
 
 
 def main():

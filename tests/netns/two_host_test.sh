@@ -48,11 +48,11 @@ start_s=$SECONDS
 # A DDS domain of the tests' range, held like TestDomain (tests/integration/support) holds it.
 mkdir -p /tmp/teleop-dds-test-domains
 domain=""
-for d in $(seq 100 232); do
+for d in $(seq 1 100); do
   exec 9>"/tmp/teleop-dds-test-domains/$d.lock"
   if flock -n 9; then domain=$d; break; fi
 done
-[ -n "$domain" ] || { echo "FAILED: no free DDS test domain in 100..232" >&2; exit 1; }
+[ -n "$domain" ] || { echo "FAILED: no free DDS test domain in 1..100" >&2; exit 1; }
 
 robot_pid="" op_pid=""
 made_op=0 made_rb=0

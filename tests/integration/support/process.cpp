@@ -168,9 +168,12 @@ std::string Process::stdout_text() const { return read_file(out_path_); }
 TestDomain::TestDomain() {
   const std::string dir = "/tmp/teleop-dds-test-domains";
   mkdir(dir.c_str(), 0777);
-  // Domains 100..232 belong to the tests; each is held by an flock for a test's lifetime.
-  for (int d = 100 + static_cast<int>(getpid() % 133), n = 0; n < 133; ++n, ++d) {
-    const int id = 100 + (d - 100) % 133;
+  // Domains 1..100 belong to the tests; each is held by an flock for a test's lifetime. Their
+  // Fast DDS ports (7400 + 250 * domain + ...) all lie below Linux's ephemeral range (32768 up):
+  // in it, a port another process took for an outgoing socket could keep a participant from
+  // binding its discovery port, and the pair would never match.
+  for (int d = 1 + static_cast<int>(getpid() % 100), n = 0; n < 100; ++n, ++d) {
+    const int id = 1 + (d - 1) % 100;
     const std::string path = dir + "/" + std::to_string(id) + ".lock";
     const int fd = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (fd < 0) continue;
@@ -181,7 +184,7 @@ TestDomain::TestDomain() {
     }
     close(fd);
   }
-  throw std::runtime_error("no free DDS test domain in 100..232");
+  throw std::runtime_error("no free DDS test domain in 1..100");
 }
 
 TestDomain::~TestDomain() {
