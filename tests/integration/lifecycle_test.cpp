@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <thread>
 
@@ -128,6 +132,37 @@ INSTANTIATE_TEST_SUITE_P(Components, BadTypedConfig,
                          ::testing::ValuesIn(std::begin(kLongRunning), std::end(kLongRunning) - 1),
                          kName);
 INSTANTIATE_TEST_SUITE_P(Offline, BadTypedConfig, ::testing::ValuesIn(kOffline), kName);
+
+// A socket Fast DDS cannot share on the domain's discovery port (7400 + 250 x domain): the
+// component warns, naming the port, instead of discovering nobody in silence.
+TEST(DiscoveryPort, HeldBySomeoneElseIsNamedInAWarning) {
+  TestDomain domain;
+  const int port = 7400 + 250 * domain.id();
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0) << "port " << port;
+  Process glove("teleop-glove", {"--domain", domain.str(), "--duration", "0.5"});
+  const auto code = glove.wait(20s);
+  ::close(fd);
+  ASSERT_TRUE(code.has_value());
+  EXPECT_EQ(*code, 0) << glove.stderr_text();
+  EXPECT_NE(glove.stderr_text().find("UDP port " + std::to_string(port) +
+                                     ", its multicast discovery port, is held by a socket"),
+            std::string::npos)
+      << glove.stderr_text();
+  // Beside Fast DDS's own listeners on the same port, no warning.
+  Process other("teleop-glove", {"--domain", domain.str(), "--duration", "3"});
+  std::this_thread::sleep_for(1s);
+  Process second("teleop-glove", {"--domain", domain.str(), "--duration", "0.5"});
+  EXPECT_EQ(second.wait(20s), 0) << second.stderr_text();
+  EXPECT_EQ(second.stderr_text().find("is held by a socket"), std::string::npos)
+      << second.stderr_text();
+  EXPECT_EQ(other.wait(20s), 0) << other.stderr_text();
+}
 
 }  // namespace
 }  // namespace teleop::testing

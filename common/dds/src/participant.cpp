@@ -1,6 +1,9 @@
 #include "teleop/dds/participant.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -43,6 +46,34 @@ std::string missing_profiles(bool has_participant_profile,
     }
   }
   return missing;
+}
+
+/// Fast DDS's multicast discovery port of `domain` (RTPS: PB 7400 + DG 250 x domain + d0 0).
+constexpr int discovery_port(int domain) { return 7400 + 250 * domain; }
+
+/// Warns when a socket that Fast DDS cannot share holds the domain's multicast discovery
+/// port: Fast DDS 2.9 then discovers nobody and says nothing. Fast DDS's own listeners bind it
+/// with SO_REUSEADDR, so a probe with it succeeds beside them; an ordinary socket (for domains
+/// above 101 the port lies in Linux's ephemeral range, where any outgoing socket may take it)
+/// makes it fail. A warning, not an error: a profile may discover by unicast only.
+void warn_if_discovery_port_held(int domain) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return;
+  const int one = 1;
+  (void)::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  a.sin_port = htons(static_cast<std::uint16_t>(discovery_port(domain)));
+  const bool held = ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 &&
+                    errno == EADDRINUSE;
+  ::close(fd);
+  if (!held) return;
+  log::warn("DDS domain ", domain, ": UDP port ", discovery_port(domain),
+            ", its multicast discovery port, is held by a socket that is not Fast DDS's; with "
+            "multicast discovery this participant will find no other (see which process: "
+            "ss -uapn 'sport = :", discovery_port(domain), "'; domains 0 to 101 keep their "
+            "ports below the ephemeral range, docs/deploy.md)");
 }
 }  // namespace
 
@@ -98,6 +129,7 @@ Participant::Participant(const ParticipantOptions& options) {
       (!security_.auth.empty() || !security_.access.empty() || !security_.crypto.empty())) {
     log::warn("security: only some DDS Security plugins are set; this participant is not secured");
   }
+  warn_if_discovery_port_held(options.domain);
   participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options.domain), qos);
   if (participant_ == nullptr) {
     throw ResourceError("cannot create the DDS participant on domain " +

@@ -25,8 +25,9 @@ struct McapRecording {
 /// Two recorders of the same publishers hold the same samples but for the publishers' last
 /// few: a sample lost on its way to one reader is repaired by a reliable writer while it
 /// lives, and the publishers exit at their end (seen here: 399 wrist samples in one file, 398
-/// in the other). Compared in order, the shorter file must be a prefix of the longer.
-inline constexpr std::size_t kLastSamplesMayDiffer = 3;
+/// in the other; on a loaded machine, 11 of the two topics together, so 0.1 s at 100 Hz a
+/// topic is allowed). Compared in order, the shorter file must be a prefix of the longer.
+inline constexpr std::size_t kLastSamplesMayDiffer = 10;
 
 inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
   using namespace std::chrono_literals;
