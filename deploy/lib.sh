@@ -107,6 +107,20 @@ teleop_is_rt_priority() {  # a SCHED_FIFO priority: an integer in [1, 99]
   [[ "$1" =~ ^[0-9]+$ ]] && [ "$1" -ge 1 ] && [ "$1" -le 99 ]
 }
 
+# teleop_rt_sched TAG N: sets the array `rt` to (chrt -f N), the prefix that starts a component
+# SCHED_FIFO at N, once N is a priority and this user may use SCHED_FIFO. Returns 2 on a bad N
+# and 1 where SCHED_FIFO is not allowed, each with one line naming why.
+teleop_rt_sched() {
+  local tag="$1" p="$2"
+  teleop_is_rt_priority "$p" ||
+    { echo "$tag: FAILED: --rt-priority '$p': expected an integer in [1, 99]" >&2; return 2; }
+  command -v chrt >/dev/null ||
+    { echo "$tag: FAILED: --rt-priority needs chrt (Debian util-linux)" >&2; return 1; }
+  chrt -f "$p" true 2>/dev/null ||
+    { echo "$tag: FAILED: --rt-priority $p: this user may not use SCHED_FIFO (run as root, give CAP_SYS_NICE, or raise the rtprio limit: LimitRTPRIO= in the systemd unit, /etc/security/limits.conf for a login)" >&2; return 1; }
+  rt=(chrt -f "$p")
+}
+
 teleop_role() {
   local role="$1"
   shift
@@ -172,15 +186,7 @@ teleop_role() {
   # SCHED_FIFO for every component (their Fast DDS threads inherit it): checked here, so
   # that a role never starts half real-time.
   local -a rt=()
-  if [ -n "$rt_priority" ]; then
-    teleop_is_rt_priority "$rt_priority" ||
-      { echo "$tag: FAILED: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; return 2; }
-    command -v chrt >/dev/null ||
-      { echo "$tag: FAILED: --rt-priority needs chrt (Debian util-linux)" >&2; return 1; }
-    chrt -f "$rt_priority" true 2>/dev/null ||
-      { echo "$tag: FAILED: --rt-priority $rt_priority: this user may not use SCHED_FIFO (run as root, give CAP_SYS_NICE, or raise the rtprio limit: LimitRTPRIO= in the systemd unit, /etc/security/limits.conf for a login)" >&2; return 1; }
-    rt=(chrt -f "$rt_priority")
-  fi
+  if [ -n "$rt_priority" ]; then teleop_rt_sched "$tag" "$rt_priority" || return $?; fi
   local ds_addr="" ds_port=11811
   if [ -n "$ds" ]; then
     ds_addr="${ds%%:*}"

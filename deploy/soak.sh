@@ -11,8 +11,8 @@
 # the robot), and a verdict: PASS when no sample was lost and no component's RSS grew by 1 MB
 # or more from the end of minute 2 to the end; else FAIL, naming what failed. --rt-priority N
 # runs every component SCHED_FIFO at N, as deploy/operator.sh and robot.sh do (root).
-# Exit 0 on PASS, 1 on FAIL (or a component died), 2 on a bad option, 130 on Ctrl-C (every
-# component it started is stopped first).
+# Exit 0 on PASS, 1 on FAIL (or a component died, or SCHED_FIFO is not allowed), 2 on a bad
+# option, 130 on Ctrl-C (every component it started is stopped first).
 # Writes BUILD_DIR/soak/<time>/: minutes.jsonl (the monitor's per-minute report), rss.tsv,
 # report.json (the monitor's whole-run report), table.txt, the components' logs.
 set -euo pipefail
@@ -42,14 +42,8 @@ done
   { echo "soak: --minutes '$minutes': expected whole minutes in [1, 600]" >&2; exit 2; }
 [[ "$rate" =~ ^[0-9]+$ ]] && [ "$rate" -ge 10 ] && [ "$rate" -le 2000 ] ||
   { echo "soak: --rate '$rate': expected an integer rate in [10, 2000] Hz" >&2; exit 2; }
-sched=()
-if [ -n "$rt_priority" ]; then
-  teleop_is_rt_priority "$rt_priority" ||
-    { echo "soak: --rt-priority '$rt_priority': expected an integer in [1, 99]" >&2; exit 2; }
-  chrt -f "$rt_priority" true 2>/dev/null ||
-    { echo "soak: --rt-priority $rt_priority: SCHED_FIFO is not allowed here (needs root or CAP_SYS_NICE)" >&2; exit 2; }
-  sched=(chrt -f "$rt_priority")
-fi
+rt=()
+if [ -n "$rt_priority" ]; then teleop_rt_sched soak "$rt_priority" || exit $?; fi
 command -v python3 >/dev/null || { echo "soak: FAILED: python3 is missing (deploy/setup.sh)" >&2; exit 1; }
 
 bin="$build_dir/bin"
@@ -89,7 +83,7 @@ start() {  # start NAME ARGS...: in the background, its log in out/NAME.log
   local name="$1"
   shift
   echo "$name: $*" >>"$out/commands.txt"
-  "${sched[@]}" "$@" >"$out/$name.log" 2>&1 &
+  "${rt[@]}" "$@" >"$out/$name.log" 2>&1 &
   pids[$name]=$!
 }
 rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/$1/status" 2>/dev/null || echo 0; }
@@ -106,7 +100,7 @@ check_alive() {
 
 printf 'min_state_period_ms: 2\n' >"$out/hand_sim.yaml"
 c=(--domain "$domain")
-echo "soak: $minutes min, glove and tracker at $rate Hz, domain $domain, ${sched[*]:-the normal scheduler}; output in $out"
+echo "soak: $minutes min, glove and tracker at $rate Hz, domain $domain, ${rt[*]:-the normal scheduler}; output in $out"
 echo "soak: machine load at start: $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min) on $(nproc) cores"
 start hand-sim "$bin/teleop-hand-sim" "${c[@]}" --config "$out/hand_sim.yaml"
 start hand-server "$bin/teleop-hand-server" "${c[@]}"

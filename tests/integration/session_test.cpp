@@ -164,17 +164,22 @@ std::size_t occurrences(const std::string& text, const std::string& needle) {
   return n;
 }
 
+/// A recorder the full disk stopped: exit 1, "recording stopped", and the write error said
+/// once, naming `file` (the writer closing after the failed flush does not repeat it).
+void expect_stopped_naming(const FullDiskRun& run, const std::string& file) {
+  EXPECT_EQ(*run.code, 1) << run.err;
+  EXPECT_NE(run.err.find("recording stopped: "), std::string::npos) << run.err;
+  EXPECT_EQ(occurrences(run.err, "write failed"), 1u) << run.err;
+  EXPECT_NE(run.err.find(file + ": write failed: No space left on device"), std::string::npos)
+      << run.err;
+}
+
 TEST(Session, AFullDiskStopsTheRecorderNamingTheFileAndKeepsEveryWholeRow) {
   const std::string copy = temp_path("copy");
   const auto run = record_into_full_disk("256k", "s", {}, copy);
   if (!run) GTEST_SKIP() << "no mount namespace here (not root)";
   ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
-  EXPECT_EQ(*run->code, 1) << run->err;
-  EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
-  // Said once: the writer closing after the failed flush does not repeat it.
-  EXPECT_EQ(occurrences(run->err, "write failed"), 1u) << run->err;
-  EXPECT_NE(run->err.find("glove.csv: write failed: No space left on device"), std::string::npos)
-      << run->err;
+  expect_stopped_naming(*run, "glove.csv");
   // Every row that reached the disk, whole, in order; the last, cut, line is not one.
   const auto rows = session::read_glove(copy);
   EXPECT_GT(rows.size(), 100u);
@@ -189,12 +194,7 @@ TEST(Session, AFullDiskStopsAnMcapRecordingAndKeepsItsWholeChunks) {
   const auto run = record_into_full_disk("2m", "s.mcap", {"--format", "mcap"}, copy);
   if (!run) GTEST_SKIP() << "no mount namespace here (not root)";
   ASSERT_TRUE(run->code.has_value()) << "the recorder went on with a full disk";
-  EXPECT_EQ(*run->code, 1) << run->err;
-  EXPECT_NE(run->err.find("recording stopped: "), std::string::npos) << run->err;
-  // Said once: the writer closing after the failed flush does not repeat it.
-  EXPECT_EQ(occurrences(run->err, "write failed"), 1u) << run->err;
-  EXPECT_NE(run->err.find("s.mcap: write failed: No space left on device"), std::string::npos)
-      << run->err;
+  expect_stopped_naming(*run, "s.mcap");
   const auto rows = session::load_glove(copy).samples;
   EXPECT_GT(rows.size(), 500u);  // a whole second at least
   for (std::size_t i = 1; i < rows.size(); ++i) ASSERT_GT(rows[i].header.seq, rows[i - 1].header.seq);
