@@ -14,7 +14,7 @@ add_test(NAME browser_webview
 set_tests_properties(browser_webview PROPERTIES
   LABELS browser
   SKIP_RETURN_CODE 77
-  TIMEOUT 150
+  TIMEOUT 240
   # Six components at 100 Hz and a browser.
   PROCESSORS 2
   COST 60)

@@ -155,13 +155,13 @@ def main():
         first = wait_for(lambda: text("samples-teleop-hand-state").isdigit() and
                          text("samples-teleop-hand-state"), 40, "the hand state's sample count")
         second = wait_for(lambda: text("samples-teleop-hand-state") != first and
-                          text("samples-teleop-hand-state"), 5, "the sample count to change")
+                          text("samples-teleop-hand-state"), 30, "the sample count to change")
         if int(second) <= int(first):
             fail(f"the displayed hand-state samples went from {first} to {second}")
         # Displayed values against the server's snapshot.
         s = snapshot()
         hand = wait_for(lambda: text("hand-status") == s["servers"]["hand"]["status"] and
-                        text("hand-status"), 5, f"hand status {s['servers']['hand']['status']}")
+                        text("hand-status"), 30, f"hand status {s['servers']['hand']['status']}")
         cls = driver.find_element(By.ID, "hand-status").get_attribute("class")
         if hand == "OK" and "ok" not in cls.split():
             fail(f"hand status OK shown without its colour (class '{cls}')")
@@ -180,7 +180,7 @@ def main():
             fail(f"the page's connection says '{conn}'")
 
         # The arm in 3-D: a WebGL canvas that drew the arm (not only the background).
-        wait_for(lambda: driver.execute_script("return window.teleopView.frames()") > 5, 10,
+        wait_for(lambda: driver.execute_script("return window.teleopView.frames()") > 5, 60,
                  "the 3-D view's first frames")
         webgl = driver.execute_script(
             "const c = document.getElementById('arm3d-canvas');"
@@ -202,7 +202,7 @@ def main():
         seen = {}       # stamp_ns -> the arm state of a /snapshot
         found = {}      # stamp_ns -> (the page's fk_position, the arm server's ee_pose)
         lag = []        # newest /snapshot stamp minus the page's newest, s
-        end = time.monotonic() + 40
+        end = time.monotonic() + 60
         next_page = 0.0
         while len(found) < 8 and time.monotonic() < end:
             arm = snapshot()["arm"]
@@ -273,7 +273,9 @@ def main():
         h1, t1 = hist_total(), timeline()
         if not h1 or t1 is None:
             fail(f"the histogram ({h1}) or the timeline ({t1}) holds no data")
-        time.sleep(2)
+        # The page redraws when its budget allows (a fifth of its time): wait for the next.
+        wait_for(lambda: hist_total() > h1 and timeline() != t1, 30,
+                 "the histogram and the timeline to change")
         h2, t2 = hist_total(), timeline()
         if not h2 > h1:
             fail(f"the histogram did not change: {h1} -> {h2} hand-state samples")
@@ -287,7 +289,7 @@ def main():
         # It ends in the hand's status now (the page draws 5 times a second and a loaded
         # machine flaps between OK and STALE_COMMAND: the same within a few tries).
         wait_for(lambda: timeline()["hand"][-1]["status"] == snapshot()["servers"]["hand"]["status"],
-                 5, "the timeline to end in the hand's status of /snapshot")
+                 30, "the timeline to end in the hand's status of /snapshot")
 
         time.sleep(2)  # a few seconds of history in the charts for the picture
         errors = [e for e in driver.get_log("browser") if e.get("level") == "SEVERE"]
@@ -301,6 +303,9 @@ def main():
                 print("no screenshot: chromedriver saved none", file=sys.stderr)
         except TimeoutException as e:
             print(f"no screenshot: the renderer did not answer: {e.msg}", file=sys.stderr)
+        shown_n, skipped_n = driver.execute_script(
+            "return [window.teleopView.snapshots, window.teleopView.skipped]")
+        print(f"snapshots shown {shown_n}, skipped while the page was busy {skipped_n}")
         print(f"hand-state samples shown {first} -> {second}, hand {hand}, arm "
               f"{text('arm-status')}; 3-D view: {px['drawn']} of {px['width']}x{px['height']} "
               f"pixels drawn, {px['colours']} colours; forward kinematics vs ee_pose: "

@@ -19,6 +19,7 @@ const jointCharts = [];
 let memberships = null;
 let latency = null;
 let lastDraw = 0;
+let lastDrawCost = 0;  // ms the last drawing took
 let latestT = 0;  // the latest snapshot's time, s: the charts' x axis counts back from it
 let histogram = null;
 let arm3d = null;
@@ -33,7 +34,8 @@ window.teleopView = {
   armHistory: [],      // the last 100 of those
   histogram: null,     // {labels, topics: {topic: counts}}
   timeline: null,      // {hand: [...], arm: [...]} as drawn
-  snapshots: 0,
+  snapshots: 0,        // snapshots shown
+  skipped: 0,          // snapshots skipped: a newer one came while the page was busy
   drawnPixels: () => arm3d ? arm3d.drawnPixels() : null,
   frames: () => arm3d ? arm3d.frames() : 0,
 };
@@ -256,9 +258,12 @@ function show(s) {
   latency.data.datasets[0].data = lat.map((x) => x.latency_p50_ms);
   latency.data.datasets[1].data = lat.map((x) => x.latency_p99_ms);
 
-  // Charts are redrawn at most 5 times a second; the numbers above at every event.
+  // Charts are redrawn at most 5 times a second, and never more than a fifth of the page's
+  // time: the next drawing waits four times as long as the last one took (a loaded machine's
+  // software renderer takes seconds for one, and a page that draws all the time answers
+  // nothing else). The numbers above change at every snapshot the page takes.
   const now = performance.now();
-  const draw = now - lastDraw >= 200;
+  const draw = now - lastDraw >= Math.max(200, 5 * lastDrawCost);
   if (draw) {
     lastDraw = now;
     for (const c of jointCharts) {
@@ -273,12 +278,23 @@ function show(s) {
     timeline(s.servers, s.timeline_window_s || 60);
   }
   arm(s.arm, draw);
+  if (draw) lastDrawCost = performance.now() - now;
+}
+
+// Only the newest snapshot is shown: the ones that came while the page was busy are skipped
+// (and counted), so a page that falls behind catches up at once instead of working through
+// a backlog.
+let pending = null;
+function take(data) {
+  if (pending !== null) window.teleopView.skipped += 1;
+  else setTimeout(() => { const d = pending; pending = null; show(JSON.parse(d)); }, 0);
+  pending = data;
 }
 
 function connect() {
   const events = new EventSource('/events');
   events.onopen = () => { $('conn').textContent = 'live'; $('conn').className = ''; };
-  events.onmessage = (e) => show(JSON.parse(e.data));
+  events.onmessage = (e) => take(e.data);
   events.onerror = () => { $('conn').textContent = 'disconnected, retrying'; $('conn').className = 'down'; };
 }
 // The model first (the 3-D view needs it), then the stream; without WebGL the rest works.
