@@ -22,7 +22,9 @@
 #include <thread>
 
 #include "teleop/app/app.hpp"
+#include "teleop/app/field_options.hpp"
 #include "teleop/config/config_node.hpp"
+#include "teleop/config/field_table.hpp"
 #include "teleop/config/hand_profile.hpp"
 #include "teleop/config/learned_config.hpp"
 #include "teleop/config/mapping_config.hpp"
@@ -49,15 +51,42 @@ struct Settings {
   double rate_hz = 50.0;      // commands per second
 };
 
+/// Every key of --config, once: the loader, the command-line options, --print-config and
+/// config/components/waypoints.yaml all come from it.
+const config::FieldTable<Settings>& settings_table() {
+  static const config::FieldTable<Settings> t =
+      config::FieldTable<Settings>()
+          .number("fine_step", &Settings::fine_step, "motor units", {0.0001, 0.2},
+                  "one fine step of a key; at most coarse_step")
+          .option("--fine-step")
+          .number("coarse_step", &Settings::coarse_step, "motor units", {0.0001, 0.2},
+                  "one coarse step of a key, and the most any motor's command changes from one "
+                  "published command to the next")
+          .option("--coarse-step")
+          .number("max_speed", &Settings::max_speed, "motor units/s", {0.01, 2.0},
+                  "how fast the commanded motors move toward what the keys set (a recalled "
+                  "waypoint, the preview)")
+          .option("--max-speed")
+          .number("preview_s", &Settings::preview_s, "s", {0.5, 60.0},
+                  "one preview sweep of a gesture, p 0 -> 1 -> 0")
+          .option("--preview-s")
+          .number("rate_hz", &Settings::rate_hz, "Hz", {20.0, 200.0},
+                  "commands published per second (the hand server's command timeout is 200 ms)")
+          .option("--rate");
+  return t;
+}
+
+constexpr const char* kSettingsHeader =
+    "# teleop-waypoints configuration (--config): every key with its built-in default, unit,\n"
+    "# range and meaning. The command line's --fine-step, --coarse-step, --max-speed,\n"
+    "# --preview-s and --rate override them. The tool, its keys and the file it writes:\n"
+    "# docs/waypoints.md. Printed by teleop-waypoints --print-config.\n";
+
 Settings load_settings(const std::string& path) {
   Settings s;
   if (path.empty()) return s;
   config::ConfigNode root = config::ConfigNode::load_file(path);
-  root.get<double>("fine_step", s.fine_step, config::in_range(0.0001, 0.2));
-  root.get<double>("coarse_step", s.coarse_step, config::in_range(0.0001, 0.2));
-  root.get<double>("max_speed", s.max_speed, config::in_range(0.01, 2.0));
-  root.get<double>("preview_s", s.preview_s, config::in_range(0.5, 60.0));
-  root.get<double>("rate_hz", s.rate_hz, config::in_range(20.0, 200.0));
+  settings_table().read(root, s);
   if (s.fine_step > s.coarse_step) {
     root.fail("fine_step", format_double(s.fine_step),
               "at most coarse_step (" + format_double(s.coarse_step) + ")");
@@ -344,26 +373,10 @@ int main(int argc, char** argv) {
                "start with no waypoint: all 18 must be captured before the file is written");
   std::string out;
   cli.add_option("--out", out, "the waypoint file `s` writes (atomically)")->required();
-  std::optional<double> fine, coarse, speed, preview, rate;
-  cli.add_option("--fine-step", fine, "motor units per fine step (default 0.01)")
-      ->check(CLI::Range(0.0001, 0.2));
-  cli.add_option("--coarse-step", coarse,
-                 "motor units per coarse step, also the largest change between two commands "
-                 "(default 0.05)")
-      ->check(CLI::Range(0.0001, 0.2));
-  cli.add_option("--max-speed", speed, "motor units/s the commands may move (default 0.5)")
-      ->check(CLI::Range(0.01, 2.0));
-  cli.add_option("--preview-s", preview, "s of one preview sweep p 0 -> 1 -> 0 (default 4)")
-      ->check(CLI::Range(0.5, 60.0));
-  cli.add_option("--rate", rate, "commands per second (default 50)")
-      ->check(CLI::Range(20.0, 200.0));
+  const app::FieldOptions<Settings> overrides(cli, settings_table(), Settings{}, kSettingsHeader);
   return app::run(cli, argc, argv, "waypoints", common, [&] {
     Settings settings = load_settings(common.config);
-    if (fine) settings.fine_step = *fine;
-    if (coarse) settings.coarse_step = *coarse;
-    if (speed) settings.max_speed = *speed;
-    if (preview) settings.preview_s = *preview;
-    if (rate) settings.rate_hz = *rate;
+    overrides.apply(settings);
     if (settings.fine_step > settings.coarse_step) {
       throw ConfigError("command line", "--fine-step", format_double(settings.fine_step),
                         "at most the coarse step (" + format_double(settings.coarse_step) + ")");

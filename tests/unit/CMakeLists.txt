@@ -14,6 +14,7 @@ teleop_test(unit_core_shutdown_early SOURCES core/shutdown_early_test.cpp LIBS t
 
 # app
 teleop_test(unit_app_app SOURCES app/app_test.cpp LIBS teleop::app)
+teleop_test(unit_app_field_options SOURCES app/field_options_test.cpp LIBS teleop::app)
 
 # config
 teleop_test(unit_config_config_node SOURCES config/config_node_test.cpp LIBS teleop::yaml)

@@ -93,6 +93,8 @@ int run(CLI::App& cli, int argc, char** argv, const std::string& component,
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return cli.exit(e);
+  } catch (const CLI::Success&) {  // an option that did its work and ends the run (--print-config)
+    return kExitOk;
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "[%s] error: %s (see --help)\n", component.c_str(), e.what());
     return kExitConfigError;
