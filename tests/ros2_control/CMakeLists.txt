@@ -11,3 +11,11 @@ teleop_test(arm_server_ros2_control SOURCES arm_server_test.cpp
             TIMEOUT 90 COST 40 LABELS ros2)
 add_dependencies(arm_server_ros2_control teleop-ros2-control-sim teleop-arm-server teleop-mapper
                  teleop-tracker)
+# teleop-hand-server with config/hands/sah_ros2_control.yaml (backend ros2_control) against
+# the same SIMULATED node: the safety of docs/ros2_control.md, both controllers, and the
+# pipeline end to end (glove and wrist -> mapper -> hand and arm servers -> two SIMULATED nodes).
+teleop_test(hand_server_ros2_control SOURCES hand_server_test.cpp
+            LIBS teleop_test_support teleop::dds teleop::idl_ros2_std fastrtps
+            TIMEOUT 90 COST 40 LABELS ros2)
+add_dependencies(hand_server_ros2_control teleop-ros2-control-sim teleop-hand-server
+                 teleop-arm-server teleop-mapper teleop-tracker teleop-glove)

@@ -21,6 +21,7 @@
 
 #include <teleop/idl/ros2_std/standard_msgsPubSubTypes.h>
 
+#include "other_publisher.hpp"
 #include "sim.hpp"
 #include "support/process.hpp"
 #include "teleop/core/error.hpp"
@@ -195,7 +196,7 @@ TEST(Ros2ControlArm, FaultsAndHoldsOnStaleJointStatesAndResumesFromTheMeasuredPo
       10s));
   const std::string reason = arm.health(now_ns()).reason;
   EXPECT_NE(reason.find("/joint_states stale: "), std::string::npos) << reason;
-  EXPECT_NE(reason.find(" ms (limit 300 ms)"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("no valid state for more than 300 ms"), std::string::npos) << reason;
   std::vector<double> target = kFr3Ready;
   target[1] += 0.2;
   const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(target.data(), 7);
@@ -276,38 +277,6 @@ TEST(Ros2ControlArm, RefusesAControllerThatIsNotThere) {
         << what;
   }
 }
-
-/// A second writer on the command topic, in a participant of its own.
-class OtherPublisher {
- public:
-  OtherPublisher(int domain, const std::string& topic) {
-    namespace fdds = eprosima::fastdds::dds;
-    auto* f = fdds::DomainParticipantFactory::get_instance();
-    fdds::DomainParticipantQos qos = f->get_default_participant_qos();
-    qos.transport().use_builtin_transports = true;
-    participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
-    fdds::TypeSupport type(new std_msgs::msg::dds_::Float64MultiArray_PubSubType());
-    type.register_type(participant_);
-    fdds::Topic* t = participant_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-    fdds::Publisher* p = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    fdds::DataWriterQos wqos = p->get_default_datawriter_qos();
-    wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    wqos.data_sharing().off();
-    writer_ = p->create_datawriter(t, wqos);
-  }
-  ~OtherPublisher() { remove(); }
-  void remove() {
-    if (participant_ == nullptr) return;
-    participant_->delete_contained_entities();
-    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-    participant_ = nullptr;
-  }
-  bool ok() const { return writer_ != nullptr; }
-
- private:
-  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
-};
 
 TEST(Ros2ControlArm, ReportsASecondPublisherOnTheCommandTopicAndCommandsNothingBesideIt) {
   testing::TestDomain domain;

@@ -89,7 +89,18 @@ hardware::WriteStatus Ros2ControlHand::write(std::span<const double> setpoint,
 hardware::HealthReport Ros2ControlHand::health(std::int64_t now_ns) const {
   return link_->health(now_ns);
 }
+std::string Ros2ControlHand::summary() const { return summary_of(link_->counters()); }
 Ros2ControlCounters Ros2ControlHand::counters() const { return link_->counters(); }
 const Ros2ControlConfig& Ros2ControlHand::config() const { return link_->config(); }
+
+std::string summary_of(const Ros2ControlCounters& c) {
+  const auto n = [](std::uint64_t v) { return std::to_string(v); };
+  return "ros2_control: " + n(c.states_received) + " joint states received, " + n(c.states_used) +
+         " used (" + n(c.dropped_non_finite) + " with a NaN or infinite value dropped, " +
+         n(c.dropped_name_mismatch) + " with other names, " + n(c.dropped_size_mismatch) +
+         " of other lengths); " + n(c.commands_published) + " commands published, " +
+         n(c.writes_refused) + " refused; " + n(c.other_publishers_seen) +
+         " other publisher(s) seen on the command topic";
+}
 
 }  // namespace teleop::ros2_control

@@ -113,9 +113,9 @@ hardware::HealthReport CommandGate::health(std::int64_t now_ns) const {
   if (!has_state_) return {Health::kStarting, "waiting for the first " + o_.joint_states_topic};
   const std::int64_t age_ns = now_ns - last_state_ns_;
   if (age_ns > o_.stale_ns) {
-    return {Health::kFault, o_.joint_states_topic + " stale: " +
-                                std::to_string(age_ns / 1'000'000) + " ms (limit " +
-                                std::to_string(o_.stale_ns / 1'000'000) + " ms)"};
+    // The same text for the whole fault, so that it is logged once when it starts.
+    return {Health::kFault, o_.joint_states_topic + " stale: no valid state for more than " +
+                                std::to_string(o_.stale_ns / 1'000'000) + " ms"};
   }
   if (other_publishers_ > 0 && o_.refuse_other_publishers) {
     return {Health::kFault, std::to_string(other_publishers_) + " other publisher(s) on " +

@@ -61,6 +61,24 @@ TEST(HandBackends, TheShippedServoProfilesLoadWholeAndNameTheDynamixelBackend) {
   }
 }
 
+TEST(HandBackends, TheShippedRos2ControlProfileIsTheSahsJointsOnTheHandsOwnTopics) {
+  const hand::HandProfile p = config::load_hand_profile(shipped("sah_ros2_control.yaml"));
+  const hand::HandProfile sah = config::load_hand_profile(shipped("sah.yaml"));
+  ASSERT_EQ(p.joint_count(), sah.joint_count());
+  for (std::size_t j = 0; j < p.joint_count(); ++j) {
+    EXPECT_EQ(p.joints[j].name, sah.joints[j].name);
+    EXPECT_EQ(p.joints[j].range.min, sah.joints[j].range.min);
+    EXPECT_EQ(p.joints[j].range.max, sah.joints[j].range.max);
+  }
+  const HandHardwareChoice c = read_hand_hardware(shipped("sah_ros2_control.yaml"), p);
+  ASSERT_EQ(c.backend, HandBackend::kRos2Control);
+  EXPECT_EQ(c.ros2_control.command_topic(), "/hand_position_controller/commands");
+  EXPECT_EQ(c.ros2_control.joint_states_topic, "/hand/joint_states");
+  const auto hw = make_hand_hardware(c, p, {});  // constructed, nothing opened
+  EXPECT_NE(hw->describe().find("13 joints thumb_base..ring_medium"), std::string::npos)
+      << hw->describe();
+}
+
 TEST(HandBackends, TheDeviceOptionReplacesTheProfilesPort) {
   const hand::HandProfile p = config::load_hand_profile(shipped("leap.yaml"));
   HandBackendOptions options;

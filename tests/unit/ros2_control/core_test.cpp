@@ -112,13 +112,13 @@ TEST(CommandGate, HoldsTheMeasuredPoseWhenNothingWasWritten) {
   EXPECT_EQ(next->q, measured);
 }
 
-TEST(CommandGate, FaultsAndHoldsOnAStaleStateNamingItsAge) {
+TEST(CommandGate, FaultsAndHoldsOnAStaleStateNamingItsLimit) {
   CommandGate g(options());
   g.on_state(std::vector<double>{0.0, 0.0}, 0);
   ASSERT_TRUE(g.due(0).has_value());
   const auto h = g.health(250 * kMs);
   EXPECT_EQ(h.health, Health::kFault);
-  EXPECT_EQ(h.reason, "/joint_states stale: 250 ms (limit 100 ms)");
+  EXPECT_EQ(h.reason, "/joint_states stale: no valid state for more than 100 ms");
   EXPECT_EQ(g.write(std::vector<double>{1.0, 1.0}, {}, {}, 250 * kMs), WriteStatus::kFault);
   EXPECT_FALSE(g.due(250 * kMs).has_value());
   EXPECT_EQ(g.health(100 * kMs).health, Health::kOk) << "exactly the limit is not stale";

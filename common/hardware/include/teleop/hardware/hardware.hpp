@@ -49,7 +49,7 @@ const char* health_name(Health h);
 struct HealthReport {
   Health health = Health::kStarting;
   /// One line for the log, naming what is wrong ("servo 7: no status packet in 3 cycles",
-  /// "/joint_states stale: 240 ms"); empty when kOk. The controller logs it once when it
+  /// "/joint_states stale: no valid state for more than 100 ms"); empty when kOk. The controller logs it once when it
   /// starts and once when it ends.
   std::string reason;
   bool operator==(const HealthReport&) const = default;

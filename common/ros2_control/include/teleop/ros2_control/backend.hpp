@@ -101,6 +101,8 @@ class Ros2ControlHand final : public hardware::HandHardware {
                                             const hardware::SetpointTag& tag,
                                             std::int64_t now_ns) override;
   [[nodiscard]] hardware::HealthReport health(std::int64_t now_ns) const override;
+  /// The counters, for the hand server's exit line (summary_of()).
+  std::string summary() const override;
 
   Ros2ControlCounters counters() const;
   const Ros2ControlConfig& config() const;
@@ -108,5 +110,10 @@ class Ros2ControlHand final : public hardware::HandHardware {
  private:
   std::unique_ptr<Link> link_;
 };
+
+/// One line of the counters: "ros2_control: 812 joint states received, 540 used (270 with a
+/// NaN or infinite value dropped, 0 with other names, 0 of other lengths); 3101 commands
+/// published, 0 refused; 1 other publisher seen on the command topic".
+std::string summary_of(const Ros2ControlCounters& c);
 
 }  // namespace teleop::ros2_control
