@@ -34,6 +34,10 @@ integration_test(integration_hand_restart hand_restart_test.cpp 60 teleop::dds)
 integration_test(integration_adapt_hand adapt_hand_test.cpp 90 teleop::dds nlohmann_json::nlohmann_json)
 # The hand server's dynamixel backend on the SIMULATED LEAP Hand over a pty (docs/dynamixel.md).
 integration_test(integration_dynamixel_server dynamixel_server_test.cpp 90 teleop::dds teleop::config)
+# Paper 2's "a new hand needs only new waypoints" on the SIMULATED 12-servo ADAPT-style chain:
+# teleop-waypoints records them there, the gesture mapping plays them there (docs/dynamixel.md).
+integration_test(integration_dynamixel_waypoints dynamixel_waypoints_test.cpp 90 teleop::dds
+                 teleop::config teleop::gesture teleop::waypoints util)
 integration_test(integration_mapper_equivalence mapper_equivalence_test.cpp 60 teleop::dds teleop::synthetic)
 integration_test(integration_session session_test.cpp 120 teleop::session teleop::config teleop::synthetic)
 # MCAP sessions (docs/foxglove.md): read back by the project's reader and, with Node.js and
