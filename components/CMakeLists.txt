@@ -16,7 +16,7 @@ teleop_component(teleop-mapper SOURCES mapper/main.cpp
 teleop_component(teleop-hand-server SOURCES hand_server/main.cpp hand_server/stage_times.hpp
   LIBS teleop::dds teleop::config teleop::can teleop::hand teleop::hand_server teleop::hand_backends)
 teleop_component(teleop-hand-sim SOURCES hand_sim/main.cpp
-  LIBS teleop::config teleop::can teleop::hand)
+  LIBS teleop::config teleop::can teleop::hand teleop::hand_sim)
 teleop_component(teleop-dynamixel-sim SOURCES dynamixel_sim/main.cpp
   LIBS teleop::config teleop::dynamixel teleop::hand)
 teleop_component(teleop-arm-server SOURCES arm_server/main.cpp

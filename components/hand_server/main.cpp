@@ -19,8 +19,6 @@
 #include "teleop/app/app.hpp"
 #include "teleop/can/bus_config.hpp"
 #include "teleop/can/codec.hpp"
-#include "teleop/config/bus_config.hpp"
-#include "teleop/config/config_node.hpp"
 #include "teleop/config/hand_profile.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
@@ -28,6 +26,7 @@
 #include "teleop/dds/participant.hpp"
 #include "teleop/hand/can_hand.hpp"
 #include "teleop/hand/hand_controller.hpp"
+#include "teleop/hand/hand_server_config.hpp"
 #include "teleop/hand_backends/hand_backends.hpp"
 #include "teleop/hardware/hardware.hpp"
 #include "teleop/hand/profile.hpp"
@@ -35,92 +34,10 @@
 namespace teleop::hand_server {
 namespace {
 
-struct HandServerConfig {
-  hand::HandControllerConfig controller;
+struct HandServerConfig : hand::HandServerConfig {
   hand_backends::HandHardwareChoice hardware;  // the profile's hardware: section (docs/hardware.md)
-  hand::CanHandConfig can_hand;                // backend can
-  can::BusConfig can;                          // backend can
   std::string device;                          // --device: the Dynamixel chain's port
 };
-
-/// The keys in rad that override the profile's limits, safe pose and ramp speed: for a
-/// profile in rad only (its own file holds another hand's).
-void read_rad_overrides(config::ConfigNode& root, hand::HandProfile& p) {
-  const std::size_t n = p.joint_count();
-  if (p.units != hand::JointUnits::kRad) {
-    for (const char* key : {"y_min_rad", "y_max_rad", "safe_pose_rad", "safe_pose_speed_rad_s"}) {
-      if (root.has(key)) {
-        root.fail(key, "a value in rad",
-                  "no rad key for hand profile '" + p.name +
-                      "' (motor units): its limits, safe pose and ramp speed are in its profile "
-                      "(--hand FILE, docs/hands.md)");
-      }
-    }
-    return;
-  }
-  std::vector<double> lo, hi, safe;
-  for (const auto& j : p.joints) {
-    lo.push_back(j.range.min);
-    hi.push_back(j.range.max);
-    safe.push_back(j.safe);
-  }
-  root.get_list<double>("y_min_rad", lo, n, config::in_range(-3.2, 3.2));
-  root.get_list<double>("y_max_rad", hi, n, config::in_range(-3.2, 3.2));
-  for (std::size_t j = 0; j < n; ++j) {
-    if (!(lo[j] < hi[j])) {
-      root.fail("y_min_rad[" + std::to_string(j) + "]", std::to_string(lo[j]), "y_min < y_max");
-    }
-    p.joints[j].range = {lo[j], hi[j]};
-  }
-  root.get_list<double>("safe_pose_rad", safe, n, config::in_range(-3.2, 3.2));
-  for (std::size_t j = 0; j < n; ++j) {
-    const hand::Range& lim = p.joints[j].range;
-    if (safe[j] < lim.min || safe[j] > lim.max) {
-      // The profile's safe pose may need clamping into custom limits; a configured one must
-      // be inside them.
-      if (root.has("safe_pose_rad")) {
-        root.fail("safe_pose_rad[" + std::to_string(j) + "]", std::to_string(safe[j]),
-                  "a value within [y_min_rad, y_max_rad] of that joint (" + p.joints[j].name + ")");
-      }
-      safe[j] = std::clamp(safe[j], lim.min, lim.max);
-    }
-    p.joints[j].safe = safe[j];
-  }
-  root.get<double>("safe_pose_speed_rad_s", p.safe_pose_speed, config::in_range(0.01, 10.0));
-}
-
-HandServerConfig load_config(const std::string& path, const hand::HandProfile& profile) {
-  HandServerConfig config;
-  config.controller.profile = profile;
-  if (path.empty()) return config;
-  hand::HandControllerConfig& c = config.controller;
-  hand::CanHandConfig& k = config.can_hand;
-  config::ConfigNode root = config::ConfigNode::load_file(path);
-  read_rad_overrides(root, c.profile);
-  root.get<double>("command_timeout_ms", c.command_timeout_ms, config::in_range(1.0, 60000.0));
-  root.get<double>("safe_pose_after_ms", c.safe_pose_after_ms, config::in_range(0.0, 600000.0));
-  root.get<double>("hand_heartbeat_timeout_ms", k.hand_heartbeat_timeout_ms,
-                   config::in_range(10.0, 60000.0));
-  // At most 200 ms: a hand holds after host_timeout_ms (500 ms) without one; two may be lost.
-  root.get<double>("heartbeat_period_ms", k.heartbeat_period_ms, config::in_range(1.0, 200.0));
-  c.safe_pose_resend_ms = k.heartbeat_period_ms;  // the safe pose goes out with the heartbeat
-  root.get<double>("state_period_ms", c.state_period_ms, config::in_range(1.0, 10000.0));
-  root.get<double>("apply_timeout_ms", c.apply_timeout_ms, config::in_range(1.0, 60000.0));
-  std::string recovery = "auto";
-  root.get<std::string>("bus_off_recovery", recovery, config::one_of({"auto", "manual"}));
-  k.bus_off_recovery =
-      recovery == "auto" ? hand::BusOffRecovery::kAuto : hand::BusOffRecovery::kManual;
-  root.get<double>("bus_off_retry_ms", k.bus_off_retry_ms, config::in_range(10.0, 600000.0));
-  root.get<double>("speed_limit_max_interval_ms", c.speed_limit_max_interval_ms,
-                   config::in_range(1.0, 1000.0));
-  config::read_bus_config(root.child("can"), config.can);
-  root.finish();
-  if (const auto problem = hand::check_hand_profile(c.profile)) {
-    // The rad keys moved a limit beyond what the profile's CAN scale carries.
-    root.fail(problem->key, problem->value, problem->expected);
-  }
-  return config;
-}
 
 /// A nonzero host session number, almost surely not the previous run's.
 std::uint32_t new_session() {
@@ -204,7 +121,7 @@ class HandServerComponent : private hand::HandStateSink, private hardware::HandM
                ", \"realtime\": " + (d->realtime ? "true" : "false") + "}, ";
     }
     extra += "\"first_command_state_ns\": " + std::to_string(first_command_state_ns_) + ", ";
-    extra += "\"commands_lost\": " + std::to_string(command_seq_gaps_) + ", ";
+    extra += "\"commands_lost\": " + std::to_string(seq_gaps_.lost()) + ", ";
     stage_times_.write(extra);
   }
 
@@ -225,11 +142,7 @@ class HandServerComponent : private hand::HandStateSink, private hardware::HandM
       if (log_refused_.due(controller_.counters().refused)) log_refusal(cmd, mode, result);
       return;
     }
-    if (have_valid_seq_ && cmd.header().seq() > last_valid_seq_ + 1) {
-      command_seq_gaps_ += cmd.header().seq() - last_valid_seq_ - 1;  // lost on the way
-    }
-    have_valid_seq_ = true;
-    last_valid_seq_ = cmd.header().seq();
+    seq_gaps_.on_valid(cmd.header().seq());
     if (result == hand::CommandResult::kHeldBackNoState &&
         controller_.counters().held_back_no_state == 1) {
       log::warn("holding commands until the hand reports its joints (the first setpoint steps "
@@ -353,9 +266,7 @@ class HandServerComponent : private hand::HandStateSink, private hardware::HandM
   std::array<std::int64_t, 256> sent_mono_ns_{};  // when each setpoint went out, by index
   std::uint64_t recorded_index_ = 0;               // setpoints whose time is in sent_mono_ns_
   std::int64_t measurement_mono_ = 0;              // of the measurement being handled; 0: none
-  bool have_valid_seq_ = false;
-  std::uint64_t last_valid_seq_ = 0;
-  std::uint64_t command_seq_gaps_ = 0;       // commands missing between two received ones
+  hand::CommandSeqGaps seq_gaps_;            // commands missing between two received ones
   std::int64_t first_command_state_ns_ = 0;  // CLOCK_REALTIME of the first state with a command
   std::uint64_t states_published_ = 0;
   std::string applied_source_;  // header.source of the last command sent to the hand
@@ -400,8 +311,9 @@ int main(int argc, char** argv) {
                  "backend dynamixel: the servo chain's serial port, over the profile's "
                  "hardware.dynamixel.device (a /dev/serial/by-id/... path is stable)");
   return app::run(cli, argc, argv, "hand-server", common, [&] {
-    HandServerConfig config =
-        load_config(common.config, config::resolve_hand_profile(hand_profile));
+    HandServerConfig config;
+    static_cast<hand::HandServerConfig&>(config) =
+        hand::load_hand_server_config(common.config, config::resolve_hand_profile(hand_profile));
     config.hardware = hand_backends::read_hand_hardware(config::hand_profile_file(hand_profile),
                                                         config.controller.profile);
     config.device = device;

@@ -46,11 +46,18 @@ teleop_test(unit_can_bus_config SOURCES can/bus_config_test.cpp LIBS teleop::can
 teleop_test(unit_hand_sah SOURCES hand/sah_test.cpp LIBS teleop::hand)
 teleop_test(unit_hand_simulated_joints SOURCES hand/simulated_joints_test.cpp LIBS teleop::hand)
 
+# hand_sim: the hand side of the CAN protocol, on an injected clock
+teleop_test(unit_hand_sim SOURCES hand_sim/simulated_can_hand_test.cpp
+            LIBS teleop::hand_sim teleop::config)
+target_compile_definitions(unit_hand_sim PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # hand_server
 teleop_test(unit_hand_server_can SOURCES hand_server/hand_controller_can_test.cpp
             LIBS teleop::hand_server)
 teleop_test(unit_hand_server_controller SOURCES hand_server/hand_controller_test.cpp
             LIBS teleop::hand_server)
+teleop_test(unit_hand_server_config SOURCES hand_server/hand_server_config_test.cpp
+            LIBS teleop::hand_server teleop::config)
+target_compile_definitions(unit_hand_server_config PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # hand_geometry
 teleop_test(unit_hand_geometry SOURCES hand_geometry/hand_geometry_test.cpp LIBS teleop::hand_geometry)
 teleop_test(unit_hand_geometry_grasp_poses SOURCES hand_geometry/grasp_pose_collision_test.cpp
