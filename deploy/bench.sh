@@ -423,6 +423,20 @@ if [ -x "$dxl_bench" ]; then
     { cat "$out/dynamixel/output.txt" >&2; echo "bench: FAILED: teleop-bench-dynamixel (log: $out/dynamixel/output.txt)" >&2; exit 1; }
 fi
 
+# --- The hand backends (docs/bench.md, "Hand backends"): each against its SIMULATED hardware --
+# teleop-hand-server on the CAN hand over UDP, the Dynamixel chain on a pty and the ros2_control
+# stand-in, at 100 Hz and the backend's highest rate: operator sample -> the hardware, command
+# -> teleop/hand/state, p50 and p99 (printed here, in hand_backends/output.txt and .json).
+hb_bench="$build_dir/tests/bench/teleop-bench-hand-backends"
+if [ -x "$hb_bench" ]; then
+  mkdir -p "$out/hand_backends"
+  echo "bench: hand backends, teleop-bench-hand-backends against the SIMULATED CAN hand, Dynamixel chain and ros2_control node"
+  "$hb_bench" --duration "$duration" --domain "$domain" --bin-dir "$bin" \
+    --out "$out/hand_backends/hand_backends.json" >"$out/hand_backends/output.txt" 2>"$out/hand_backends/log.txt" ||
+    { tail -n 30 "$out/hand_backends/log.txt" >&2; echo "bench: FAILED: teleop-bench-hand-backends (log: $out/hand_backends/log.txt)" >&2; exit 1; }
+  cat "$out/hand_backends/output.txt"
+fi
+
 # --- Kernels: every Google Benchmark of tests/bench ------------------------------------------
 mkdir -p "$out/kernels"
 for exe in "$build_dir"/tests/bench/teleop-bench-*; do

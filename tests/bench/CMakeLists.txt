@@ -60,3 +60,17 @@ target_compile_definitions(teleop-bench-dynamixel PRIVATE TELEOP_SOURCE_DIR="${P
 set_target_properties(teleop-bench-dynamixel PROPERTIES
                       RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bench)
 add_dependencies(bench teleop-bench-dynamixel)
+
+# The hand backends against their SIMULATED hardware (docs/bench.md, "Hand backends"):
+# operator sample -> hardware and command -> teleop/hand/state, per backend and rate.
+#   build/tests/bench/teleop-bench-hand-backends [--duration S] [--backends can,dynamixel,...]
+add_executable(teleop-bench-hand-backends hand_backends_bench.cpp)
+target_link_libraries(teleop-bench-hand-backends PRIVATE teleop::dds teleop::config teleop::hand_sim
+                      teleop::dynamixel teleop::can teleop::idl_ros2_std fastrtps CLI11::CLI11
+                      teleop::warnings)
+target_compile_definitions(teleop-bench-hand-backends PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           TELEOP_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set_target_properties(teleop-bench-hand-backends PROPERTIES
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bench)
+add_dependencies(teleop-bench-hand-backends teleop-hand-server teleop-ros2-control-sim)
+add_dependencies(bench teleop-bench-hand-backends)

@@ -218,6 +218,7 @@ StatusError SimulatedChain::apply_write(Servo& s, std::uint16_t address,
       violations_.max_goal_step_ticks =
           std::max(violations_.max_goal_step_ticks, std::abs(goal - present));
     }
+    if (goal_observer_) goal_observer_(s.spec.id, goal, receive_ns_);
   }
   if (overlaps(address, data.size(), x::kTorqueEnable)) {
     const std::uint8_t on = data[x::kTorqueEnable.address - address];
@@ -303,6 +304,7 @@ void SimulatedChain::handle(const Packet& p, Bytes& out) {
 
 Bytes SimulatedChain::receive(std::span<const std::uint8_t> bytes, std::int64_t now_ns) {
   advance(now_ns);
+  receive_ns_ = now_ns;
   reader_.feed(bytes);
   Bytes out;
   for (;;) {

@@ -257,6 +257,25 @@ TEST(DynamixelHand, TheChainCatchesAGoalOutsideItsLimits) {
   EXPECT_EQ(violations(pty).goal_outside_limits, 1u);
 }
 
+TEST(SimulatedChain, TellsItsGoalObserverOfEveryGoalTakenWithTheTimeOfItsBytes) {
+  SimulatedChain chain(chain_specs(2));
+  std::vector<std::tuple<std::uint8_t, std::int32_t, std::int64_t>> goals;
+  chain.set_goal_observer([&](std::uint8_t id, std::int32_t ticks, std::int64_t t) {
+    goals.emplace_back(id, ticks, t);
+  });
+  std::vector<SyncWriteItem> items(2);
+  items[0].id = 1;
+  put_u32(items[0].data, 2100);
+  items[1].id = 2;
+  put_u32(items[1].data, 3500);  // beyond Max Position Limit 3000: not taken
+  (void)chain.receive(encode_sync_write(xseries::kGoalPosition.address, 4, items), 5'000'000);
+  Bytes one;
+  put_u32(one, 1900);
+  (void)chain.receive(encode_write(2, xseries::kGoalPosition.address, one), 7'000'000);
+  using G = std::tuple<std::uint8_t, std::int32_t, std::int64_t>;
+  EXPECT_EQ(goals, (std::vector<G>{G{1, 2100, 5'000'000}, G{2, 1900, 7'000'000}}));
+}
+
 TEST(DynamixelHand, ClampsGoalsOutsideTheTickLimitsAndNeverWritesThem) {
   PtyChain pty{SimulatedChain(chain_specs(12))};
   DynamixelHand hand(profile(), config_for(pty.device(), 12));

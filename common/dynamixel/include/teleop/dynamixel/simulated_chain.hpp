@@ -10,6 +10,7 @@
 // Pure: bytes and an injected clock in, bytes out; the pty around it is PtyChain.
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <span>
@@ -79,6 +80,11 @@ class SimulatedChain {
   void new_session();
 
   // Observation.
+  /// Called for every goal a servo takes (a write or a Sync Write of Goal Position within its
+  /// limits): the servo's id, the goal in ticks and the time of the bytes that carried it
+  /// (receive()'s now_ns). For a benchmark's timing of when a goal reached the servos.
+  using GoalObserver = std::function<void(std::uint8_t id, std::int32_t goal_ticks, std::int64_t now_ns)>;
+  void set_goal_observer(GoalObserver observer) { goal_observer_ = std::move(observer); }
   struct ServoState {
     std::uint8_t id = 0;
     double position_ticks = 0;
@@ -129,6 +135,8 @@ class SimulatedChain {
   SimViolations violations_;
   std::uint64_t packets_ = 0;
   std::uint64_t bad_packets_ = 0;
+  GoalObserver goal_observer_;
+  std::int64_t receive_ns_ = 0;  // the time of the bytes being handled
 };
 
 }  // namespace teleop::dynamixel
