@@ -431,7 +431,8 @@ hb_bench="$build_dir/tests/bench/teleop-bench-hand-backends"
 if [ -x "$hb_bench" ]; then
   mkdir -p "$out/hand_backends"
   echo "bench: hand backends, teleop-bench-hand-backends against the SIMULATED CAN hand, Dynamixel chain and ros2_control node"
-  "$hb_bench" --duration "$duration" --domain "$domain" --bin-dir "$bin" \
+  hb_duration="$duration"; [ "$duration" -ge 3 ] || hb_duration=1  # --quick: 1 s a backend and rate
+  "$hb_bench" --duration "$hb_duration" --domain "$domain" --bin-dir "$bin" \
     --out "$out/hand_backends/hand_backends.json" >"$out/hand_backends/output.txt" 2>"$out/hand_backends/log.txt" ||
     { tail -n 30 "$out/hand_backends/log.txt" >&2; echo "bench: FAILED: teleop-bench-hand-backends (log: $out/hand_backends/log.txt)" >&2; exit 1; }
   cat "$out/hand_backends/output.txt"

@@ -393,8 +393,8 @@ Result run(const std::string& backend, double rate_hz, const Options& o) {
     next += period;
     std::this_thread::sleep_until(next);
   };
-  // Warm-up: 1 s at the start value, which the speed limit reaches from the safe pose.
-  for (int i = 0; i < static_cast<int>(rate_hz); ++i) send(-1);
+  // Warm-up: 0.5 s at the start value, which the speed limit reaches from the safe pose.
+  for (int i = 0; i < static_cast<int>(rate_hz / 2); ++i) send(-1);
   (void)arrivals.take();
   const std::uint64_t first = seq + 1;
   const int n = static_cast<int>(rate_hz * o.duration_s);
