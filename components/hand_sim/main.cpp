@@ -53,9 +53,10 @@ int main(int argc, char** argv) {
                  "the hand to simulate: a built-in profile (sah, the default; adapt) or a "
                  "profile file (config/hands/*.yaml, docs/hands.md)");
   return app::run(cli, argc, argv, "hand-sim", common, [&] {
-    const hand_sim::HandSimConfig config = hand_sim::load_hand_sim_config(
-        common.config, config::resolve_hand_profile(hand_profile));
-    const std::unique_ptr<can::Bus> bus = can::open_bus(config.can, can::BusEnd::kHand, common.domain);
+    const hand_sim::HandSimConfig config =
+        hand_sim::load_hand_sim_config(common.config, config::resolve_hand_profile(hand_profile));
+    const std::unique_ptr<can::Bus> bus =
+        can::open_bus(config.can, can::BusEnd::kHand, common.domain);
     hand_sim::SimulatedCanHand hand(config, faults, *bus);
     log::info("SIMULATED hand, profile ", config.profile.describe(), ", lag ",
               hand.time_constant_s() * 1e3, " ms, on ", bus->describe(),

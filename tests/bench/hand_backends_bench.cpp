@@ -169,9 +169,9 @@ struct Setup {
   std::vector<double> rest;  // every joint's value; the tagged one walks from lo
   std::size_t tagged = 0;
   double lo = 0.0, step = 0.0;
-  int steps = 0;                          // the triangle's half period, in steps
-  std::function<void()> stop_hardware;    // nullptr: nothing in this process
-  std::unique_ptr<Child> sim;             // a SIMULATED node in its own process
+  int steps = 0;                        // the triangle's half period, in steps
+  std::function<void()> stop_hardware;  // nullptr: nothing in this process
+  std::unique_ptr<Child> sim;           // a SIMULATED node in its own process
 };
 
 struct Options {
@@ -202,9 +202,8 @@ Setup can_setup(const Options& o, Arrivals& arrivals) {
   auto thread = std::make_shared<std::thread>([c, stop, ready, &arrivals, domain = o.domain] {
     const std::unique_ptr<can::Bus> bus = can::open_bus(c.can, can::BusEnd::kHand, domain);
     hand_sim::SimulatedCanHand hand(c, {}, *bus);
-    hand.set_applied_observer([&](std::uint8_t, std::span<const double> v, std::int64_t t) {
-      arrivals.add(t, v[5]);
-    });
+    hand.set_applied_observer(
+        [&](std::uint8_t, std::span<const double> v, std::int64_t t) { arrivals.add(t, v[5]); });
     hand.start(monotonic_ns());
     ready->store(true);
     while (!stop->load()) {
@@ -271,7 +270,8 @@ class CommandTap : public fdds::DataReaderListener {
     if (participant_ == nullptr) throw std::runtime_error("no DDS participant");
     fdds::TypeSupport type(new std_msgs::msg::dds_::Float64MultiArray_PubSubType());
     type.register_type(participant_);
-    fdds::Topic* t = participant_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* t =
+        participant_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::Subscriber* sub = participant_->create_subscriber(fdds::SubscriberQos());
     fdds::DataReaderQos q;
     q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -290,7 +290,8 @@ class CommandTap : public fdds::DataReaderListener {
     fdds::SampleInfo info;
     while (reader->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK) {
       const std::int64_t t = monotonic_ns();
-      if (info.valid_data && sample.data().size() > tagged_) arrivals_.add(t, sample.data()[tagged_]);
+      if (info.valid_data && sample.data().size() > tagged_)
+        arrivals_.add(t, sample.data()[tagged_]);
     }
   }
 
@@ -350,15 +351,16 @@ Result run(const std::string& backend, double rate_hz, const Options& o) {
   std::map<std::uint64_t, std::int64_t> confirmed_at;  // applied seq -> first state with it
   tdds::Participant participant({o.domain, "", "bench-hand-backends"});
   tdds::Writer<HandCommandPubSubType> writer(participant, tdds::kHandCommand);
-  tdds::Reader<HandStatePubSubType> reader(
-      participant, tdds::kHandState, [&](const HandState& st, const tdds::SampleMeta&) {
-        const std::int64_t t = monotonic_ns();
-        const std::lock_guard lock(mutex);
-        confirmed_at.emplace(st.applied_command_seq(), t);
-      });
+  tdds::Reader<HandStatePubSubType> reader(participant, tdds::kHandState,
+                                           [&](const HandState& st, const tdds::SampleMeta&) {
+                                             const std::int64_t t = monotonic_ns();
+                                             const std::lock_guard lock(mutex);
+                                             confirmed_at.emplace(st.applied_command_seq(), t);
+                                           });
   std::vector<std::string> args = s.server_args;
   args.insert(args.end(), {"--domain", std::to_string(o.domain)});
-  Child server(o.bin_dir + "/teleop-hand-server", args, o.work_dir + "/hand-server-" + backend + ".log");
+  Child server(o.bin_dir + "/teleop-hand-server", args,
+               o.work_dir + "/hand-server-" + backend + ".log");
   const auto deadline = std::chrono::steady_clock::now() + 30s;
   for (;;) {
     {
@@ -404,7 +406,8 @@ Result run(const std::string& backend, double rate_hz, const Options& o) {
   }
   std::this_thread::sleep_for(300ms);  // the last ones on their way
   const int server_code = server.stop();
-  if (server_code != 0) std::fprintf(stderr, "bench: %s: hand server exit %d\n", backend.c_str(), server_code);
+  if (server_code != 0)
+    std::fprintf(stderr, "bench: %s: hand server exit %d\n", backend.c_str(), server_code);
   if (s.stop_hardware) s.stop_hardware();
   if (s.sim) (void)s.sim->stop();
 
@@ -422,9 +425,9 @@ Result run(const std::string& backend, double rate_hz, const Options& o) {
     const auto it = by_level.find(k);
     if (it == by_level.end()) continue;
     const auto& seqs = it->second;
-    const auto after = std::upper_bound(seqs.begin(), seqs.end(), t, [&](std::int64_t time, std::uint64_t q) {
-      return time < sent_ns[q];
-    });
+    const auto after =
+        std::upper_bound(seqs.begin(), seqs.end(), t,
+                         [&](std::int64_t time, std::uint64_t q) { return time < sent_ns[q]; });
     if (after == seqs.begin()) continue;
     const std::uint64_t q = *std::prev(after);
     if (reached[q]) continue;
@@ -450,8 +453,9 @@ std::string fmt(double v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App cli{"teleop-bench-hand-backends: per hand backend and rate, operator sample -> the "
-               "SIMULATED hardware and command -> teleop/hand/state (p50, p99; printed only)"};
+  CLI::App cli{
+      "teleop-bench-hand-backends: per hand backend and rate, operator sample -> the "
+      "SIMULATED hardware and command -> teleop/hand/state (p50, p99; printed only)"};
   Options o;
   std::vector<std::string> backends = {"can", "dynamixel", "ros2_control"};
   std::string out;
@@ -461,7 +465,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 600.0));
   cli.add_option("--domain", o.domain, "the DDS domain (and so the UDP CAN bus's ports)")
       ->check(CLI::Range(0, 232));
-  cli.add_option("--bin-dir", o.bin_dir, "where teleop-hand-server and teleop-ros2-control-sim are");
+  cli.add_option("--bin-dir", o.bin_dir,
+                 "where teleop-hand-server and teleop-ros2-control-sim are");
   cli.add_option("--out", out, "also write the figures to this JSON file");
   CLI11_PARSE(cli, argc, argv);
   char tmpl[] = "/tmp/teleop-bench-hand-backends-XXXXXX";
@@ -479,22 +484,26 @@ int main(int argc, char** argv) {
   try {
     for (const std::string& b : backends) {
       for (double rate : rates.at(b)) {
-        std::fprintf(stderr, "bench: hand backend %s at %.0f Hz, %.0f s\n", b.c_str(), rate, o.duration_s);
+        std::fprintf(stderr, "bench: hand backend %s at %.0f Hz, %.0f s\n", b.c_str(), rate,
+                     o.duration_s);
         results.push_back(run(b, rate, o));
       }
     }
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "teleop-bench-hand-backends: %s (logs in %s)\n", e.what(), o.work_dir.c_str());
+    std::fprintf(stderr, "teleop-bench-hand-backends: %s (logs in %s)\n", e.what(),
+                 o.work_dir.c_str());
     return 1;
   }
-  std::printf("Hand backends against their SIMULATED hardware (teleop-hand-server, us, CLOCK_MONOTONIC)\n");
+  std::printf(
+      "Hand backends against their SIMULATED hardware (teleop-hand-server, us, CLOCK_MONOTONIC)\n");
   std::printf("%-13s %6s %6s %8s %12s %12s %10s %12s %12s\n", "backend", "Hz", "sent", "reached",
               "to hw p50", "to hw p99", "confirmed", "to state p50", "to state p99");
   for (const Result& r : results) {
     std::printf("%-13s %6.0f %6zu %8zu %12s %12s %10zu %12s %12s\n", r.backend.c_str(), r.rate_hz,
                 r.sent, r.reached, fmt(r.to_hardware_us.percentile(50)).c_str(),
                 fmt(r.to_hardware_us.percentile(99)).c_str(), r.confirmed,
-                fmt(r.to_state_us.percentile(50)).c_str(), fmt(r.to_state_us.percentile(99)).c_str());
+                fmt(r.to_state_us.percentile(50)).c_str(),
+                fmt(r.to_state_us.percentile(99)).c_str());
   }
   if (!out.empty()) {
     std::ofstream j(out);

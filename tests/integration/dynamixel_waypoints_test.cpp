@@ -23,8 +23,8 @@
 
 #include "support/process.hpp"
 #include "support/pty.hpp"
-#include "teleop/config/mapping_config.hpp"
 #include "teleop/config/learned_config.hpp"
+#include "teleop/config/mapping_config.hpp"
 #include "teleop/dds/participant.hpp"
 #include "teleop/gesture/gesture.hpp"
 #include "teleop/waypoints/editor.hpp"
@@ -51,13 +51,13 @@ class DynamixelWaypoints : public ::testing::Test {
                         const std::lock_guard lock(mutex_);
                         states_.push_back(s);
                       }),
-        command_reader_(participant_, dds::kHandCommand,
-                        [this](const HandCommand& c, const dds::SampleMeta&) {
-                          const std::lock_guard lock(mutex_);
-                          commands_.push_back({c.header().seq(), c.header().source().c_str(),
-                                               c.grasp_type(), c.progress(),
-                                               std::vector<double>(c.joints().begin(), c.joints().end())});
-                        }) {}
+        command_reader_(
+            participant_, dds::kHandCommand, [this](const HandCommand& c, const dds::SampleMeta&) {
+              const std::lock_guard lock(mutex_);
+              commands_.push_back({c.header().seq(), c.header().source().c_str(), c.grasp_type(),
+                                   c.progress(),
+                                   std::vector<double>(c.joints().begin(), c.joints().end())});
+            }) {}
 
   /// config/hands/adapt_dynamixel.yaml with the reply timeout of a pty under load (the
   /// SIMULATED chain is a thread of another process; a real servo answers in microseconds).
@@ -82,13 +82,14 @@ class DynamixelWaypoints : public ::testing::Test {
   /// The SIMULATED chain and the hand server on it, the hand measured.
   void start_hand() {
     const std::string link = temp_path("adapt-tty");
-    chain_.emplace("teleop-dynamixel-sim", std::vector<std::string>{"--hand", profile_file(),
-                                                                    "--link", link});
+    chain_.emplace("teleop-dynamixel-sim",
+                   std::vector<std::string>{"--hand", profile_file(), "--link", link});
     ASSERT_TRUE(eventually(
         [&] { return chain_->stderr_text().find("SIMULATED 12") != std::string::npos; }, 10s))
         << chain_->stderr_text();
     server_.emplace("teleop-hand-server", with({"--hand", profile_file(), "--device", link}));
-    ASSERT_TRUE(eventually([&] { return last_state() && last_state()->joints().size() == 12; }, 20s))
+    ASSERT_TRUE(
+        eventually([&] { return last_state() && last_state()->joints().size() == 12; }, 20s))
         << server_->stderr_text();
   }
   std::optional<HandState> last_state() {
@@ -188,7 +189,8 @@ TEST_F(DynamixelWaypoints, RecordsTheWaypointsOnTheChainAndTheGestureMappingPlay
   ASSERT_EQ(expected.missing(), "");
   const std::size_t at = tool.mark();
   both("s");
-  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at)) << tool.output().substr(at);
+  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at))
+      << tool.output().substr(at);
   both("q");
   ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
   ASSERT_EQ(config::load_waypoints_file(out), expected.table());
@@ -226,7 +228,8 @@ TEST_F(DynamixelWaypoints, RecordsTheWaypointsOnTheChainAndTheGestureMappingPlay
     mapped[c.seq] = c.joints;
   }
   ASSERT_GT(mapped.size(), 200u) << "mapper commands seen (4 s at 100 Hz)";
-  EXPECT_EQ(differing, mapped.size()) << "commands that would be the same with the paper's waypoints";
+  EXPECT_EQ(differing, mapped.size())
+      << "commands that would be the same with the paper's waypoints";
   // And the servos followed: states applying the mapper's commands, the hand closing.
   std::size_t applied = 0;
   double most_closed = 0.0;
@@ -249,7 +252,8 @@ TEST_F(DynamixelWaypoints, TheShippedWaypointsAreWhatTheToolRecordsOnTheChain) {
   tool.type(every_waypoint("lc"));
   const std::size_t at = tool.mark();
   tool.type("s");
-  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at)) << tool.output().substr(at);
+  ASSERT_TRUE(tool.wait_for("written " + out + " (18 waypoints)", 5s, at))
+      << tool.output().substr(at);
   tool.type("q");
   ASSERT_EQ(tool.wait(scaled(5s)), 0) << tool.stderr_text();
   const std::string shipped = source_dir() + "/config/hands/adapt_dynamixel_waypoints.yaml";
@@ -257,7 +261,8 @@ TEST_F(DynamixelWaypoints, TheShippedWaypointsAreWhatTheToolRecordsOnTheChain) {
   // A mapping config that names the shipped file loads it.
   const std::string mapping = temp_path("mapping.yaml");
   std::ofstream(mapping) << "gesture:\n  model: " << source_dir()
-                         << "/config/models/gesture_manus.model\n  waypoints_file: " << shipped << "\n";
+                         << "/config/models/gesture_manus.model\n  waypoints_file: " << shipped
+                         << "\n";
   EXPECT_EQ(config::load_mapping_config(mapping).learned.waypoints,
             config::load_waypoints_file(shipped));
   stop_hand();

@@ -32,13 +32,13 @@ namespace {
 using namespace std::chrono_literals;
 using testing::eventually;
 
-const std::vector<std::string> kSah = {"thumb_base",       "thumb_abduction", "thumb_proximal",
-                                       "thumb_medium",     "index_abduction", "index_proximal",
-                                       "index_medium",     "middle_abduction", "middle_proximal",
-                                       "middle_medium",    "ring_abduction",  "ring_proximal",
-                                       "ring_medium"};
+const std::vector<std::string> kSah = {
+    "thumb_base",     "thumb_abduction", "thumb_proximal",   "thumb_medium",    "index_abduction",
+    "index_proximal", "index_medium",    "middle_abduction", "middle_proximal", "middle_medium",
+    "ring_abduction", "ring_proximal",   "ring_medium"};
 // Within the SAH's limits and not its safe pose (all 0): the server must start where the hand is.
-const std::vector<double> kStart = {0.3, 0.1, 0.4, 0.2, 0.05, 0.5, 0.3, -0.05, 0.6, 0.2, 0.0, 0.7, 0.1};
+const std::vector<double> kStart = {0.3,   0.1, 0.4, 0.2, 0.05, 0.5, 0.3,
+                                    -0.05, 0.6, 0.2, 0.0, 0.7,  0.1};
 const std::vector<std::string> kFr3 = {"fr3_joint1", "fr3_joint2", "fr3_joint3", "fr3_joint4",
                                        "fr3_joint5", "fr3_joint6", "fr3_joint7"};
 
@@ -157,8 +157,7 @@ TEST_F(HandServerRos2Control, StartsAtTheMeasuredPoseFollowsCommandsAndFaultsOnS
   start_server(profile());
   ASSERT_TRUE(eventually([&] { return last().has_value() && writer_.matched() >= 1; }, 20s))
       << server_->stderr_text();
-  EXPECT_TRUE(near(joints_of(*last()), kStart, 1e-4))
-      << "the state is the node's measured hand";
+  EXPECT_TRUE(near(joints_of(*last()), kStart, 1e-4)) << "the state is the node's measured hand";
   EXPECT_EQ(last()->status(), HAND_NO_COMMAND);
   // The first command the controller took is the measured pose.
   ASSERT_TRUE(eventually([&] { return !sim.commands().empty(); }, 10s));
@@ -167,13 +166,13 @@ TEST_F(HandServerRos2Control, StartsAtTheMeasuredPoseFollowsCommandsAndFaultsOnS
   EXPECT_TRUE(near(sim.commands().front().command, kStart, 1e-5));
 
   // A target within the limits: the SIMULATED hand joints get there, the state shows them.
-  const std::vector<double> target = {1.0, -0.2, 1.2, 0.8, 0.2, 1.0, 0.9, 0.1, 1.1, 0.7, -0.1, 0.4, 1.3};
+  const std::vector<double> target = {1.0, -0.2, 1.2, 0.8,  0.2, 1.0, 0.9,
+                                      0.1, 1.1,  0.7, -0.1, 0.4, 1.3};
   ASSERT_TRUE(eventually(
       [&] {
         send(5, target);
         const auto s = last();
-        return s && s->status() == HAND_OK &&
-               near(joints_of(*s), target, 2e-3);
+        return s && s->status() == HAND_OK && near(joints_of(*s), target, 2e-3);
       },
       20s))
       << server_->stderr_text();
@@ -215,8 +214,7 @@ TEST_F(HandServerRos2Control, DrivesAJointTrajectoryController) {
       [&] {
         send(5, target);
         const auto s = last();
-        return s && s->status() == HAND_OK &&
-               near(joints_of(*s), target, 2e-3);
+        return s && s->status() == HAND_OK && near(joints_of(*s), target, 2e-3);
       },
       20s))
       << server_->stderr_text();
@@ -256,7 +254,8 @@ TEST_F(HandServerRos2Control, DropsAndCountsNaNPositionsAndReportsASecondPublish
   // The exit line counts the dropped states.
   std::smatch m;
   const std::string log = server_->stderr_text();
-  ASSERT_TRUE(std::regex_search(log, m, std::regex(R"(\((\d+) with a NaN or infinite value dropped)")))
+  ASSERT_TRUE(
+      std::regex_search(log, m, std::regex(R"(\((\d+) with a NaN or infinite value dropped)")))
       << log;
   EXPECT_GT(std::stoul(m[1]), 10u) << m[0];
 }

@@ -26,7 +26,8 @@ class OtherPublisher {
     participant_ = f->create_participant(static_cast<fdds::DomainId_t>(domain), qos);
     fdds::TypeSupport type(new std_msgs::msg::dds_::Float64MultiArray_PubSubType());
     type.register_type(participant_);
-    fdds::Topic* t = participant_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    fdds::Topic* t =
+        participant_->create_topic(topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     fdds::Publisher* p = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::DataWriterQos wqos = p->get_default_datawriter_qos();
     wqos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -37,7 +38,8 @@ class OtherPublisher {
   void remove() {
     if (participant_ == nullptr) return;
     participant_->delete_contained_entities();
-    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(
+        participant_);
     participant_ = nullptr;
   }
   bool ok() const { return writer_ != nullptr; }

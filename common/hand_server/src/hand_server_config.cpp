@@ -77,8 +77,7 @@ HandServerConfig load_hand_server_config(const std::string& path, const HandProf
   root.get<double>("apply_timeout_ms", c.apply_timeout_ms, config::in_range(1.0, 60000.0));
   std::string recovery = "auto";
   root.get<std::string>("bus_off_recovery", recovery, config::one_of({"auto", "manual"}));
-  k.bus_off_recovery =
-      recovery == "auto" ? BusOffRecovery::kAuto : BusOffRecovery::kManual;
+  k.bus_off_recovery = recovery == "auto" ? BusOffRecovery::kAuto : BusOffRecovery::kManual;
   root.get<double>("bus_off_retry_ms", k.bus_off_retry_ms, config::in_range(10.0, 600000.0));
   root.get<double>("speed_limit_max_interval_ms", c.speed_limit_max_interval_ms,
                    config::in_range(1.0, 1000.0));

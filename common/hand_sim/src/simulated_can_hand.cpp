@@ -78,9 +78,8 @@ void SimulatedCanHand::tick(std::int64_t now) {
   }
   if (now >= next_heartbeat_ns_) {
     if (!faults_.stop_heartbeat_after_s || elapsed_s(now) < *faults_.stop_heartbeat_after_s) {
-      const can::HandCondition condition = error_ == can::HandError::kFrozen
-                                               ? can::HandCondition::kFault
-                                               : can::HandCondition::kOk;
+      const can::HandCondition condition =
+          error_ == can::HandError::kFrozen ? can::HandCondition::kFault : can::HandCondition::kOk;
       can::Heartbeat hb{heartbeat_counter_++, static_cast<std::uint8_t>(condition),
                         static_cast<std::uint8_t>(error_)};
       if (faults_.announce_profile) {

@@ -64,14 +64,14 @@ TEST(HandServerConfig, TheRadKeysOverrideAnSahsLimitsAndSafePose) {
 
 TEST(HandServerConfig, EveryRefusalNamesTheKeyAndWhatWasExpected) {
   EXPECT_NE(refusal("y_min_rad: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n", adapt_profile())
-                .find("y_min_rad: got a value in rad, expected no rad key for hand profile 'adapt' (motor units)"),
+                .find("y_min_rad: got a value in rad, expected no rad key for hand profile 'adapt' "
+                      "(motor units)"),
             std::string::npos)
       << refusal("y_min_rad: [0]\n", adapt_profile());
   EXPECT_NE(refusal("y_min_rad: [2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n").find("y_min_rad[0]"),
             std::string::npos)
       << refusal("y_min_rad: [2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
-  const std::string outside =
-      refusal("safe_pose_rad: [2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
+  const std::string outside = refusal("safe_pose_rad: [2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]\n");
   EXPECT_NE(outside.find("safe_pose_rad[0]"), std::string::npos) << outside;
   EXPECT_NE(outside.find("(thumb_base)"), std::string::npos) << outside;
   const std::string unknown = refusal("command_timeout: 200\n");

@@ -52,9 +52,10 @@ class SimulatedCanHandTest : public ::testing::Test {
     config_.time_constant_ms = 0.0;  // joints follow at their speed limit only
     hand_.emplace(config_, faults_, bus_);
     hand_->start(now_);
-    hand_->set_applied_observer([this](std::uint8_t seq, std::span<const double> v, std::int64_t t) {
-      applied_.push_back({seq, std::vector<double>(v.begin(), v.end()), t});
-    });
+    hand_->set_applied_observer(
+        [this](std::uint8_t seq, std::span<const double> v, std::int64_t t) {
+          applied_.push_back({seq, std::vector<double>(v.begin(), v.end()), t});
+        });
   }
   void reset(const HandSimFaults& faults) {
     faults_ = faults;
@@ -122,7 +123,7 @@ TEST_F(SimulatedCanHandTest, AppliesACompleteVectorAndAnswersWithItsState) {
 TEST_F(SimulatedCanHandTest, RefusesAStaleSequenceNumberAndAValueOutOfRange) {
   host_heartbeat();
   command(10, all(0.2));
-  command(9, all(0.4));  // older
+  command(9, all(0.4));   // older
   command(10, all(0.4));  // the same
   EXPECT_EQ(hand_->counters().refused_stale, 2u);
   EXPECT_EQ(hand_->error(), can::HandError::kStaleSequence);
@@ -162,7 +163,7 @@ TEST_F(SimulatedCanHandTest, TakesANewHostSessionsNumbersAfresh) {
   command(3, all(0.3));  // seq_newer(3, 200) holds by wrap-around; 150 would not
   command(150, all(0.4));
   EXPECT_EQ(hand_->counters().refused_stale, 1u);
-  host_heartbeat(8);      // a new host
+  host_heartbeat(8);       // a new host
   command(150, all(0.4));  // any number is the first of its session
   EXPECT_EQ(hand_->counters().applied, 3u);
 }

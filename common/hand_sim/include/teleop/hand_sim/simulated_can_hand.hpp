@@ -38,11 +38,11 @@ struct HandSimConfig {
   double range_tolerance = 0.01;    // profile units: setpoints this far beyond a range are clamped
   std::optional<double> max_speed;  // units/s, every joint; default: the profile's
   std::optional<double> time_constant_ms;  // the joints' lag, ms; default: the profile's
-  double state_period_ms = 10.0;       // state frames when no command arrives, ms
-  double min_state_period_ms = 0.0;    // at most one state per this, ms; 0: one per command
-                                       // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
-  double heartbeat_period_ms = 100.0;  // hand heartbeat period, ms
-  double host_timeout_ms = 500.0;      // no host heartbeat for this long: hold
+  double state_period_ms = 10.0;           // state frames when no command arrives, ms
+  double min_state_period_ms = 0.0;        // at most one state per this, ms; 0: one per command
+                                           // (2 keeps a 1 Mbit/s bus below 80 % at 1 kHz)
+  double heartbeat_period_ms = 100.0;      // hand heartbeat period, ms
+  double host_timeout_ms = 500.0;          // no host heartbeat for this long: hold
   can::BusConfig can;
 };
 
@@ -54,10 +54,10 @@ HandSimConfig load_hand_sim_config(const std::string& path, const hand::HandProf
 /// Fault injection, for the tests of the host's fail-safe behaviour (teleop-hand-sim's flags).
 struct HandSimFaults {
   std::optional<double> stop_heartbeat_after_s;  // no heartbeat from S s after start()
-  int drop_frames = 0;           // ignore this many setpoint frames ...
-  int drop_after_commands = 0;   // ... once this many commands were applied
-  std::optional<double> bus_off_at_s;  // a simulated bus-off error frame at S s (udp bus only)
-  double bus_off_for_s = 0.5;          // ... and "controller restarted" this much later
+  int drop_frames = 0;                           // ignore this many setpoint frames ...
+  int drop_after_commands = 0;                   // ... once this many commands were applied
+  std::optional<double> bus_off_at_s;    // a simulated bus-off error frame at S s (udp bus only)
+  double bus_off_for_s = 0.5;            // ... and "controller restarted" this much later
   std::optional<double> freeze_after_s;  // from S s on the joints stop following (kFrozen)
   bool announce_profile = true;  // false: the 3-byte heartbeat of a hand that predates profiles
 };
