@@ -22,6 +22,12 @@
 # joints commanded vs measured), with their data (latency_histogram.dat, trace.csv).
 # --secure: DDS Security on every participant (certificates made in BUILD_DIR/security, or
 # --security-dir, if absent; docs/security.md); the summary says whether the run was secured.
+# Refused at once, exit 2, one line, nothing started: a bad value (--duration outside
+# (0, 3600] s, --domain outside [0, 232], a missing value, an unknown option), and a mapping
+# that does not fit the hand or the glove (paper 1's mappings make the SAH's 13 joints from a
+# CyberGlove's raw counts, paper 2's the ADAPT's 12 motors from 20 joint angles).
+# A failed run's first and last lines name the component and its reason, read from that
+# component's log ("demo: FAILED: mapper: ...: not a raw CyberGlove (20 values) ...").
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 
@@ -44,15 +50,23 @@ security_dir=""
 glove_args=()
 tracker_args=()
 http=""
-usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
+refuse() { echo "demo: $*" >&2; exit 2; }  # a bad option: one line, exit 2, nothing started
 while [ $# -gt 0 ]; do
   case "$1" in
+    --duration|--qos|--mapping|--hand|--arm|--glove-config|--domain|--build-dir|--report|\
+    --calibration|--record|--security-dir|--glove-args|--http|--tracker-args)
+      [ $# -ge 2 ] || refuse "option $1 needs a value (deploy/demo.sh --help)" ;;
+  esac
+  case "$1" in
     --duration) duration="$2"; shift 2 ;;
-    --qos) qos="$(realpath "$2")"; shift 2 ;;
+    --qos) [ -f "$2" ] || refuse "--qos '$2': no such file"
+           qos="$(realpath "$2")"; shift 2 ;;
     --mapping) mapping="$2"; shift 2 ;;
     --hand) hand="$2"; shift 2 ;;
     --arm) arm="$2"; shift 2 ;;
-    --glove-config) glove_config="$(realpath "$2")"; shift 2 ;;
+    --glove-config) [ -f "$2" ] || refuse "--glove-config '$2': no such file"
+                    glove_config="$(realpath "$2")"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --build-dir) build_dir="$(realpath -m "$2")"; shift 2 ;;
     --report) report="$(realpath -m "$2")"; shift 2 ;;
@@ -70,16 +84,59 @@ while [ $# -gt 0 ]; do
   esac
 done
 
-[ -f "$TELEOP_ROOT/config/arm/$arm.yaml" ] ||
-  { echo "demo: --arm '$arm': expected fr3 or tx90 (config/arm/*.yaml)" >&2; exit 2; }
+# Every value is checked before anything is installed, built or started.
+[[ "$duration" =~ ^[0-9]+([.][0-9]+)?$ ]] && [ "$(awk -v d="$duration" 'BEGIN { print (d > 0 && d <= 3600) }')" = 1 ] ||
+  refuse "--duration '$duration': expected seconds in (0, 3600], e.g. 12"
+[[ "$domain" =~ ^[0-9]+$ ]] && [ "$domain" -le 232 ] || refuse "--domain '$domain': expected an integer in [0, 232]"
+[ -z "$http" ] || { [[ "$http" =~ ^[0-9]+$ ]] && [ "$http" -ge 1 ] && [ "$http" -le 65535 ]; } ||
+  refuse "--http '$http': expected a TCP port in [1, 65535]"
+case "$mapping" in
+  joint|fuzzy|hybrid|gesture|direct) ;;
+  *) refuse "--mapping '$mapping': expected joint, fuzzy, hybrid (paper 1), gesture or direct (paper 2)" ;;
+esac
+[ -f "$TELEOP_ROOT/config/arm/$arm.yaml" ] || refuse "--arm '$arm': expected fr3 or tx90 (config/arm/*.yaml)"
 # The hand follows the mapping: paper 2's mappings command an ADAPT's 12 motors.
 if [ -z "$hand" ]; then
   case "$mapping" in gesture|direct) hand=adapt ;; *) hand=sah ;; esac
 fi
 case "$hand" in
-  sah|adapt) ;;
-  *) [ -f "$hand" ] || { echo "demo: --hand '$hand': expected sah, adapt or a hand profile file (config/hands/*.yaml)" >&2; exit 2; }
-     hand="$(realpath "$hand")" ;;
+  sah|adapt) hand_file="$TELEOP_ROOT/config/hands/$hand.yaml" ;;  # the built-in profiles' values
+  *) [ -f "$hand" ] || refuse "--hand '$hand': expected sah, adapt or a hand profile file (config/hands/*.yaml)"
+     hand="$(realpath "$hand")"; hand_file="$hand" ;;
+esac
+# The mapping and the hand must fit: the commands the mapping makes (joint count, units,
+# modes) are the ones the hand's profile takes, or the hand server refuses every one.
+read -r hand_name hand_joints hand_units hand_modes hand_backend < <(teleop_demo_profile "$hand_file")
+read -r map_joints map_units map_modes < <(teleop_demo_mapping_takes "$mapping")
+fits=1
+[ "$hand_joints" = "$map_joints" ] && [ "$hand_units" = "$map_units" ] || fits=0
+for m in ${map_modes//|/ }; do [[ "|$hand_modes|" == *"|$m|"* ]] || fits=0; done
+if [ "$fits" = 0 ]; then
+  case "$mapping" in
+    joint|fuzzy|hybrid) instead="--hand sah (or --mapping gesture or direct for a 12-motor ADAPT hand)" ;;
+    *) instead="--hand adapt or --hand config/hands/adapt_dynamixel.yaml (or --mapping hybrid for the SAH)" ;;
+  esac
+  unit_words() { [ "$1" = motor ] && echo "motor units (0..1)" || echo "$1"; }
+  refuse "--mapping $mapping and --hand $hand do not fit: the $mapping mapping makes $map_joints values in $(unit_words "$map_units") (modes $map_modes), and hand '$hand_name' takes $hand_joints in $(unit_words "$hand_units") (modes $hand_modes; docs/hands.md); pass $instead"
+fi
+# The glove and the mapping must fit: paper 1's mappings take a CyberGlove's raw counts
+# (the synthetic cyberglove operator, --device), paper 2's the 20 joint angles (the gesture
+# operator); glove datagrams carry their model in each datagram (docs/glove-udp.md).
+glove_kind=""
+for ((i = 0; i < ${#glove_args[@]}; i++)); do
+  case "${glove_args[$i]}" in
+    --device) glove_kind="a CyberGlove (--device), raw counts" ;;
+    --operator) case "${glove_args[$((i + 1))]:-}" in
+                  gesture) glove_kind="the gesture operator (--operator gesture), 20 joint angles" ;;
+                  cyberglove) glove_kind="the cyberglove operator (--operator cyberglove), raw counts" ;;
+                esac ;;
+  esac
+done
+case "$mapping:$glove_kind" in
+  joint:*angles*|fuzzy:*angles*|hybrid:*angles*)
+    refuse "--glove-args: $glove_kind do not fit --mapping $mapping, which takes a CyberGlove's raw counts; pass --mapping gesture or direct (paper 2, 20 joint angles), or drop --operator gesture" ;;
+  gesture:*counts*|direct:*counts*)
+    refuse "--glove-args: $glove_kind do not fit --mapping $mapping, which takes 20 joint angles (paper 2); pass --mapping hybrid, joint or fuzzy (paper 1), or a glove of 20 angles (--port, glove datagrams of model 1)" ;;
 esac
 if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh" --runtime; fi
 if [ "$build" = 1 ]; then
@@ -149,12 +206,17 @@ stop_all() {
   for name in "${!pids[@]}"; do kill -TERM "${pids[$name]}" 2>/dev/null || true; done
 }
 trap 'stop_all' EXIT
+# A failure's headline names the component and its reason, read from that component's log
+# (teleop_demo_cause): first, then the log's tail, and again as the last line.
 check_alive() {
   for name in "${!pids[@]}"; do
     if ! kill -0 "${pids[$name]}" 2>/dev/null; then
       wait "${pids[$name]}" && rc=0 || rc=$?
-      echo "demo: FAILED: $name exited early with code $rc; its log ($run_dir/$name.log):" >&2
+      cause="$(teleop_demo_cause "$run_dir" "$name" "$rc")"
+      echo "demo: FAILED: $cause" >&2
+      echo "demo: $name exited early with code $rc; its log ($run_dir/$name.log):" >&2
       tail -n 20 "$run_dir/$name.log" >&2
+      echo "demo: FAILED: $cause (logs: $run_dir)" >&2
       exit 1
     fi
   done
@@ -191,7 +253,8 @@ while kill -0 "${pids[glove]}" 2>/dev/null || kill -0 "${pids[tracker]}" 2>/dev/
     case "$name" in glove|tracker) continue ;; esac
     kill -0 "${pids[$name]}" 2>/dev/null || check_alive
   done
-  [ "$(date +%s)" -lt "$deadline" ] || { echo "demo: FAILED: the operator did not finish" >&2; exit 1; }
+  [ "$(date +%s)" -lt "$deadline" ] ||
+    { echo "demo: FAILED: glove and tracker: the operator did not finish within ${duration} s + 30 s (logs: $run_dir)" >&2; exit 1; }
   sleep 0.2
 done
 # Let the last commands reach the hand and the arm: 0.5 s, plus any delay the QoS injects.
@@ -203,13 +266,17 @@ fi
 sleep "$(echo "0.5 + ${injected_ms:-0} / 1000" | bc -l)"
 
 failed=0
-for name in glove tracker mapper arm-server hand-server hand-sim monitor record; do
+cause=""
+for name in glove tracker mapper arm-server hand-server hand-sim dynamixel-sim ros2-control-hand ros2-control-arm monitor record; do
   [ -n "${pids[$name]:-}" ] || continue
   kill -TERM "${pids[$name]}" 2>/dev/null || true
   if wait "${pids[$name]}"; then rc=0; else rc=$?; fi
   unset "pids[$name]"
   if [ "$rc" -ne 0 ]; then
-    echo "demo: FAILED: $name exited with code $rc; its log ($run_dir/$name.log):" >&2
+    # The first failure in pipeline order is the headline; the monitor's "no flow" (exit 3)
+    # is traced to the component whose topic did not flow.
+    [ -n "$cause" ] || { cause="$(teleop_demo_cause "$run_dir" "$name" "$rc")"; echo "demo: FAILED: $cause" >&2; }
+    echo "demo: $name exited with code $rc; its log ($run_dir/$name.log):" >&2
     tail -n 20 "$run_dir/$name.log" >&2
     failed=1
   fi
@@ -236,7 +303,7 @@ for server in hand-server arm-server; do
   # Exclusive ownership of the command topics (docs/qos.md): whom the server obeyed, and
   # whether any other command writer was matched (and so ignored) or took over.
   log="$run_dir/$server.log"
-  followed=$(grep -oE 'following writer [^ ]+ \(source [^)]*\)' "$log" | head -n 1)
+  followed=$(grep -oE 'following writer [^ ]+ \(source [^)]*\)' "$log" | head -n 1 || true)
   others=$(grep -c 'command: [0-9]* writers matched' "$log" || true)
   handovers=$(grep -c 'command: hand-over #' "$log" || true)
   if [ "${others:-0}" -eq 0 ] && [ "${handovers:-0}" -eq 0 ]; then
@@ -258,5 +325,5 @@ else
   echo "plots: skipped: no report or no trace from the monitor"
 fi
 echo "logs:   $run_dir"
-if [ "$failed" -ne 0 ]; then echo "demo: FAILED" >&2; exit 1; fi
+if [ "$failed" -ne 0 ]; then echo "demo: FAILED: $cause" >&2; exit 1; fi
 echo "demo: OK"

@@ -350,3 +350,77 @@ teleop_role() {
   if [ "$failed" -ne 0 ]; then echo "$tag: FAILED; logs in $log_dir" >&2; return 1; fi
   echo "$tag: stopped cleanly; logs in $log_dir"
 }
+
+# --- deploy/demo.sh ------------------------------------------------------------------------
+# teleop_demo_profile FILE: one line "NAME COUNT UNITS MODES BACKEND" of a hand profile file
+# (docs/hands.md): its name, joint count, units, modes joined by '|' and its hardware
+# backend (can when it has no hardware: section). Reads the profile's plain layout (one key a
+# line, a list in [ ] possibly over lines); the hand server reads it properly at start.
+teleop_demo_profile() {
+  awk '
+    { sub(/#.*/, "") }
+    collecting { list = list " " $0; if ($0 ~ /\]/) collecting = 0; next }
+    /^[a-z_]+:/ {
+      key = $1; sub(/:$/, "", key); val = $0; sub(/^[a-z_]+:[ \t]*/, "", val); sub(/[ \t]+$/, "", val)
+      section = key
+      if (key == "joints") { list = val; collecting = (val ~ /\[/ && val !~ /\]/) }
+      else top[key] = val
+      next
+    }
+    section == "hardware" && /^[ \t]+backend:/ { b = $0; sub(/^[ \t]+backend:[ \t]*/, "", b); backend = b }
+    END {
+      gsub(/[\[\] \t]/, "", list); n = list == "" ? 0 : split(list, j, ",")
+      m = top["modes"]; gsub(/[\[\] \t]/, "", m); gsub(/,/, "|", m)
+      gsub(/[ \t]/, "", backend)
+      printf "%s %d %s %s %s\n", top["name"], n, top["units"], m, backend == "" ? "can" : backend
+    }' "$1"
+}
+
+# teleop_demo_mapping_takes MAPPING: "COUNT UNITS MODES" of the hand commands MAPPING makes
+# (paper 1's: the SAH's 13 joints in rad; paper 2's: the ADAPT's 12 motors).
+teleop_demo_mapping_takes() {
+  case "$1" in
+    joint) echo "13 rad joint" ;;
+    fuzzy|hybrid) echo "13 rad joint|pose" ;;
+    gesture) echo "12 motor gesture" ;;
+    direct) echo "12 motor direct" ;;
+  esac
+}
+
+# teleop_demo_cause RUN_DIR NAME RC: one line "COMPONENT: REASON" naming why the demo failed,
+# from the logs in RUN_DIR, when NAME exited with code RC. The monitor's exit 3 (a topic that
+# did not flow) is traced to the component that publishes the topic, and its reason read from
+# that component's log: the first error, else the last refusal (samples or commands it
+# rejected), else the first warning.
+teleop_demo_cause() {
+  local dir="$1" name="$2" rc="$3" topic="" who line="" totals=""
+  local -a chain=("$name")
+  if [ "$name" = monitor ] && [ "$rc" = 3 ]; then
+    topic=$(grep -o 'no samples with latency on [^ ]*' "$dir/monitor.log" | head -n 1 | sed 's/.* on //')
+    case "$topic" in  # the topic's publisher, then what feeds it
+      teleop/glove) chain=(glove) ;;
+      teleop/wrist) chain=(tracker) ;;
+      teleop/hand/command) chain=(mapper glove) ;;
+      teleop/arm/command) chain=(mapper tracker) ;;
+      teleop/hand/state) chain=(hand-server hand-sim mapper) ;;
+      teleop/arm/state) chain=(arm-server ros2-control-sim mapper) ;;
+    esac
+  fi
+  for who in "${chain[@]}"; do
+    local log="$dir/$who.log"
+    [ -f "$log" ] || continue
+    line=$(grep -m 1 '\] error: ' "$log" | sed 's/^\[[^]]*\] error: //' || true)
+    [ -n "$line" ] || line=$(grep -E '\] warning: .*(rejected|refused)' "$log" | tail -n 1 | sed 's/^\[[^]]*\] warning: //' || true)
+    [ -n "$line" ] || line=$(grep -m 1 '\] warning: ' "$log" | sed 's/^\[[^]]*\] warning: //' || true)
+    [ -n "$line" ] && break
+  done
+  [ -n "$line" ] || { who="${chain[0]}"; line="exited with code $rc; its log names no error"; }
+  # The component's own totals, when it says how much it refused.
+  case "$who" in
+    mapper) totals=$(grep -o 'mapped [0-9]* glove samples.*rejected [0-9]* glove and [0-9]* wrist samples' "$dir/$who.log" | tail -n 1 |
+                     sed -E 's/^mapped ([0-9]+) glove samples.* and ([0-9]+) wrist samples; rejected ([0-9]+) glove and ([0-9]+) wrist samples/mapped \1 glove and \2 wrist samples, rejected \3 glove and \4 wrist samples/' || true) ;;
+    hand-server) totals=$(grep -oE 'sent [0-9]+ commands \([0-9]+ rejected' "$dir/$who.log" | tail -n 1 | sed 's/ (/, /' || true) ;;
+    arm-server) totals=$(grep -oE 'received [0-9]+ commands \([0-9]+ refused\)' "$dir/$who.log" | tail -n 1 | tr -d '()' || true) ;;
+  esac
+  echo "$who: ${totals:+$totals; }$line${topic:+ (so nothing with latency on $topic)}"
+}

@@ -4,7 +4,11 @@
 // (valid PNGs, drawn from the run's own report and trace); with paper 2's gesture mapping on
 // the ADAPT hand too.
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -202,6 +206,101 @@ TEST(Demo, RefusesAnUnknownOption) {
   Process demo(source_dir() + "/deploy/demo.sh", {"--no-setup", "--frobnicate"});
   EXPECT_EQ(demo.wait(10s), 2);
   EXPECT_NE(demo.stderr_text().find("unknown option '--frobnicate'"), std::string::npos);
+}
+
+/// The demo with `args`, refused: exit 2 within 10 s (a run takes its --duration and more),
+/// its first stderr line holding each of `expected`, and nothing made in its build folder.
+void expect_refused(const std::vector<std::string>& args, const std::vector<std::string>& expected) {
+  const std::string build = temp_path("refused-build");
+  std::vector<std::string> all{"--no-setup", "--no-build", "--build-dir", build};
+  all.insert(all.end(), args.begin(), args.end());
+  Process demo(source_dir() + "/deploy/demo.sh", all);
+  std::string what;
+  for (const auto& a : args) what += a + " ";
+  EXPECT_EQ(demo.wait(10s), 2) << what << "\n" << demo.stderr_text();
+  const std::vector<std::string> lines = lines_of(demo.stderr_text());
+  ASSERT_FALSE(lines.empty()) << what;
+  for (const auto& e : expected) EXPECT_NE(lines.front().find(e), std::string::npos) << what << "\n" << lines.front();
+  EXPECT_FALSE(std::filesystem::exists(build)) << what << ": something was made before the refusal";
+}
+
+TEST(Demo, RefusesBadValuesAtOnceNamingTheOptionAndWhatItTakes) {
+  // --duration 0 waited 32 s and then failed.
+  expect_refused({"--duration", "0"}, {"--duration '0': expected seconds in (0, 3600]"});
+  expect_refused({"--duration", "-1"}, {"--duration '-1'"});
+  expect_refused({"--duration", "ten"}, {"--duration 'ten'"});
+  expect_refused({"--duration", "1e3"}, {"--duration '1e3'"});
+  expect_refused({"--duration", "4000"}, {"--duration '4000'"});
+  expect_refused({"--domain", "3", "--duration"}, {"option --duration needs a value"});
+  expect_refused({"--mapping"}, {"option --mapping needs a value"});
+  expect_refused({"--domain", "300"}, {"--domain '300': expected an integer in [0, 232]"});
+  expect_refused({"--domain", "two"}, {"--domain 'two'"});
+  expect_refused({"--mapping", "gestures"}, {"--mapping 'gestures': expected joint, fuzzy, hybrid"});
+  expect_refused({"--arm", "ur5"}, {"--arm 'ur5': expected fr3 or tx90"});
+  expect_refused({"--hand", "leap"}, {"--hand 'leap': expected sah, adapt or a hand profile file"});
+  expect_refused({"--http", "80a"}, {"--http '80a': expected a TCP port"});
+  expect_refused({"--qos", "/nonexistent/qos.xml"}, {"--qos '/nonexistent/qos.xml': no such file"});
+  expect_refused({"--frobnicate"}, {"unknown option '--frobnicate'"});
+}
+
+TEST(Demo, RefusesAMappingAndAHandOrAGloveThatDoNotFitBeforeAnythingStarts) {
+  // Paper 1's default mapping on paper 2's hand: every command was refused by the hand server,
+  // and the demo ended with "monitor exited with code 3".
+  expect_refused({"--arm", "tx90", "--hand", "adapt"},
+                 {"--mapping hybrid and --hand adapt do not fit", "13 values in rad",
+                  "hand 'adapt' takes 12 in motor units", "pass --hand sah"});
+  expect_refused({"--mapping", "gesture", "--hand", "sah"},
+                 {"--mapping gesture and --hand sah do not fit", "hand 'sah' takes 13 in rad",
+                  "pass --hand adapt"});
+  expect_refused({"--mapping", "direct", "--hand", source_dir() + "/config/hands/leap.yaml"},
+                 {"--mapping direct and --hand", "hand 'leap' takes 16 in rad"});
+  expect_refused({"--glove-args", "--operator gesture"},
+                 {"the gesture operator (--operator gesture), 20 joint angles do not fit --mapping hybrid",
+                  "pass --mapping gesture or direct"});
+  expect_refused({"--mapping", "gesture", "--glove-args", "--device /dev/ttyUSB0"},
+                 {"a CyberGlove (--device), raw counts do not fit --mapping gesture"});
+}
+
+/// A UDP port on loopback that was free a moment ago (bound, then released).
+int free_udp_port() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t n = sizeof a;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n) != 0) {
+    ADD_FAILURE() << "no UDP port";
+  }
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+TEST(Demo, WhenTheMapperRefusesTheGlovesSamplesTheHeadlineNamesTheMapperAndItsReason) {
+  // Glove datagrams of 20 joint angles (the documented sender's model 1) into paper 1's
+  // default hybrid mapping, which takes a raw CyberGlove: the mapper refuses every sample, no
+  // hand command flows, and the monitor exits 3. The headline (the first and the last line)
+  // names the mapper and its reason, as its log gives it, not the monitor.
+  TestDomain domain;
+  const int port = free_udp_port();
+  Process sender("/usr/bin/python3", {source_dir() + "/docs/examples/glove_udp_sender.py", "--port",
+                                      std::to_string(port), "--seconds", "120"});
+  Process demo(source_dir() + "/deploy/demo.sh",
+               {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..",
+                "--duration", "3", "--domain", domain.str(), "--glove-args",
+                "--port " + std::to_string(port)});
+  const auto code = demo.wait(60s);
+  sender.stop(5s);
+  ASSERT_TRUE(code.has_value()) << "the demo did not finish";
+  EXPECT_EQ(*code, 1) << demo.stdout_text() << demo.stderr_text();
+  const std::vector<std::string> lines = lines_of(demo.stderr_text());
+  ASSERT_FALSE(lines.empty());
+  for (const std::string& line : {lines.front(), lines.back()}) {
+    EXPECT_EQ(line.rfind("demo: FAILED: mapper: ", 0), 0u) << demo.stderr_text();
+    EXPECT_NE(line.find("not a raw CyberGlove (20 values)"), std::string::npos) << line;
+    EXPECT_NE(line.find("nothing with latency on teleop/hand/command"), std::string::npos) << line;
+  }
+  EXPECT_NE(lines.front().find("mapped 0 glove"), std::string::npos) << lines.front();
 }
 
 }  // namespace
