@@ -5,6 +5,8 @@
 #                  [--calibration FILE|USER] [--record DIR] [--build-dir DIR] [--report FILE]
 #                  [--no-setup] [--no-build] [--secure [--security-dir DIR]]
 #                  [--glove-args "ARGS"] [--tracker-args "ARGS"] [--http PORT]
+#                  [--hand-hardware can|dynamixel|ros2_control] [--hand-device PATH]
+#                  [--arm-hardware simulated|ros2_control]
 # Installs what is missing (Debian packages), builds, starts the simulated hand and arm,
 # the servers, the mapper and the synthetic operator (glove + tracker), stops them all
 # cleanly, fails loudly if any died, and prints what flowed and how late. The hand (server
@@ -22,6 +24,14 @@
 # joints commanded vs measured), with their data (latency_histogram.dat, trace.csv).
 # --secure: DDS Security on every participant (certificates made in BUILD_DIR/security, or
 # --security-dir, if absent; docs/security.md); the summary says whether the run was secured.
+# --hand-hardware can|dynamixel|ros2_control, --arm-hardware simulated|ros2_control: the
+# backend (docs/hardware.md), each against a SIMULATED stand-in the demo starts: the CAN hand
+# (teleop-hand-sim; the default for sah and adapt), a Dynamixel chain on a pseudo-terminal
+# (teleop-dynamixel-sim; the default for config/hands/adapt_dynamixel.yaml, and alone it means
+# that hand and paper 2's gesture mapping; --hand-device PATH: the link it is served on,
+# default in the run's folder), a ros2_control node (teleop-ros2-control-sim: a forward
+# position controller over the hand profile's or the arm's joints); the arm's simulated joints
+# by default. A backend that does not fit the hand is refused.
 # Refused at once, exit 2, one line, nothing started: a bad value (--duration outside
 # (0, 3600] s, --domain outside [0, 232], a missing value, an unknown option), and a mapping
 # that does not fit the hand or the glove (paper 1's mappings make the SAH's 13 joints from a
@@ -50,19 +60,24 @@ security_dir=""
 glove_args=()
 tracker_args=()
 http=""
+mapping_given=0
+hand_hardware=""
+arm_hardware="simulated"
+hand_device=""
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 refuse() { echo "demo: $*" >&2; exit 2; }  # a bad option: one line, exit 2, nothing started
 while [ $# -gt 0 ]; do
   case "$1" in
     --duration|--qos|--mapping|--hand|--arm|--glove-config|--domain|--build-dir|--report|\
-    --calibration|--record|--security-dir|--glove-args|--http|--tracker-args)
+    --calibration|--record|--security-dir|--glove-args|--http|--tracker-args|\
+    --hand-hardware|--arm-hardware|--hand-device)
       [ $# -ge 2 ] || refuse "option $1 needs a value (deploy/demo.sh --help)" ;;
   esac
   case "$1" in
     --duration) duration="$2"; shift 2 ;;
     --qos) [ -f "$2" ] || refuse "--qos '$2': no such file"
            qos="$(realpath "$2")"; shift 2 ;;
-    --mapping) mapping="$2"; shift 2 ;;
+    --mapping) mapping="$2"; mapping_given=1; shift 2 ;;
     --hand) hand="$2"; shift 2 ;;
     --arm) arm="$2"; shift 2 ;;
     --glove-config) [ -f "$2" ] || refuse "--glove-config '$2': no such file"
@@ -79,6 +94,9 @@ while [ $# -gt 0 ]; do
     --glove-args) read -r -a glove_args <<<"$2"; shift 2 ;;
     --http) http="$2"; shift 2 ;;
     --tracker-args) read -r -a tracker_args <<<"$2"; shift 2 ;;
+    --hand-hardware) hand_hardware="$2"; shift 2 ;;
+    --arm-hardware) arm_hardware="$2"; shift 2 ;;
+    --hand-device) hand_device="$(realpath -m "$2")"; shift 2 ;;
     -h|--help) usage; exit 0 ;;
     *) echo "demo: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
@@ -95,7 +113,16 @@ case "$mapping" in
   *) refuse "--mapping '$mapping': expected joint, fuzzy, hybrid (paper 1), gesture or direct (paper 2)" ;;
 esac
 [ -f "$TELEOP_ROOT/config/arm/$arm.yaml" ] || refuse "--arm '$arm': expected fr3 or tx90 (config/arm/*.yaml)"
-# The hand follows the mapping: paper 2's mappings command an ADAPT's 12 motors.
+# The hand follows the mapping: paper 2's mappings command an ADAPT's 12 motors. With
+# --hand-hardware dynamixel it is the ADAPT-style servo hand, and the mapping paper 2's gesture
+# mapping unless given: no Dynamixel hand in config/hands/ takes paper 1's 13 SAH joints.
+if [ -z "$hand" ] && [ "$hand_hardware" = dynamixel ]; then
+  [ "$mapping_given" = 1 ] || mapping=gesture
+  case "$mapping" in
+    gesture|direct) hand="$TELEOP_ROOT/config/hands/adapt_dynamixel.yaml" ;;
+    *) refuse "--hand-hardware dynamixel and --mapping $mapping do not fit: no Dynamixel hand in config/hands/ takes paper 1's 13 SAH joints (leap.yaml has 16); pass --mapping gesture or direct (the ADAPT-style config/hands/adapt_dynamixel.yaml), or --hand-hardware can or ros2_control" ;;
+  esac
+fi
 if [ -z "$hand" ]; then
   case "$mapping" in gesture|direct) hand=adapt ;; *) hand=sah ;; esac
 fi
@@ -119,6 +146,28 @@ if [ "$fits" = 0 ]; then
   unit_words() { [ "$1" = motor ] && echo "motor units (0..1)" || echo "$1"; }
   refuse "--mapping $mapping and --hand $hand do not fit: the $mapping mapping makes $map_joints values in $(unit_words "$map_units") (modes $map_modes), and hand '$hand_name' takes $hand_joints in $(unit_words "$hand_units") (modes $hand_modes; docs/hands.md); pass $instead"
 fi
+# The hand's and the arm's hardware (docs/hardware.md), each a SIMULATED stand-in started
+# here: can (teleop-hand-sim), dynamixel (teleop-dynamixel-sim on a pseudo-terminal),
+# ros2_control (teleop-ros2-control-sim); the arm's simulated joints or ros2_control.
+: "${hand_hardware:=$hand_backend}"
+case "$hand_hardware" in
+  can|dynamixel|ros2_control) ;;
+  *) refuse "--hand-hardware '$hand_hardware': expected can, dynamixel or ros2_control (docs/hardware.md)" ;;
+esac
+case "$hand_hardware:$hand_backend" in
+  can:can|dynamixel:dynamixel|ros2_control:*) ;;
+  can:*) refuse "--hand-hardware can and hand '$hand_name' do not fit: its profile's hardware: section is $hand_backend, and the CAN protocol is this project's own, which such a hand does not speak; pass --hand-hardware $hand_backend or ros2_control" ;;
+  dynamixel:*) refuse "--hand-hardware dynamixel and hand '$hand_name' do not fit: its profile has no hardware: dynamixel: section (servo ids and ticks, docs/dynamixel.md); pass --mapping gesture --hand config/hands/adapt_dynamixel.yaml, or --hand-hardware can or ros2_control" ;;
+esac
+case "$arm_hardware" in
+  simulated|ros2_control) ;;
+  *) refuse "--arm-hardware '$arm_hardware': expected simulated or ros2_control (docs/hardware.md)" ;;
+esac
+if [ -n "$hand_device" ]; then
+  [ "$hand_hardware" = dynamixel ] || refuse "--hand-device is the SIMULATED Dynamixel chain's link: it needs --hand-hardware dynamixel"
+  [ ! -e "$hand_device" ] && [ ! -L "$hand_device" ] ||
+    refuse "--hand-device '$hand_device' exists: the demo serves its SIMULATED chain on a new link there (a real hand is driven by teleop-hand-server --device, docs/dynamixel.md)"
+fi
 # The glove and the mapping must fit: paper 1's mappings take a CyberGlove's raw counts
 # (the synthetic cyberglove operator, --device), paper 2's the 20 joint angles (the gesture
 # operator); glove datagrams carry their model in each datagram (docs/glove-udp.md).
@@ -138,13 +187,16 @@ case "$mapping:$glove_kind" in
   gesture:*counts*|direct:*counts*)
     refuse "--glove-args: $glove_kind do not fit --mapping $mapping, which takes 20 joint angles (paper 2); pass --mapping hybrid, joint or fuzzy (paper 1), or a glove of 20 angles (--port, glove datagrams of model 1)" ;;
 esac
+extra_exes=()  # the SIMULATED stand-ins of the hardware chosen
+[ "$hand_hardware" != dynamixel ] || extra_exes+=(teleop-dynamixel-sim)
+[ "$hand_hardware" != ros2_control ] && [ "$arm_hardware" != ros2_control ] || extra_exes+=(teleop-ros2-control-sim)
 if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh" --runtime; fi
 if [ "$build" = 1 ]; then
   echo "demo: building in $build_dir"
   # Only what the demo runs (not the tests nor the benchmarks): a clean clone builds in a
   # few minutes; deploy/test.sh builds everything.
   demo_targets=(teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper
-                teleop-glove teleop-tracker teleop-record)
+                teleop-glove teleop-tracker teleop-record "${extra_exes[@]}")
   # The flags of deploy/test.sh's tree (-O2, no debug info: a third of the compile time), so
   # that the two scripts share build/ without rebuilding each other's objects. Without the
   # tests: their packages (GoogleTest, ...) are not in setup.sh --runtime's list, and a fresh
@@ -155,7 +207,7 @@ if [ "$build" = 1 ]; then
     cmake --build "$build_dir" --target "${demo_targets[@]}"; } >"$TELEOP_ROOT/.demo-build.log" 2>&1 ||
     { tail -n 30 "$TELEOP_ROOT/.demo-build.log" >&2; echo "demo: FAILED: build (log: $TELEOP_ROOT/.demo-build.log)" >&2; exit 1; }
 fi
-for exe in teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper teleop-glove teleop-tracker; do
+for exe in teleop-monitor teleop-hand-sim teleop-hand-server teleop-arm-server teleop-mapper teleop-glove teleop-tracker "${extra_exes[@]}"; do
   [ -x "$build_dir/bin/$exe" ] || { echo "demo: FAILED: $build_dir/bin/$exe is missing (build first)" >&2; exit 1; }
 done
 
@@ -222,7 +274,10 @@ check_alive() {
   done
 }
 
-echo "demo: domain $domain, ${duration} s, mapping $mapping, hand $hand, arm $arm, QoS ${qos:-built-in default.xml}$([ "$secure" = 0 ] || echo ", secured with $security_dir"); logs in $run_dir"
+hw=""  # said only when not the default (the CAN hand, the simulated arm joints)
+[ "$hand_hardware" = can ] || hw+=", hand hardware $hand_hardware (SIMULATED)"
+[ "$arm_hardware" = simulated ] || hw+=", arm hardware $arm_hardware (SIMULATED)"
+echo "demo: domain $domain, ${duration} s, mapping $mapping, hand $hand, arm $arm$hw, QoS ${qos:-built-in default.xml}$([ "$secure" = 0 ] || echo ", secured with $security_dir"); logs in $run_dir"
 monitor_http=()
 [ -n "$http" ] && monitor_http=(--http "$http" --arm-model "$TELEOP_ROOT/config/arm/$arm.yaml")
 plot_dir="$(dirname "$report")"
@@ -230,9 +285,58 @@ mkdir -p "$plot_dir"
 trace="$plot_dir/trace.csv"
 start monitor "$bin/teleop-monitor" "${common[@]}" --report "$report" --trace "$trace" "${flow[@]}" "${monitor_http[@]}"
 [ -z "$http" ] || echo "demo: live view on http://127.0.0.1:$http/ while it runs (read-only; docs/webview.md)"
-start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --hand "$hand"
-start hand-server "$bin/teleop-hand-server" "${common[@]}" --hand "$hand"
-start arm-server "$bin/teleop-arm-server" "${common[@]}" --config "$TELEOP_ROOT/config/arm/$arm.yaml"
+# wait_log NAME TEXT: until NAME's log holds TEXT (at most 20 s), failing the demo if NAME dies.
+wait_log() {
+  local end=$(( $(date +%s) + 20 ))
+  until grep -q "$2" "$run_dir/$1.log" 2>/dev/null; do
+    check_alive
+    [ "$(date +%s)" -lt "$end" ] || { echo "demo: FAILED: $1: no '$2' in its log within 20 s ($run_dir/$1.log)" >&2; exit 1; }
+    sleep 0.1
+  done
+}
+hand_args=(--hand "$hand")
+case "$hand_hardware" in
+  can)
+    start hand-sim "$bin/teleop-hand-sim" "${common[@]}" --hand "$hand" ;;
+  dynamixel)
+    # The profile as it is, with the reply timeout of a pty on a loaded machine: the
+    # SIMULATED chain is a thread of another process (a real servo answers in microseconds).
+    sed -e 's/^\([[:space:]]*reply_timeout_ms:\).*/\1 100/' -e 's/^\([[:space:]]*fault_after_cycles:\).*/\1 20/' \
+      "$hand_file" >"$run_dir/hand.yaml"
+    [ -n "$hand_device" ] || hand_device="$run_dir/dynamixel-tty"
+    start dynamixel-sim "$bin/teleop-dynamixel-sim" --hand "$run_dir/hand.yaml" --link "$hand_device"
+    wait_log dynamixel-sim SIMULATED
+    hand_args=(--hand "$run_dir/hand.yaml" --device "$hand_device") ;;
+  ros2_control)
+    # The profile with a ros2_control section: a forward position controller over its joints
+    # (by the profile's names), on this domain, its state on /hand/joint_states (the arm's
+    # node has /joint_states).
+    { teleop_demo_without_hardware "$hand_file"
+      printf 'hardware:\n  backend: ros2_control\n  ros2_control:\n'
+      printf '    controller: forward_position\n    controller_name: hand_position_controller\n'
+      printf '    joint_states_topic: /hand/joint_states\n    domain: %s\n' "$domain"
+      printf '    stale_ms: 500\n    start_timeout_s: 20\n'; } >"$run_dir/hand.yaml"
+    hand_speed=$(teleop_demo_list "$hand_file" max_speed | tr , '\n' | sort -g | tail -n 1)
+    start ros2-control-hand "$bin/teleop-ros2-control-sim" --domain "$domain" \
+      --joints "$(teleop_demo_list "$hand_file" joints)" --initial "$(teleop_demo_list "$hand_file" safe_pose)" \
+      --controller forward_position --controller-name hand_position_controller \
+      --joint-states-topic /hand/joint_states --rate 200 --lag-ms 20 --max-speed "$hand_speed"
+    hand_args=(--hand "$run_dir/hand.yaml") ;;
+esac
+start hand-server "$bin/teleop-hand-server" "${common[@]}" "${hand_args[@]}"
+arm_args=(--config "$TELEOP_ROOT/config/arm/$arm.yaml")
+if [ "$arm_hardware" = ros2_control ]; then
+  # A forward position controller over the arm model's joints (named ARM_jointN), started at
+  # the model's home pose.
+  arm_home=$(teleop_demo_list "$TELEOP_ROOT/config/arm/$arm.yaml" home_rad)
+  arm_joints=$(n=$(echo "$arm_home" | tr , '\n' | wc -l); for ((i = 1; i <= n; i++)); do printf '%s%s_joint%d' "$([ "$i" = 1 ] || echo ,)" "$arm" "$i"; done)
+  printf 'hardware:\n  backend: ros2_control\n  ros2_control:\n    controller: forward_position\n    controller_name: forward_position_controller\n    domain: %s\n    stale_ms: 500\n    start_timeout_s: 20\n    joints: [%s]\n' \
+    "$domain" "${arm_joints//,/, }" >"$run_dir/arm_hardware.yaml"
+  start ros2-control-arm "$bin/teleop-ros2-control-sim" --domain "$domain" --joints "$arm_joints" \
+    --initial "$arm_home" --controller forward_position --rate 200 --lag-ms 20 --max-speed 3
+  arm_args+=(--hardware "$run_dir/arm_hardware.yaml")
+fi
+start arm-server "$bin/teleop-arm-server" "${common[@]}" "${arm_args[@]}"
 mapper_args=(--mapping "$mapping" "${mapper_extra[@]}")
 [ -n "$calibration" ] && mapper_args+=(--calibration "$calibration")
 start mapper "$bin/teleop-mapper" "${common[@]}" "${mapper_args[@]}"
@@ -292,13 +396,26 @@ echo "glove: $(grep -o 'published [0-9]* samples.*' "$run_dir/glove.log" | tail 
 echo "tracker: $(grep -o 'published [0-9]* samples.*' "$run_dir/tracker.log" | tail -n 1)"
 grep -o 'dead-man switch .*' "$run_dir/tracker.log" | tail -n 1 | sed 's/^/tracker: /' || true
 [ -n "$record" ] && echo "session: $record ($(grep -c . "$record/glove.csv" 2>/dev/null || echo 0) lines of glove samples; check: $bin/teleop-record --inspect $record)"
-echo "hand bus: $(grep -o 'driving the CAN hand over [^;]*' "$run_dir/hand-server.log" | sed 's/driving the CAN hand over //' | head -n 1)"
-# The hand profile the server drives, and what the hand announced (docs/hands.md).
-echo "hand: $(grep -o "hand profile '[^;]*" "$run_dir/hand-server.log" | sed 's/^hand profile //' | head -n 1); $(grep -o 'which announces [^;]*' "$run_dir/hand-server.log" | sed 's/^which/the hand/' | head -n 1 | grep . || echo 'no hand heartbeat heard') (SIMULATED hand, $(grep -o 'lag [^ ]* ms' "$run_dir/hand-sim.log" | head -n 1))"
+case "$hand_hardware" in
+  can)
+    echo "hand bus: $(grep -o 'driving the CAN hand over [^;]*' "$run_dir/hand-server.log" | sed 's/driving the CAN hand over //' | head -n 1)"
+    # The hand profile the server drives, and what the hand announced (docs/hands.md).
+    echo "hand: $(grep -o "hand profile '[^;]*" "$run_dir/hand-server.log" | sed 's/^hand profile //' | head -n 1); $(grep -o 'which announces [^;]*' "$run_dir/hand-server.log" | sed 's/^which/the hand/' | head -n 1 | grep . || echo 'no hand heartbeat heard') (SIMULATED hand, $(grep -o 'lag [^ ]* ms' "$run_dir/hand-sim.log" | head -n 1))" ;;
+  dynamixel)
+    echo "hand bus: $(grep -o 'driving Dynamixel chain on [^;]*' "$run_dir/hand-server.log" | sed 's/^driving //' | head -n 1) (SIMULATED: teleop-dynamixel-sim)"
+    echo "hand: $(grep -o "hand profile '[^;]*" "$run_dir/hand-server.log" | sed 's/^hand profile //' | head -n 1)"
+    # What a driver must never do, as the SIMULATED chain counted it.
+    echo "dynamixel chain (SIMULATED): $(grep -o 'received [0-9]* packets.*' "$run_dir/dynamixel-sim.log" | tail -n 1)" ;;
+  ros2_control)
+    echo "hand bus: $(grep -o 'driving [^;]*' "$run_dir/hand-server.log" | sed 's/^driving //' | head -n 1) (SIMULATED: $(grep -o 'SIMULATED: .*' "$run_dir/ros2-control-hand.log" | tail -n 1 | sed 's/^SIMULATED: //'))"
+    echo "hand: $(grep -o "hand profile '[^;]*" "$run_dir/hand-server.log" | sed 's/^hand profile //' | head -n 1)" ;;
+esac
 mismatch=$(grep -o 'hand profile mismatch: .*' "$run_dir/hand-server.log" | head -n 1 || true)
 [ -z "$mismatch" ] || echo "HAND PROFILE MISMATCH: $mismatch"
 echo "hand server: $(grep -o 'sent .*' "$run_dir/hand-server.log" | tail -n 1)"
 echo "arm server ($arm): $(grep -o 'received .*' "$run_dir/arm-server.log" | tail -n 1)"
+[ "$arm_hardware" = simulated ] ||
+  echo "arm hardware: $(grep -o 'arm hardware: .*: starting' "$run_dir/arm-server.log" | head -n 1 | sed 's/^arm hardware: //; s/: starting$//') (SIMULATED: $(grep -o 'SIMULATED: .*' "$run_dir/ros2-control-arm.log" | tail -n 1 | sed 's/^SIMULATED: //'))"
 for server in hand-server arm-server; do
   # Exclusive ownership of the command topics (docs/qos.md): whom the server obeyed, and
   # whether any other command writer was matched (and so ignored) or took over.

@@ -424,3 +424,21 @@ teleop_demo_cause() {
   esac
   echo "$who: ${totals:+$totals; }$line${topic:+ (so nothing with latency on $topic)}"
 }
+
+# teleop_demo_list FILE KEY: the values of the list KEY ("KEY: [a, b, ...]", possibly over
+# lines, at any indentation) in a YAML file of the project's plain layout, comma separated.
+teleop_demo_list() {
+  awk -v k="$2" '
+    { sub(/#.*/, "") }
+    collecting { list = list " " $0; if ($0 ~ /\]/) { collecting = 0; done = 1 } ; next }
+    !done && $0 ~ "^[ \t]*" k ":[ \t]*\\[" {
+      list = $0; sub("^[ \t]*" k ":[ \t]*", "", list)
+      if (list ~ /\]/) done = 1; else collecting = 1
+    }
+    END { gsub(/[\[\] \t]/, "", list); print list }' "$1"
+}
+
+# teleop_demo_without_hardware FILE: FILE without its hardware: section (to stdout).
+teleop_demo_without_hardware() {
+  awk '/^hardware:/ { skip = 1; next } skip && /^[a-z_]+:/ { skip = 0 } !skip' "$1"
+}

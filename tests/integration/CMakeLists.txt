@@ -25,6 +25,9 @@ integration_test(integration_lifecycle lifecycle_test.cpp 30)
 integration_test(integration_refusal refusal_test.cpp 300)
 integration_test(integration_map map_test.cpp 30 teleop::mapping)
 integration_test(integration_demo demo_test.cpp 90 nlohmann_json::nlohmann_json)
+# The demo on every robot of config/ and every backend that fits it (SIMULATED stand-ins).
+integration_test(integration_demo_backends demo_backends_test.cpp 180 nlohmann_json::nlohmann_json)
+add_dependencies(integration_demo_backends teleop-ros2-control-sim)
 # deploy/soak.sh for one minute at 100 Hz, and its refusals.
 integration_test(integration_soak soak_test.cpp 180 nlohmann_json::nlohmann_json)
 integration_test(integration_delay delay_test.cpp 60 teleop::dds)
