@@ -6,7 +6,7 @@
 #                  [--no-setup] [--no-build] [--secure [--security-dir DIR]]
 #                  [--glove-args "ARGS"] [--tracker-args "ARGS"] [--http PORT]
 #                  [--hand-hardware can|dynamixel|ros2_control] [--hand-device PATH]
-#                  [--arm-hardware simulated|ros2_control]
+#                  [--arm-hardware simulated|ros2_control] [--xr]
 # Installs what is missing (Debian packages), builds, starts the simulated hand and arm,
 # the servers, the mapper and the synthetic operator (glove + tracker), stops them all
 # cleanly, fails loudly if any died, and prints what flowed and how late. The hand (server
@@ -24,6 +24,11 @@
 # joints commanded vs measured), with their data (latency_histogram.dat, trace.csv).
 # --secure: DDS Security on every participant (certificates made in BUILD_DIR/security, or
 # --security-dir, if absent; docs/security.md); the summary says whether the run was secured.
+# --xr: the operator is an EMULATED Quest 3 instead of the glove and the tracker: teleop-xr,
+# its page in headless Chromium with Meta's WebXR emulation runtime (npm iwer), played by
+# tests/xr/xr_page_driver.py from tests/xr/demo_scenario.json at about 40 frames a second of
+# --duration (bounded by --duration + 120 s); paper 1's mappings on its VIRTUAL CyberGlove,
+# paper 2's on its 20 angles (docs/xr.md; a real headset: docs/xr.md, "A Quest 3 over USB").
 # --hand-hardware can|dynamixel|ros2_control, --arm-hardware simulated|ros2_control: the
 # backend (docs/hardware.md), each against a SIMULATED stand-in the demo starts: the CAN hand
 # (teleop-hand-sim; the default for sah and adapt), a Dynamixel chain on a pseudo-terminal
@@ -64,6 +69,7 @@ mapping_given=0
 hand_hardware=""
 arm_hardware="simulated"
 hand_device=""
+xr=0
 usage() { sed -n '2,/^set -euo/p' "$0" | sed '$d; s/^# \{0,1\}//'; }
 refuse() { echo "demo: $*" >&2; exit 2; }  # a bad option: one line, exit 2, nothing started
 while [ $# -gt 0 ]; do
@@ -90,6 +96,7 @@ while [ $# -gt 0 ]; do
     --no-setup) setup=0; shift ;;
     --no-build) build=0; shift ;;
     --secure) secure=1; shift ;;
+    --xr) xr=1; shift ;;
     --security-dir) security_dir="$(realpath -m "$2")"; shift 2 ;;
     --glove-args) read -r -a glove_args <<<"$2"; shift 2 ;;
     --http) http="$2"; shift 2 ;;
@@ -168,6 +175,13 @@ if [ -n "$hand_device" ]; then
   [ ! -e "$hand_device" ] && [ ! -L "$hand_device" ] ||
     refuse "--hand-device '$hand_device' exists: the demo serves its SIMULATED chain on a new link there (a real hand is driven by teleop-hand-server --device, docs/dynamixel.md)"
 fi
+# --xr: the emulated headset instead of the glove and the tracker (teleop-xr, its page in
+# headless Chromium with npm iwer, played by tests/xr/xr_page_driver.py; docs/xr.md).
+if [ "$xr" = 1 ]; then
+  [ ${#glove_args[@]} -eq 0 ] && [ ${#tracker_args[@]} -eq 0 ] ||
+    refuse "--xr and --glove-args/--tracker-args do not go together: teleop-xr replaces teleop-glove and teleop-tracker"
+  [ "$secure" = 0 ] || refuse "--xr and --secure do not go together: teleop-xr has no identity of its own in deploy/security/ yet"
+fi
 # The glove and the mapping must fit: paper 1's mappings take a CyberGlove's raw counts
 # (the synthetic cyberglove operator, --device), paper 2's the 20 joint angles (the gesture
 # operator); glove datagrams carry their model in each datagram (docs/glove-udp.md).
@@ -190,6 +204,20 @@ esac
 extra_exes=()  # the SIMULATED stand-ins of the hardware chosen
 [ "$hand_hardware" != dynamixel ] || extra_exes+=(teleop-dynamixel-sim)
 [ "$hand_hardware" != ros2_control ] && [ "$arm_hardware" != ros2_control ] || extra_exes+=(teleop-ros2-control-sim)
+[ "$xr" = 0 ] || extra_exes+=(teleop-xr)
+xr_driver="$TELEOP_ROOT/tests/xr/xr_page_driver.py"
+if [ "$xr" = 1 ]; then
+  # What the emulated headset needs, checked before anything is built or started.
+  missing=()
+  command -v chromium >/dev/null || [ -x /usr/bin/chromium ] || missing+=("chromium (Debian chromium)")
+  command -v chromedriver >/dev/null || [ -x /usr/bin/chromedriver ] || missing+=("chromedriver (Debian chromium-driver)")
+  /usr/bin/python3 -c 'import selenium' 2>/dev/null || missing+=("python3-selenium (Debian)")
+  [ -f "$TELEOP_ROOT/tests/xr/node_modules/iwer/package.json" ] || missing+=("npm iwer in tests/xr/node_modules (npm ci in tests/xr)")
+  if [ ${#missing[@]} -gt 0 ]; then
+    echo "demo: FAILED: --xr needs headless Chromium and Meta's WebXR emulation runtime; missing: $(IFS=';'; echo "${missing[*]}"); deploy/setup.sh (as root) installs them all" >&2
+    exit 1
+  fi
+fi
 if [ "$setup" = 1 ]; then "$TELEOP_ROOT/deploy/setup.sh" --runtime; fi
 if [ "$build" = 1 ]; then
   echo "demo: building in $build_dir"
@@ -347,18 +375,39 @@ check_alive
 # new participant sometimes takes seconds here, and a bounded demo should not lose them.
 readers=2  # the mapper and the monitor, and the recorder when there is one
 [ -n "$record" ] && readers=3
-start glove "$bin/teleop-glove" "${common[@]}" --config "$glove_config" "${glove_extra[@]}" --duration "$duration" --wait-readers "$readers" "${glove_args[@]}"
-start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration" --wait-readers "$readers" "${tracker_args[@]}"
+if [ "$xr" = 0 ]; then
+  operator=(glove tracker)
+  start glove "$bin/teleop-glove" "${common[@]}" --config "$glove_config" "${glove_extra[@]}" --duration "$duration" --wait-readers "$readers" "${glove_args[@]}"
+  start tracker "$bin/teleop-tracker" "${common[@]}" --duration "$duration" --wait-readers "$readers" "${tracker_args[@]}"
+  operator_deadline=30
+else
+  # teleop-xr on a free loopback port (no pairing token on loopback), paper 1's mappings on
+  # its VIRTUAL CyberGlove's 22 channels; then the EMULATED Quest 3 plays the scenario
+  # (tests/xr/demo_scenario.json) at about 40 frames a second of --duration. Chromium's start
+  # leaves the mapper and the monitor the time to discover teleop-xr.
+  operator=(headset)
+  xr_glove=()
+  case "$mapping" in joint|fuzzy|hybrid) xr_glove=(--glove cyberglove_raw22) ;; esac
+  start xr "$bin/teleop-xr" "${common[@]}" --port 0 "${xr_glove[@]}"
+  wait_log xr 'headset page on '
+  page_url=$(grep -o 'headset page on http://[^ ]*' "$run_dir/xr.log" | head -n 1 | sed 's/^headset page on //')
+  python3 "$TELEOP_ROOT/deploy/demo_xr_scenario.py" "$TELEOP_ROOT/tests/xr/demo_scenario.json" "$page_url" \
+    "$(awk -v d="$duration" 'BEGIN { printf "%d", d * 40 }')" "$run_dir/headset-scenario.json"
+  echo "demo: the EMULATED headset opens $page_url in headless Chromium (a real Quest 3: docs/xr.md)"
+  start headset /usr/bin/python3 "$xr_driver" "$run_dir/headset-scenario.json"
+  operator_deadline=120  # Chromium's start and its software-drawn frames on a loaded machine
+fi
 
 # Run until the operator is done; a component that dies fails the demo at once.
-deadline=$(( $(date +%s) + ${duration%.*} + 30 ))
-while kill -0 "${pids[glove]}" 2>/dev/null || kill -0 "${pids[tracker]}" 2>/dev/null; do
+deadline=$(( $(date +%s) + ${duration%.*} + operator_deadline ))
+operator_running() { local n; for n in "${operator[@]}"; do kill -0 "${pids[$n]}" 2>/dev/null && return 0; done; return 1; }
+while operator_running; do
   for name in "${!pids[@]}"; do
-    case "$name" in glove|tracker) continue ;; esac
+    case " ${operator[*]} " in *" $name "*) continue ;; esac
     kill -0 "${pids[$name]}" 2>/dev/null || check_alive
   done
   [ "$(date +%s)" -lt "$deadline" ] ||
-    { echo "demo: FAILED: glove and tracker: the operator did not finish within ${duration} s + 30 s (logs: $run_dir)" >&2; exit 1; }
+    { echo "demo: FAILED: ${operator[*]}: the operator did not finish within ${duration} s + $operator_deadline s (logs: $run_dir)" >&2; exit 1; }
   sleep 0.2
 done
 # Let the last commands reach the hand and the arm: 0.5 s, plus any delay the QoS injects.
@@ -371,7 +420,7 @@ sleep "$(echo "0.5 + ${injected_ms:-0} / 1000" | bc -l)"
 
 failed=0
 cause=""
-for name in glove tracker mapper arm-server hand-server hand-sim dynamixel-sim ros2-control-hand ros2-control-arm monitor record; do
+for name in headset xr glove tracker mapper arm-server hand-server hand-sim dynamixel-sim ros2-control-hand ros2-control-arm monitor record; do
   [ -n "${pids[$name]:-}" ] || continue
   kill -TERM "${pids[$name]}" 2>/dev/null || true
   if wait "${pids[$name]}"; then rc=0; else rc=$?; fi
@@ -391,10 +440,17 @@ cat "$run_dir/monitor.log" | grep -v '^\[monitor\] info'
 echo "calibration: $(grep -o 'calibration: .*' "$run_dir/mapper.log" | head -n 1 | sed 's/^calibration: //')"
 # Where the operator's input came from (a synthetic operator, a recording or a device), and
 # what each source published and dropped.
-echo "glove: $(grep -o 'publishing teleop/glove from .*' "$run_dir/glove.log" | head -n 1 | sed 's/^publishing teleop\/glove from //; s/ (QoS: .*//; s/ for [0-9.]* s$//')"
-echo "glove: $(grep -o 'published [0-9]* samples.*' "$run_dir/glove.log" | tail -n 1)"
-echo "tracker: $(grep -o 'published [0-9]* samples.*' "$run_dir/tracker.log" | tail -n 1)"
-grep -o 'dead-man switch .*' "$run_dir/tracker.log" | tail -n 1 | sed 's/^/tracker: /' || true
+if [ "$xr" = 0 ]; then
+  echo "glove: $(grep -o 'publishing teleop/glove from .*' "$run_dir/glove.log" | head -n 1 | sed 's/^publishing teleop\/glove from //; s/ (QoS: .*//; s/ for [0-9.]* s$//')"
+  echo "glove: $(grep -o 'published [0-9]* samples.*' "$run_dir/glove.log" | tail -n 1)"
+  echo "tracker: $(grep -o 'published [0-9]* samples.*' "$run_dir/tracker.log" | tail -n 1)"
+  grep -o 'dead-man switch .*' "$run_dir/tracker.log" | tail -n 1 | sed 's/^/tracker: /' || true
+else
+  echo "headset: EMULATED Quest 3 (npm iwer $(grep -o '"version": *"[^"]*"' "$TELEOP_ROOT/tests/xr/node_modules/iwer/package.json" | grep -o '[0-9][^"]*') in headless Chromium): $(grep -c '"step"' "$run_dir/headset.log" || true) of $(grep -o '"name"' "$run_dir/headset-scenario.json" | wc -l) scripted steps played (tests/xr/demo_scenario.json)"
+  echo "xr: $(grep -o 'publishing teleop/glove (.*' "$run_dir/xr.log" | head -n 1 | sed 's/^publishing //; s/ (QoS: .*//')"
+  echo "xr: $(grep -o 'frames: .*' "$run_dir/xr.log" | tail -n 1)"
+  grep -o 'latency XR frame -> .*' "$run_dir/xr.log" | tail -n 1 | sed 's/^/xr: /' || true
+fi
 [ -n "$record" ] && echo "session: $record ($(grep -c . "$record/glove.csv" 2>/dev/null || echo 0) lines of glove samples; check: $bin/teleop-record --inspect $record)"
 case "$hand_hardware" in
   can)

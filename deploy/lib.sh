@@ -398,17 +398,23 @@ teleop_demo_cause() {
   if [ "$name" = monitor ] && [ "$rc" = 3 ]; then
     topic=$(grep -o 'no samples with latency on [^ ]*' "$dir/monitor.log" | head -n 1 | sed 's/.* on //')
     case "$topic" in  # the topic's publisher, then what feeds it
-      teleop/glove) chain=(glove) ;;
-      teleop/wrist) chain=(tracker) ;;
-      teleop/hand/command) chain=(mapper glove) ;;
-      teleop/arm/command) chain=(mapper tracker) ;;
-      teleop/hand/state) chain=(hand-server hand-sim mapper) ;;
-      teleop/arm/state) chain=(arm-server ros2-control-sim mapper) ;;
+      teleop/glove) chain=(glove xr headset) ;;
+      teleop/wrist) chain=(tracker xr headset) ;;
+      teleop/hand/command) chain=(mapper glove xr headset) ;;
+      teleop/arm/command) chain=(mapper tracker xr headset) ;;
+      teleop/hand/state) chain=(hand-server hand-sim dynamixel-sim ros2-control-hand mapper) ;;
+      teleop/arm/state) chain=(arm-server ros2-control-arm mapper) ;;
     esac
   fi
   for who in "${chain[@]}"; do
     local log="$dir/$who.log"
     [ -f "$log" ] || continue
+    if [ "$who" = headset ]; then  # the page driver: one JSON object a line, a Python traceback's last line
+      line=$(grep -o '"\(failed\|not_run\)": "[^"]*"' "$log" | tail -n 1 | sed 's/^"[a-z_]*": "//; s/"$//' || true)
+      [ -n "$line" ] || [ "$rc" = 0 ] || line=$(grep . "$log" | tail -n 1 || true)
+      [ -n "$line" ] && break
+      continue
+    fi
     line=$(grep -m 1 '\] error: ' "$log" | sed 's/^\[[^]]*\] error: //' || true)
     [ -n "$line" ] || line=$(grep -E '\] warning: .*(rejected|refused)' "$log" | tail -n 1 | sed 's/^\[[^]]*\] warning: //' || true)
     [ -n "$line" ] || line=$(grep -m 1 '\] warning: ' "$log" | sed 's/^\[[^]]*\] warning: //' || true)

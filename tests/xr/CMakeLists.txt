@@ -11,3 +11,12 @@ teleop_test(integration_xr SOURCES xr_browser_test.cpp
   PROPERTIES PROCESSORS 2)
 target_include_directories(integration_xr PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/xr)
 add_dependencies(integration_xr teleop-xr teleop-mapper teleop-hand-server teleop-hand-sim teleop-arm-server)
+# deploy/demo.sh --xr, the pipeline from the emulated headset, and its scenario
+# (tests/xr/demo_scenario.json) checked against posed_hand.hpp.
+teleop_test(integration_demo_xr SOURCES demo_xr_test.cpp
+  LIBS teleop_test_support teleop::xr nlohmann_json::nlohmann_json
+  TIMEOUT 240 COST 60 LABELS xr
+  PROPERTIES PROCESSORS 2)
+target_include_directories(integration_demo_xr PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit/xr)
+add_dependencies(integration_demo_xr teleop-xr teleop-mapper teleop-hand-server teleop-hand-sim
+                 teleop-arm-server teleop-monitor)
