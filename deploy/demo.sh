@@ -276,14 +276,21 @@ start() {  # start NAME ARGS...: a component in the background, its log in run_d
   local name="$1"
   shift
   if [ -n "${qos_of[$name]:-}" ]; then set -- "$1" --qos "${qos_of[$name]}" "${@:2}"; fi
-  "$@" >"$run_dir/$name.log" 2>&1 &
+  # The emulated headset in a process group of its own: stopping it stops the Chromium and
+  # chromedriver its page driver started, which a signal to the driver alone would leave.
+  if [ "$name" = headset ]; then setsid "$@" >"$run_dir/$name.log" 2>&1 &
+  else "$@" >"$run_dir/$name.log" 2>&1 &
+  fi
   pids[$name]=$!
   # Participants created at the same instant sometimes take seconds to discover each other
   # (seen with Fast DDS 2.9 here); a short stagger avoids it.
   sleep 0.1
 }
 stop_all() {
-  for name in "${!pids[@]}"; do kill -TERM "${pids[$name]}" 2>/dev/null || true; done
+  for name in "${!pids[@]}"; do
+    [ "$name" != headset ] || kill -TERM -- "-${pids[$name]}" 2>/dev/null || true
+    kill -TERM "${pids[$name]}" 2>/dev/null || true
+  done
 }
 trap 'stop_all' EXIT
 # A failure's headline names the component and its reason, read from that component's log

@@ -420,7 +420,11 @@ teleop_demo_cause() {
     [ -n "$line" ] || line=$(grep -m 1 '\] warning: ' "$log" | sed 's/^\[[^]]*\] warning: //' || true)
     [ -n "$line" ] && break
   done
-  [ -n "$line" ] || { who="${chain[0]}"; line="exited with code $rc; its log names no error"; }
+  if [ -z "$line" ]; then
+    who="${chain[0]}"
+    if [ "$rc" -gt 128 ] 2>/dev/null; then line="killed by signal $((rc - 128)) (SIG$(kill -l $((rc - 128)) 2>/dev/null || echo '?')); its log names no error"
+    else line="exited with code $rc; its log names no error"; fi
+  fi
   # The component's own totals, when it says how much it refused.
   case "$who" in
     mapper) totals=$(grep -o 'mapped [0-9]* glove samples.*rejected [0-9]* glove and [0-9]* wrist samples' "$dir/$who.log" | tail -n 1 |
