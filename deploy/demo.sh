@@ -174,6 +174,7 @@ if [ -n "$hand_device" ]; then
   [ "$hand_hardware" = dynamixel ] || refuse "--hand-device is the SIMULATED Dynamixel chain's link: it needs --hand-hardware dynamixel"
   [ ! -e "$hand_device" ] && [ ! -L "$hand_device" ] ||
     refuse "--hand-device '$hand_device' exists: the demo serves its SIMULATED chain on a new link there (a real hand is driven by teleop-hand-server --device, docs/dynamixel.md)"
+  [ -d "$(dirname "$hand_device")" ] || refuse "--hand-device '$hand_device': no folder $(dirname "$hand_device") for the SIMULATED chain's link"
 fi
 # --xr: the emulated headset instead of the glove and the tracker (teleop-xr, its page in
 # headless Chromium with npm iwer, played by tests/xr/xr_page_driver.py; docs/xr.md).

@@ -154,6 +154,8 @@ TEST(DemoBackends, ABackendThatDoesNotFitTheHandIsRefusedNamingWhatToPass) {
   expect_refused({"--arm-hardware", "urscript"}, "--arm-hardware 'urscript': expected simulated or ros2_control");
   expect_refused({"--hand-device", "/tmp/leap-tty"}, "it needs --hand-hardware dynamixel");
   expect_refused({"--hand-hardware", "dynamixel", "--hand-device", "/dev/null"}, "--hand-device '/dev/null' exists");
+  expect_refused({"--hand-hardware", "dynamixel", "--hand-device", "/nonexistent/link"},
+                 "--hand-device '/nonexistent/link': no folder /nonexistent");
 }
 
 TEST(DemoBackends, DynamixelAloneRunsPaper2OnTheSimulatedServoHandOnALinkGiven) {

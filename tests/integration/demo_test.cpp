@@ -303,5 +303,39 @@ TEST(Demo, WhenTheMapperRefusesTheGlovesSamplesTheHeadlineNamesTheMapperAndItsRe
   EXPECT_NE(lines.front().find("mapped 0 glove"), std::string::npos) << lines.front();
 }
 
+TEST(Demo, AComponentThatDiesMidRunIsNamedWithHowItEnded) {
+  // The mapper killed while the operator runs: the demo fails at once (not after --duration),
+  // its first and last lines naming the mapper and the signal.
+  TestDomain domain;
+  Process demo(source_dir() + "/deploy/demo.sh",
+               {"--no-setup", "--no-build", "--build-dir", std::string(TELEOP_BIN_DIR) + "/..",
+                "--duration", "60", "--domain", domain.str()});
+  // The mapper of this demo (its domain is the test's own), once it maps.
+  std::string pid;
+  ASSERT_TRUE(eventually(
+      [&] {
+        if (demo.stdout_text().find("logs in ") == std::string::npos) return false;
+        Process pgrep("/usr/bin/pgrep", {"-f", "teleop-mapper --domain " + domain.str() + " "});
+        if (pgrep.wait(5s) != 0) return false;
+        pid = lines_of(pgrep.stdout_text()).front();
+        return true;
+      },
+      20s))
+      << demo.stdout_text() << demo.stderr_text();
+  Process kill("/bin/kill", {"-KILL", pid});
+  ASSERT_EQ(kill.wait(5s), 0);
+  const auto code = demo.wait(30s);
+  ASSERT_TRUE(code.has_value()) << "the demo did not stop at once";
+  EXPECT_EQ(*code, 1);
+  // The demo's own lines (bash adds one of its own for a job killed by a signal).
+  std::vector<std::string> lines;
+  for (const std::string& l : lines_of(demo.stderr_text())) {
+    if (l.rfind("demo: ", 0) == 0) lines.push_back(l);
+  }
+  ASSERT_FALSE(lines.empty()) << demo.stderr_text();
+  EXPECT_EQ(lines.front().rfind("demo: FAILED: mapper: killed by signal 9 (SIGKILL)", 0), 0u) << demo.stderr_text();
+  EXPECT_EQ(lines.back().rfind("demo: FAILED: mapper: killed by signal 9 (SIGKILL)", 0), 0u) << demo.stderr_text();
+}
+
 }  // namespace
 }  // namespace teleop::testing
