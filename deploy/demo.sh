@@ -145,6 +145,12 @@ read -r map_joints map_units map_modes < <(teleop_demo_mapping_takes "$mapping")
 fits=1
 [ "$hand_joints" = "$map_joints" ] && [ "$hand_units" = "$map_units" ] || fits=0
 for m in ${map_modes//|/ }; do [[ "|$hand_modes|" == *"|$m|"* ]] || fits=0; done
+# A profile written otherwise than one key a line (block lists, say) is not judged here: the
+# hand server reads it, and a failed run's headline names what it refused.
+if [ "$hand_joints" = 0 ] || [ "$hand_units" = - ] || [ "$hand_modes" = - ]; then
+  fits=1
+  echo "demo: $hand_file: its joints, units or modes are not one key a line; the hand server checks it" >&2
+fi
 if [ "$fits" = 0 ]; then
   case "$mapping" in
     joint|fuzzy|hybrid) instead="--hand sah (or --mapping gesture or direct for a 12-motor ADAPT hand)" ;;

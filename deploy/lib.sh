@@ -354,7 +354,7 @@ teleop_role() {
 # --- deploy/demo.sh ------------------------------------------------------------------------
 # teleop_demo_profile FILE: one line "NAME COUNT UNITS MODES BACKEND" of a hand profile file
 # (docs/hands.md): its name, joint count, units, modes joined by '|' and its hardware
-# backend (can when it has no hardware: section). Reads the profile's plain layout (one key a
+# backend (can when it has no hardware: section); "-" (or a count of 0) for what it did not find. Reads the profile's plain layout (one key a
 # line, a list in [ ] possibly over lines); the hand server reads it properly at start.
 teleop_demo_profile() {
   awk '
@@ -372,7 +372,9 @@ teleop_demo_profile() {
       gsub(/[\[\] \t]/, "", list); n = list == "" ? 0 : split(list, j, ",")
       m = top["modes"]; gsub(/[\[\] \t]/, "", m); gsub(/,/, "|", m)
       gsub(/[ \t]/, "", backend)
-      printf "%s %d %s %s %s\n", top["name"], n, top["units"], m, backend == "" ? "can" : backend
+      # "-" for a value not found, so that the fields stay in place
+      printf "%s %d %s %s %s\n", top["name"] == "" ? "-" : top["name"], n, top["units"] == "" ? "-" : top["units"],
+             m == "" ? "-" : m, backend == "" ? "can" : backend
     }' "$1"
 }
 
