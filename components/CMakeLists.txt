@@ -24,7 +24,8 @@ teleop_component(teleop-arm-server SOURCES arm_server/main.cpp
 teleop_component(teleop-map SOURCES map/main.cpp
   LIBS teleop::config teleop::pipeline teleop::session teleop::csv)
 teleop_component(teleop-monitor SOURCES monitor/main.cpp
-  LIBS teleop::dds teleop::config teleop::session teleop::webview nlohmann_json::nlohmann_json)
+  LIBS teleop::dds teleop::config teleop::session teleop::webview teleop::monitoring
+       nlohmann_json::nlohmann_json)
 teleop_component(teleop-record SOURCES record/main.cpp
   LIBS teleop::dds teleop::config teleop::session teleop::mcap)
 target_compile_definitions(teleop-record PRIVATE PROJECT_VERSION="${PROJECT_VERSION}")

@@ -33,33 +33,6 @@ gesture::Motors motors_of(const dataset::Motors& m) {
 
 }  // namespace
 
-void ConfusionMatrix::add(int truth, int predicted) {
-  if (truth < 1 || truth > 3 || predicted < 1 || predicted > 3) std::abort();
-  ++counts[static_cast<std::size_t>(truth - 1)][static_cast<std::size_t>(predicted - 1)];
-}
-
-std::uint64_t ConfusionMatrix::total() const {
-  std::uint64_t t = 0;
-  for (const auto& row : counts) {
-    for (const std::uint64_t c : row) t += c;
-  }
-  return t;
-}
-
-std::uint64_t ConfusionMatrix::right() const { return counts[0][0] + counts[1][1] + counts[2][2]; }
-
-double ConfusionMatrix::accuracy_percent() const {
-  const std::uint64_t t = total();
-  return t == 0 ? kNaN : 100.0 * static_cast<double>(right()) / static_cast<double>(t);
-}
-
-ConfusionMatrix& ConfusionMatrix::operator+=(const ConfusionMatrix& o) {
-  for (std::size_t i = 0; i < 3; ++i) {
-    for (std::size_t j = 0; j < 3; ++j) counts[i][j] += o.counts[i][j];
-  }
-  return *this;
-}
-
 int ProgressBins::bin_of(double progress) {
   const double p = std::clamp(progress, 0.0, 1.0);
   return std::min(kBins - 1, static_cast<int>(p * kBins));

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "teleop/dataset/dataset.hpp"
+#include "teleop/evaluation/confusion.hpp"
 #include "teleop/gesture/direct.hpp"
 #include "teleop/gesture/gesture.hpp"
 #include "teleop/gesture/training.hpp"
@@ -32,16 +33,7 @@ namespace teleop::evaluation {
 inline constexpr int kBins = 10;  // progress bins of 10 %
 
 /// Gesture ids 1..3: rows the truth, columns the prediction.
-struct ConfusionMatrix {
-  std::array<std::array<std::uint64_t, 3>, 3> counts{};
-  /// Counts one sample; ids outside 1..3 are a broken invariant (abort).
-  void add(int truth, int predicted);
-  std::uint64_t total() const;
-  std::uint64_t right() const;
-  /// 100 * right / total; NaN when empty.
-  double accuracy_percent() const;
-  ConfusionMatrix& operator+=(const ConfusionMatrix& o);
-};
+using ConfusionMatrix = BasicConfusionMatrix<1, 3>;
 
 /// Accuracy against progress: bin b holds progress in [b / 10, (b + 1) / 10), the last bin
 /// also progress 1.
