@@ -22,6 +22,7 @@
 
 #include "teleop/app/app.hpp"
 #include "teleop/app/host.hpp"
+#include "teleop/collect/collect_loop.hpp"
 #include "teleop/collect/collector.hpp"
 #include "teleop/config/config_node.hpp"
 #include "teleop/config/hand_profile.hpp"
@@ -106,24 +107,6 @@ std::string bar(double fraction, int width) {
          std::string(static_cast<std::size_t>(width - n), '.') + "]";
 }
 
-/// The step's one-line title: "classifier power 3/15".
-std::string title(const collect::Step& s, const collect::ProtocolConfig& c) {
-  switch (s.kind) {
-    case dataset::Kind::kClassifier:
-      return "classifier " + std::string(collect::gesture_name(s.gesture)) + " motion " +
-             std::to_string(s.repetition) + "/" + std::to_string(c.classifier_repetitions);
-    case dataset::Kind::kProgress:
-      return "progress " + std::string(collect::gesture_name(s.gesture)) + " level " +
-             format_double(s.level) + " round " + std::to_string(s.repetition) + "/" +
-             std::to_string(c.progress_repetitions);
-    case dataset::Kind::kDirect:
-      return "direct pair " + std::to_string(s.repetition) + "/" + std::to_string(c.direct_pairs) +
-             " (" + std::string(collect::kGroupNames[static_cast<std::size_t>(std::max(0, s.group))]) +
-             ")";
-  }
-  return "";
-}
-
 class CollectComponent {
  public:
   CollectComponent(const Settings& settings, std::string out_dir, dataset::Info info,
@@ -168,13 +151,10 @@ class CollectComponent {
               settings_.protocol.progress_repetitions, " progress rounds per gesture, ",
               settings_.protocol.direct_pairs, " direct pairs), about ", seconds(collect::planned_s(settings_.protocol) / 60.0),
               " min; QoS: ", participant_.qos_source());
-    const std::int64_t command_period = static_cast<std::int64_t>(1e9 / settings_.rate_hz);
-    std::int64_t next_prompt = 0, next_command = 0, next_draw = 0;
-    std::int64_t next_flush = monotonic_ns() + duration_ns(settings_.flush_s);
-    int last_prompt_writers = 0;  // writers matched on teleop/collect/prompt at the last check
-    std::size_t labels_written = 0;
-    std::size_t last_step = static_cast<std::size_t>(-1);
-    std::string last_notice;
+    collect::CollectLoop loop(
+        {.command_period_ns = static_cast<std::int64_t>(1e9 / settings_.rate_hz),
+         .flush_period_ns = duration_ns(settings_.flush_s)},
+        settings_.protocol, hand_.has_value(), terminal != nullptr, monotonic_ns());
     bool quit = false;
     std::string ended = "the protocol is done";
     while (!quit) {
@@ -219,58 +199,29 @@ class CollectComponent {
         p = collector_.prompt(now);
         labels = collector_.labels().size();
       }
-      if (changed || now >= next_prompt) {
-        publish_prompt(p);
-        next_prompt = now + 40 * kNsPerMs;  // 25 Hz: within the writers' offered deadline
+      const collect::LoopActions act = loop.step(
+          {.now_ns = now, .prompt = &p, .changed = changed, .labels = labels,
+           .prompt_writers = prompt_reader_->matched()});
+      if (act.publish_prompt) publish_prompt(p);
+      if (act.publish_command) publish_command(p, act.command_dt_s);
+      if (act.write_labels) write_labels();
+      if (act.flush) session_.flush();
+      if (act.other_collectors > 0) {
+        const std::lock_guard lock(mutex_);
+        problem_ = std::to_string(act.other_collectors) +
+                   " other teleop-collect prompting on teleop/collect/prompt (domain " +
+                   std::to_string(domain_) +
+                   "): a scripted operator would follow both; stop the other one";
       }
-      if (hand_ && now >= next_command) {
-        publish_command(p, static_cast<double>(command_period) * 1e-9);
-        next_command = now + command_period;
-      }
-      if (labels != labels_written) {
-        write_labels();
-        labels_written = labels;
-      }
-      // This tool's own writer and one more: two collectors would prompt one operator. Seen
-      // at once when a second one matches (the other may see it first and end before this
-      // one's next flush: checked only then, it could be missed), and again every flush
-      // while it stays.
-      const int prompt_writers = prompt_reader_->matched();
-      const bool another_came = prompt_writers > 1 && prompt_writers > last_prompt_writers;
-      last_prompt_writers = prompt_writers;
-      if (another_came || now >= next_flush) {
-        if (now >= next_flush) {
-          session_.flush();
-          next_flush = now + duration_ns(settings_.flush_s);
-        }
-        if (prompt_writers > 1) {
-          const std::lock_guard lock(mutex_);
-          problem_ = std::to_string(prompt_writers - 1) +
-                     " other teleop-collect prompting on teleop/collect/prompt (domain " +
-                     std::to_string(domain_) +
-                     "): a scripted operator would follow both; stop the other one";
+      if (act.draw) (void)terminal->write(screen(p));
+      for (const collect::LogLine& l : act.log) {
+        if (l.level == collect::NoticeLevel::kInfo) {
+          log::info(l.text);
+        } else {
+          log::warn(l.text);
         }
       }
-      if (terminal != nullptr && (changed || now >= next_draw)) {
-        (void)terminal->write(screen(p));
-        next_draw = now + 100 * kNsPerMs;
-      } else if (terminal == nullptr && p.step != last_step) {
-        if (p.what != nullptr) {
-          log::info("[", p.step + 1, "/", p.steps, "] ", title(*p.what, settings_.protocol),
-                    p.notice.empty() ? "" : " (" + p.notice + ")");
-        }
-        last_step = p.step;
-      }
-      if (terminal == nullptr && p.notice != last_notice) {
-        if (p.notice.rfind("waiting", 0) == 0 || p.notice.rfind("glove samples again", 0) == 0 ||
-            p.notice.rfind("redo", 0) == 0) {
-          log::info(p.notice);
-        } else if (!p.notice.empty()) {
-          log::warn(p.notice);
-        }
-        last_notice = p.notice;
-      }
-      if (p.phase == Phase::kDone) break;
+      if (act.done) break;
       if (quit) ended = p.notice;
     }
     publish_done();
@@ -472,7 +423,7 @@ class CollectComponent {
     const double overall = p.steps > 0 ? static_cast<double>(p.step) / static_cast<double>(p.steps) : 1.0;
     o << "step " << std::min(p.step + 1, p.steps) << "/" << p.steps << "  " << bar(overall, 40)
       << "\r\n";
-    if (p.what != nullptr) o << title(*p.what, settings_.protocol) << "\r\n\r\n";
+    if (p.what != nullptr) o << collect::step_title(*p.what, settings_.protocol) << "\r\n\r\n";
     o << "  " << instruction(p) << "\r\n";
     if (p.phase_s > 0.0) {
       o << "  " << bar(p.phase_elapsed_s / p.phase_s, 30) << " "

@@ -118,6 +118,7 @@ teleop_test(unit_dataset_dataset SOURCES dataset/dataset_test.cpp
             LIBS teleop::dataset teleop::session)
 
 # collect
+teleop_test(unit_collect_loop SOURCES collect/collect_loop_test.cpp LIBS teleop::collect)
 teleop_test(unit_collect_collector SOURCES collect/collector_test.cpp
             LIBS teleop::collect teleop::synthetic)
 teleop_test(unit_evaluation_evaluation SOURCES evaluation/evaluation_test.cpp

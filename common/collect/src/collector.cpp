@@ -132,7 +132,7 @@ Collector::Collector(const ProtocolConfig& config, double stall_s, std::int64_t 
   }
   stall_ns_ = to_ns(stall_s);
   // Nothing starts before the first glove sample: the protocol waits for the glove.
-  pause(now_ns, "waiting for the first glove sample (teleop/glove)");
+  pause(now_ns, "waiting for the first glove sample (teleop/glove)", NoticeLevel::kInfo);
   stalled_ = true;
   last_sample_ns_ = now_ns - stall_ns_;
 }
@@ -182,6 +182,7 @@ void Collector::finish_labelled(std::int64_t now_ns) {
     notice_ = "step " + std::to_string(step_ + 1) + ": " + std::to_string(window_samples_) +
               " glove samples in the " + std::string(phase_name(phase_)) + ", expected at least " +
               std::to_string(needed) + ": played again";
+    notice_level_ = NoticeLevel::kWarning;
     ++replays_;
     start_step(now_ns);
     return;
@@ -209,6 +210,7 @@ bool Collector::tick(std::int64_t now_ns) {
       stalled_ = false;
       notice_ = started_ ? "glove samples again: step " + std::to_string(step_ + 1) + " starts over"
                          : "";
+      notice_level_ = NoticeLevel::kInfo;
       started_ = true;
       start_step(now_ns);
       return true;
@@ -250,11 +252,12 @@ void Collector::confirm(std::int64_t now_ns) {
   if (!paused_ && !done() && phase_ == Phase::kMatch) enter(Phase::kHold, now_ns);
 }
 
-void Collector::pause(std::int64_t now_ns, std::string why) {
+void Collector::pause(std::int64_t now_ns, std::string why, NoticeLevel level) {
   if (done()) return;
   paused_ = true;
   stalled_ = false;
   notice_ = std::move(why);
+  notice_level_ = level;
   enter(Phase::kPaused, now_ns);
 }
 
@@ -265,6 +268,7 @@ void Collector::toggle_pause(std::int64_t now_ns) {
     stalled_ = false;
     last_sample_ns_ = now_ns;  // the stall clock starts again
     notice_ = "resumed: step " + std::to_string(step_ + 1) + " starts over";
+    notice_level_ = NoticeLevel::kWarning;  // as the operator's pause was
     start_step(now_ns);
   } else {
     pause(now_ns, "paused (space resumes; the step starts over)");
@@ -285,6 +289,7 @@ void Collector::redo(std::int64_t now_ns) {
   } else {
     notice_ = "redo: step " + std::to_string(step_ + 1) + " starts over";
   }
+  notice_level_ = NoticeLevel::kInfo;
   ++redos_;
   paused_ = false;
   stalled_ = false;
@@ -301,6 +306,7 @@ Prompt Collector::prompt(std::int64_t now_ns) const {
   p.phase_s = length_s(p.phase);
   p.phase_elapsed_s = static_cast<double>(now_ns - phase_start_ns_) / kNsPerS;
   p.notice = notice_;
+  p.notice_level = notice_level_;
   return p;
 }
 

@@ -82,6 +82,11 @@ enum class Phase { kPrepare, kMove, kSettle, kHold, kMatch, kPaused, kDone };
 /// "prepare", "move", ...
 std::string_view phase_name(Phase p);
 
+/// How a notice is logged where no terminal shows it: kInfo for the protocol's course
+/// (waiting for the glove, its samples again, a redo), kWarning for what went wrong or
+/// stopped the protocol (a stall, a pause, a step played again, a sample not recorded).
+enum class NoticeLevel { kInfo, kWarning };
+
 /// What the operator is asked to do now.
 struct Prompt {
   std::size_t step = 0;  // index in the protocol (steps() when done)
@@ -91,6 +96,7 @@ struct Prompt {
   double phase_s = 0.0;          // the phase's planned length, s
   double phase_elapsed_s = 0.0;  // s
   std::string notice;            // why it paused, why a step is played again; "" if nothing
+  NoticeLevel notice_level = NoticeLevel::kInfo;  // of `notice`
 };
 
 class Collector {
@@ -111,8 +117,8 @@ class Collector {
   /// Drops the last label and plays its step again (or, in a step's labelled phase or
   /// after it started, restarts the step); resumes when paused.
   void redo(std::int64_t now_ns);
-  /// Pauses with `why` shown (e.g. a glove sample that could not be recorded).
-  void pause(std::int64_t now_ns, std::string why);
+  /// Pauses with `why` shown (e.g. a glove sample that could not be recorded) at `level`.
+  void pause(std::int64_t now_ns, std::string why, NoticeLevel level = NoticeLevel::kWarning);
 
   Prompt prompt(std::int64_t now_ns) const;
   bool done() const { return step_ >= steps_.size(); }
@@ -141,6 +147,7 @@ class Collector {
   bool stalled_ = false;  // paused because no glove sample came: resumes by itself
   bool started_ = false;  // the first glove sample came
   std::string notice_;
+  NoticeLevel notice_level_ = NoticeLevel::kInfo;
   std::optional<std::uint64_t> first_seq_, last_seq_;
   std::size_t window_samples_ = 0;
   std::int64_t last_sample_ns_ = 0;
