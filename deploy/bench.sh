@@ -456,4 +456,155 @@ if [ -f "$out/dynamixel/output.txt" ]; then
   cat "$out/dynamixel/output.txt"
   { echo; cat "$out/dynamixel/output.txt"; } >>"$out/table.txt"
 fi
+# --- The headset's latency (docs/xr.md, "Latency"): XR frame -> teleop/glove -> hand state --
+# teleop-xr fed by a SIMULATED page (a Python WebSocket client sending the page's binary frames,
+# a moving right hand at 90 Hz, its XR frame times on a clock of its own) into paper 1's
+# pipeline (teleop-xr --glove cyberglove_raw22, teleop-mapper's default, teleop-hand-server,
+# teleop-hand-sim); teleop-monitor prints the latency from the frames' times, mapped to the
+# wall clock by teleop-xr, to the teleop/glove stamp and to the hand state received (p50 / p99).
+# Printed, never asserted; no browser: the browser's own delay to send is not in it.
+xr_bench() {
+  local dir="$out/xr" secs=$(( duration + 2 )) port="" t
+  mkdir -p "$dir"
+  if [ ! -x "$bin/teleop-xr" ] && [ "$build" = 1 ]; then
+    cmake --build "$build_dir" --target teleop-xr >>"$TELEOP_ROOT/.bench-build.log" 2>&1 || true
+  fi
+  if [ ! -x "$bin/teleop-xr" ]; then
+    echo "xr: skipped: $bin/teleop-xr is not built (cmake --build build --target teleop-xr)" | tee "$dir/summary.txt"
+    return 0
+  fi
+  cat >"$dir/sim_page.py" <<'PAGE'
+import base64, math, os, socket, struct, sys, time
+port, seconds, rate = int(sys.argv[1]), float(sys.argv[2]), float(sys.argv[3])
+s = socket.create_connection(("127.0.0.1", port), timeout=5)
+key = base64.b64encode(os.urandom(16)).decode()
+s.sendall((f"GET /stream HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+           f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n").encode())
+reply = b""
+while b"\r\n\r\n" not in reply:
+    chunk = s.recv(4096)
+    if not chunk:
+        sys.exit("the stream closed during the handshake")
+    reply += chunk
+if b" 101 " not in reply.split(b"\r\n", 1)[0]:
+    sys.exit("refused: " + reply.split(b"\r\n", 1)[0].decode(errors="replace"))
+pending = reply.split(b"\r\n\r\n", 1)[1]
+s.setblocking(False)
+
+def send(opcode, payload):
+    mask = os.urandom(4)
+    n = len(payload)
+    head = bytes([0x80 | opcode])
+    head += bytes([0x80 | n]) if n < 126 else bytes([0x80 | 126]) + struct.pack(">H", n)
+    body = bytes(b ^ mask[i % 4] for i, b in enumerate(payload))
+    s.setblocking(True)
+    s.sendall(head + mask + body)
+    s.setblocking(False)
+
+def answer_pings():
+    global pending
+    try:
+        while True:
+            chunk = s.recv(4096)
+            if not chunk:
+                sys.exit("teleop-xr closed the stream")
+            pending += chunk
+    except BlockingIOError:
+        pass
+    while len(pending) >= 2:
+        op, n, at = pending[0] & 0x0F, pending[1] & 0x7F, 2
+        if n == 126:
+            if len(pending) < 4:
+                return
+            n, at = struct.unpack(">H", pending[2:4])[0], 4
+        if len(pending) < at + n:
+            return
+        payload, pending = pending[at:at + n], pending[at + n:]
+        if op == 0x9:
+            send(0xA, payload)
+
+def hand(t):
+    # A right hand, palm down, fingers forward (-z), in local-floor (m); the fingers flex a
+    # little and slowly (0.3 Hz), so that the samples change.
+    w = (0.15, 1.1, -0.3)
+    flex = 0.25 + 0.2 * math.sin(2 * math.pi * 0.3 * t)
+    joints = [w]
+    # thumb: metacarpal, proximal, distal, tip
+    for k, (dx, dz) in enumerate([(-0.025, -0.025), (-0.045, -0.055), (-0.06, -0.08), (-0.07, -0.1)]):
+        joints.append((w[0] + dx, w[1] - 0.01 * k, w[2] + dz))
+    for f, x in enumerate([-0.025, -0.005, 0.015, 0.033]):
+        base = (w[0] + x * 0.6, w[1], w[2] - 0.02)  # metacarpal
+        knuckle = (w[0] + x, w[1], w[2] - 0.09)     # proximal
+        joints += [base, knuckle]
+        p, a = knuckle, 0.0
+        for length in (0.045 - 0.005 * (f == 3), 0.028, 0.022):  # to intermediate, distal, tip
+            a += flex
+            p = (p[0], p[1] - length * math.sin(a), p[2] - length * math.cos(a))
+            joints.append(p)
+    return joints
+
+t0 = time.monotonic()
+page_clock = 123456.0  # the page's performance.now() has an origin of its own
+counter = 0
+period = 1.0 / rate
+next_at = t0
+while time.monotonic() - t0 < seconds:
+    now = time.monotonic()
+    xr_ms = page_clock + (now - t0) * 1000.0
+    frame = bytearray(b"TXR1" + bytes([1, 2, 0, 25]) + struct.pack("<IId", counter, 0, xr_ms))
+    for p in hand(now - t0):
+        frame += struct.pack("<8d", p[0], p[1], p[2], 0.0, 0.0, 0.0, 1.0, 0.008)
+    send(0x2, bytes(frame))
+    counter += 1
+    answer_pings()
+    next_at += period
+    time.sleep(max(0.0, next_at - time.monotonic()))
+send(0x8, struct.pack(">H", 1000))
+print(f"SIMULATED page: {counter} frames at {rate:g} Hz for {seconds:g} s")
+PAGE
+  echo "bench: headset latency, teleop-xr fed by a SIMULATED page at 90 Hz for $secs s"
+  local c=(--domain "$domain")
+  start "$dir" xr_hand_sim "$bin/teleop-hand-sim" "${c[@]}"
+  start "$dir" xr_hand_server "$bin/teleop-hand-server" "${c[@]}"
+  start "$dir" xr_mapper "$bin/teleop-mapper" "${c[@]}"
+  start "$dir" xr "$bin/teleop-xr" "${c[@]}" --port 0 --glove cyberglove_raw22
+  for ((t = 0; t < 100; t++)); do
+    port=$(sed -n 's|.*headset page on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$dir/xr.log" | head -n 1)
+    [ -n "$port" ] && break
+    sleep 0.1
+  done
+  if [ -z "$port" ]; then
+    echo "bench: FAILED: teleop-xr printed no address (its log: $dir/xr.log)" >&2
+    failed=1
+  else
+    start "$dir" xr_monitor "$bin/teleop-monitor" "${c[@]}" --duration $(( secs + 3 )) --report "$dir/report.json"
+    sleep 2  # discovery: the page's first frames then reach the mapper and the monitor
+    python3 "$dir/sim_page.py" "$port" "$secs" 90 >"$dir/page.log" 2>&1 ||
+      { echo "bench: FAILED: the SIMULATED page (its log: $dir/page.log)" >&2; failed=1; }
+    for ((t = 0; t < 100; t++)); do kill -0 "${pids[xr_monitor]}" 2>/dev/null || break; sleep 0.1; done
+  fi
+  # Each stopped as finish() does, without its exit: a failure here fails the bench at its end.
+  for name in xr_monitor xr xr_mapper xr_hand_server xr_hand_sim; do
+    local pid="${pids[$name]:-}" rc
+    [ -n "$pid" ] || continue
+    kill -TERM "$pid" 2>/dev/null || true
+    for ((t = 0; t < 50; t++)); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -KILL "$pid" 2>/dev/null || true
+    if wait "$pid"; then rc=0; else rc=$?; fi
+    unset "pids[$name]"
+    [ "$rc" -eq 0 ] || { echo "bench: FAILED: $name exited with code $rc (its log: $dir/$name.log)" >&2; failed=1; }
+  done
+  {
+    echo "headset latency (SIMULATED page at 90 Hz, docs/xr.md):"
+    grep -h "latency from the headset's XR frames" "$dir/xr_monitor.log" 2>/dev/null ||
+      echo "  no headset line in the monitor's summary (its log: $dir/xr_monitor.log)"
+    sed -n 's/^.*\(latency XR frame -> .*\)$/teleop-xr: \1/p' "$dir/xr.log"
+  } >"$dir/summary.txt"
+  echo
+  cat "$dir/summary.txt"
+  { echo; cat "$dir/summary.txt"; } >>"$out/table.txt"
+}
+trap 'stop_all' EXIT
+xr_bench
+trap - EXIT
 exit "$failed"
