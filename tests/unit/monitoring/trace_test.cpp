@@ -124,11 +124,15 @@ TEST_F(Trace, KilledMidRunLeavesTheOldFileWholeAndTheRowsInThePartialOne) {
   }
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
-  if (child == 0) {  // writes rows until killed
-    LiveState live;
-    fill(live);
-    TraceWriter trace(path, live, monotonic_ns(), {.period = std::chrono::milliseconds(1)});
-    for (;;) ::pause();
+  if (child == 0) {  // writes rows until killed; never returns into the test runner
+    try {
+      LiveState live;
+      fill(live);
+      TraceWriter trace(path, live, monotonic_ns(), {.period = std::chrono::milliseconds(1)});
+      for (;;) ::pause();
+    } catch (...) {
+    }
+    ::_exit(1);
   }
   const bool rows = wait_until([&] { return lines_of(read(path + ".partial")).size() >= 20; });
   ::kill(child, SIGKILL);
