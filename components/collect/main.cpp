@@ -24,6 +24,7 @@
 #include "teleop/app/host.hpp"
 #include "teleop/collect/collect_loop.hpp"
 #include "teleop/collect/collector.hpp"
+#include "teleop/collect/prompt_text.hpp"
 #include "teleop/config/config_node.hpp"
 #include "teleop/config/hand_profile.hpp"
 #include "teleop/core/error.hpp"
@@ -73,40 +74,6 @@ Settings load_settings(const std::string& path) {
   return s;
 }
 
-std::string seconds(double s) { return format_double(std::round(s * 10.0) / 10.0); }
-
-/// What the operator is asked, in words.
-std::string instruction(const collect::Prompt& p) {
-  if (p.what == nullptr) return "done";
-  const collect::Step& s = *p.what;
-  const std::string g(collect::gesture_name(s.gesture));
-  switch (p.phase) {
-    case Phase::kPrepare: return "open your hand and relax: next, close it in the " + g + " grasp";
-    case Phase::kMove: return "CLOSE your hand in the " + g + " grasp now, smoothly, to fully closed";
-    case Phase::kSettle:
-      return "show the " + g + " grasp at " + std::to_string(std::lround(s.level * 100)) +
-             " % closed, and keep still";
-    case Phase::kHold:
-      return s.kind == dataset::Kind::kDirect
-                 ? "HOLD still (the hand's setting is recorded)"
-                 : "HOLD the " + g + " grasp at " + std::to_string(std::lround(s.level * 100)) +
-                       " % still";
-    case Phase::kMatch:
-      return "match the hand with your fingers (the " +
-             std::string(collect::kGroupNames[static_cast<std::size_t>(std::max(0, s.group))]) +
-             " moved), then press Enter";
-    case Phase::kPaused: return "paused: space resumes (the step starts over), r redoes the last";
-    case Phase::kDone: return "done";
-  }
-  return "";
-}
-
-std::string bar(double fraction, int width) {
-  const int n = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * width));
-  return "[" + std::string(static_cast<std::size_t>(n), '#') +
-         std::string(static_cast<std::size_t>(width - n), '.') + "]";
-}
-
 class CollectComponent {
  public:
   CollectComponent(const Settings& settings, std::string out_dir, dataset::Info info,
@@ -149,7 +116,7 @@ class CollectComponent {
     log::info("collecting into ", session_.dir(), ": ", collector_.steps().size(),
               " steps (", settings_.protocol.classifier_repetitions, " classifier motions and ",
               settings_.protocol.progress_repetitions, " progress rounds per gesture, ",
-              settings_.protocol.direct_pairs, " direct pairs), about ", seconds(collect::planned_s(settings_.protocol) / 60.0),
+              settings_.protocol.direct_pairs, " direct pairs), about ", collect::tenths_text(collect::planned_s(settings_.protocol) / 60.0),
               " min; QoS: ", participant_.qos_source());
     collect::CollectLoop loop(
         {.command_period_ns = static_cast<std::int64_t>(1e9 / settings_.rate_hz),
@@ -416,44 +383,22 @@ class CollectComponent {
   }
 
   std::string screen(const collect::Prompt& p) {
-    std::ostringstream o;
-    o << "\x1b[H\x1b[2J";
-    o << "teleop-collect: operator " << info_.operator_name << ", data set " << session_.dir()
-      << "\r\n\r\n";
-    const double overall = p.steps > 0 ? static_cast<double>(p.step) / static_cast<double>(p.steps) : 1.0;
-    o << "step " << std::min(p.step + 1, p.steps) << "/" << p.steps << "  " << bar(overall, 40)
-      << "\r\n";
-    if (p.what != nullptr) o << collect::step_title(*p.what, settings_.protocol) << "\r\n\r\n";
-    o << "  " << instruction(p) << "\r\n";
-    if (p.phase_s > 0.0) {
-      o << "  " << bar(p.phase_elapsed_s / p.phase_s, 30) << " "
-        << seconds(std::max(0.0, p.phase_s - p.phase_elapsed_s)) << " s\r\n";
-    }
-    if (p.what != nullptr && p.what->kind == dataset::Kind::kDirect) {
-      o << "  setting:";
-      for (const double m : p.what->motors) o << " " << format_double(m);
-      o << "\r\n";
-    }
+    collect::ScreenView v;
+    v.operator_name = info_.operator_name;
+    v.dir = session_.dir();
+    v.prompt = &p;
+    v.protocol = &settings_.protocol;
     {
       const std::lock_guard lock(hand_mutex_);
-      if (hand_) {
-        o << "  hand: " << (state_status_.empty() ? "no state yet (not commanded)" : state_status_)
-          << "\r\n";
-      }
+      if (hand_) v.hand_status = state_status_;
     }
-    std::size_t labels = 0, received = 0, refused = 0;
     {
       const std::lock_guard lock(mutex_);
-      labels = collector_.labels().size();
-      received = received_;
-      refused = refused_;
+      v.labels = collector_.labels().size();
+      v.received = received_;
+      v.refused = refused_;
     }
-    o << "\r\n  labels " << labels << ", glove samples " << received << " (" << refused
-      << " not recorded)\r\n";
-    if (!p.notice.empty()) o << "  " << p.notice << "\r\n";
-    o << "\r\n  space pause/resume, r redo the last, Enter confirm a match, q stop (keeps what is "
-         "complete)\r\n";
-    return o.str();
+    return collect::screen_text(v);
   }
 
   Settings settings_;

@@ -2,6 +2,7 @@
 // of a second collector, and what it logs at which level, with the time injected and the real
 // Collector's prompts.
 #include "teleop/collect/collect_loop.hpp"
+#include "teleop/collect/prompt_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -190,6 +191,49 @@ TEST(StepTitle, NamesTheStepAndItsPlaceInTheProtocol) {
   EXPECT_EQ(step_title(steps[2], c), "classifier power motion 3/15");
   EXPECT_EQ(step_title(steps[45 + 2], c), "progress power level 0.4 round 1/10");
   EXPECT_EQ(step_title(steps[225], c).rfind("direct pair 1/250 (", 0), 0u) << step_title(steps[225], c);
+}
+
+TEST(PromptText, FillsTheBarByTheFractionClamped) {
+  EXPECT_EQ(progress_bar(0.5, 10), "[#####.....]");
+  EXPECT_EQ(progress_bar(-1.0, 4), "[....]");
+  EXPECT_EQ(progress_bar(2.0, 4), "[####]");
+  EXPECT_EQ(tenths_text(1.26), "1.3");
+  EXPECT_EQ(tenths_text(2.0), "2");
+}
+
+TEST(PromptText, DrawsTheScreenWithTheHandOnlyWhenOneIsDriven) {
+  const ProtocolConfig c = small();
+  const std::vector<Step> steps = make_protocol(c);
+  Prompt p;
+  p.step = steps.size() - 1;  // the direct pair
+  p.steps = steps.size();
+  p.what = &steps.back();
+  p.phase = Phase::kMatch;
+  p.phase_s = 0.3;
+  p.phase_elapsed_s = 0.1;
+  p.notice = "redo: step 22 starts over";
+  ScreenView v;
+  v.operator_name = "alice";
+  v.dir = "data/alice";
+  v.prompt = &p;
+  v.protocol = &c;
+  v.labels = 21;
+  v.received = 500;
+  v.refused = 2;
+  std::string s = screen_text(v);
+  EXPECT_EQ(s.rfind("\x1b[H\x1b[2Jteleop-collect: operator alice, data set data/alice\r\n", 0), 0u);
+  EXPECT_NE(s.find("step 22/22  [" + std::string(38, '#') + "..]\r\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("  " + instruction(p) + "\r\n"), std::string::npos) << s;
+  EXPECT_NE(s.find(" moved), then press Enter"), std::string::npos) << s;
+  EXPECT_NE(s.find("  setting:"), std::string::npos) << s;
+  EXPECT_NE(s.find(" 0.2 s\r\n"), std::string::npos) << s;
+  EXPECT_NE(s.find("labels 21, glove samples 500 (2 not recorded)"), std::string::npos) << s;
+  EXPECT_NE(s.find("  redo: step 22 starts over\r\n"), std::string::npos) << s;
+  EXPECT_EQ(s.find("hand:"), std::string::npos) << s;
+  v.hand_status = "";
+  EXPECT_NE(screen_text(v).find("  hand: no state yet (not commanded)\r\n"), std::string::npos);
+  v.hand_status = "OK";
+  EXPECT_NE(screen_text(v).find("  hand: OK\r\n"), std::string::npos);
 }
 
 }  // namespace
