@@ -470,7 +470,8 @@ xr_bench() {
     cmake --build "$build_dir" --target teleop-xr >>"$TELEOP_ROOT/.bench-build.log" 2>&1 || true
   fi
   if [ ! -x "$bin/teleop-xr" ]; then
-    echo "xr: skipped: $bin/teleop-xr is not built (cmake --build build --target teleop-xr)" | tee "$dir/summary.txt"
+    echo "headset latency: skipped: $bin/teleop-xr is not built (cmake --build build --target teleop-xr)" >"$dir/summary.txt"
+    { echo; cat "$dir/summary.txt"; } | tee -a "$out/table.txt"
     return 0
   fi
   cat >"$dir/sim_page.py" <<'PAGE'
@@ -562,7 +563,8 @@ while time.monotonic() - t0 < seconds:
 send(0x8, struct.pack(">H", 1000))
 print(f"SIMULATED page: {counter} frames at {rate:g} Hz for {seconds:g} s")
 PAGE
-  echo "bench: headset latency, teleop-xr fed by a SIMULATED page at 90 Hz for $secs s"
+  # After the report: stdout from here is table.txt's end, so progress goes to stderr.
+  echo "bench: headset latency, teleop-xr fed by a SIMULATED page at 90 Hz for $secs s" >&2
   local c=(--domain "$domain")
   start "$dir" xr_hand_sim "$bin/teleop-hand-sim" "${c[@]}"
   start "$dir" xr_hand_server "$bin/teleop-hand-server" "${c[@]}"
@@ -600,9 +602,7 @@ PAGE
       echo "  no headset line in the monitor's summary (its log: $dir/xr_monitor.log)"
     sed -n 's/^.*\(latency XR frame -> .*\)$/teleop-xr: \1/p' "$dir/xr.log"
   } >"$dir/summary.txt"
-  echo
-  cat "$dir/summary.txt"
-  { echo; cat "$dir/summary.txt"; } >>"$out/table.txt"
+  { echo; cat "$dir/summary.txt"; } | tee -a "$out/table.txt"
 }
 trap 'stop_all' EXIT
 xr_bench
