@@ -126,6 +126,7 @@ teleop_test(unit_dataset_dataset SOURCES dataset/dataset_test.cpp
             LIBS teleop::dataset teleop::session)
 
 # collect
+teleop_test(unit_collect_loop SOURCES collect/collect_loop_test.cpp LIBS teleop::collect)
 teleop_test(unit_collect_collector SOURCES collect/collector_test.cpp
             LIBS teleop::collect teleop::synthetic)
 teleop_test(unit_evaluation_evaluation SOURCES evaluation/evaluation_test.cpp
@@ -194,3 +195,7 @@ teleop_test(unit_xr_frame SOURCES xr/frame_test.cpp LIBS teleop::xr)
 teleop_test(unit_xr_client_gate SOURCES xr/client_gate_test.cpp LIBS teleop::xr)
 teleop_test(unit_xr_operator_state SOURCES xr/operator_state_test.cpp LIBS teleop::xr)
 teleop_test(unit_xr_clock SOURCES xr/xr_clock_test.cpp LIBS teleop::xr)
+# monitoring (teleop-monitor's statistics, trace and summary, docs/webview.md)
+teleop_test(unit_monitoring_stats SOURCES monitoring/stats_test.cpp LIBS teleop::monitoring)
+teleop_test(unit_monitoring_trace SOURCES monitoring/trace_test.cpp LIBS teleop::monitoring)
+teleop_test(unit_monitoring_summary SOURCES monitoring/summary_test.cpp LIBS teleop::monitoring)
