@@ -3,7 +3,7 @@
 // Dynamixel chain on a pseudo-terminal (teleop-dynamixel-sim), the ros2_control node
 // (teleop-ros2-control-sim) for a hand and for an arm, and the arm's simulated joints. One short
 // run per combination, paired so that every hand-backend pair and every arm-backend pair runs
-// once (6 runs, not the 24 of the whole product); and the combinations that do not fit are
+// once (7 runs, not the 28 of the whole product); and the combinations that do not fit are
 // refused at once, naming what to pass. The hands and arms are read from config/, so a robot
 // added there without its combinations here fails the test.
 
@@ -36,13 +36,24 @@ const std::map<std::string, HandFit> kHands{
     {"adapt.yaml", {"adapt", "gesture", {"can", "ros2_control"}}},
     {"adapt_dynamixel.yaml", {"config/hands/adapt_dynamixel.yaml", "gesture", {"dynamixel", "ros2_control"}}},
     {"leap.yaml", {"config/hands/leap.yaml", "", {}}},
+    {"sah_ros2_control.yaml", {"config/hands/sah_ros2_control.yaml", "hybrid", {"ros2_control"}}},
 };
 const std::vector<std::string> kArmBackends{"simulated", "ros2_control"};
 
-std::set<std::string> files_in(const std::string& dir) {
+/// The YAML files of `dir`; with `profiles_only`, those with a top-level `joints:` (a hand
+/// profile; config/hands/ also holds waypoint files recorded on a hand).
+std::set<std::string> files_in(const std::string& dir, bool profiles_only = false) {
   std::set<std::string> out;
   for (const auto& e : std::filesystem::directory_iterator(source_dir() + "/" + dir)) {
-    if (e.path().extension() == ".yaml") out.insert(e.path().filename().string());
+    if (e.path().extension() != ".yaml") continue;
+    if (profiles_only) {
+      std::ifstream in(e.path());
+      std::string line;
+      bool profile = false;
+      while (!profile && std::getline(in, line)) profile = line.rfind("joints:", 0) == 0;
+      if (!profile) continue;
+    }
+    out.insert(e.path().filename().string());
   }
   return out;
 }
@@ -55,7 +66,7 @@ TEST(DemoBackends, EveryRobotInConfigRunsOnEveryBackendThatFitsIt) {
   // Every hand and arm of config/ is in this test's table.
   std::set<std::string> hands;
   for (const auto& [file, fit] : kHands) hands.insert(file);
-  ASSERT_EQ(files_in("config/hands"), hands) << "a hand profile of config/hands/ without its combinations here";
+  ASSERT_EQ(files_in("config/hands", true), hands) << "a hand profile of config/hands/ without its combinations here";
   const std::set<std::string> arms = files_in("config/arm");
   ASSERT_EQ(arms, (std::set<std::string>{"fr3.yaml", "tx90.yaml"}));
 
@@ -119,7 +130,7 @@ TEST(DemoBackends, EveryRobotInConfigRunsOnEveryBackendThatFitsIt) {
       }
     }
   }
-  EXPECT_EQ(runs, 6u);
+  EXPECT_EQ(runs, 7u);
   EXPECT_EQ(arm_pairs_run.size(), arm_pairs.size()) << "an arm on a backend that no run took";
 }
 
