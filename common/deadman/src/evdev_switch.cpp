@@ -77,14 +77,19 @@ void EvdevSwitch::try_open(std::int64_t now_ns) {
   }
   read_key_state();
   // A FIFO without a writer opens and then reads end of file at once: that is a device not
-  // there yet, not one that came and went.
-  if (!read_available()) return;
+  // there yet, not one that came and went, and not a reopening. A device that gives records
+  // and ends within this first read (a writer that wrote and closed) was there: its opening
+  // counts, though it is already lost again.
+  read_bytes_ = 0;
+  const bool open_now = read_available();
+  if (!open_now && read_bytes_ == 0) return;
+  if (ever_connected_) ++reopenings_;
+  ever_connected_ = true;
+  if (!open_now) return;
   connected_ = true;
   last_problem_.clear();
-  log::info("dead-man switch: ", spec_.path, ever_connected_ ? " is back" : " open", ", ",
+  log::info("dead-man switch: ", spec_.path, reopenings_ > 0 ? " is back" : " open", ", ",
             key_name(spec_.code), key_.held() ? " held" : " released");
-  if (ever_connected_) ++reconnects_;
-  ever_connected_ = true;
 }
 
 bool EvdevSwitch::read_available() {
@@ -94,6 +99,7 @@ bool EvdevSwitch::read_available() {
   for (int i = 0; i < 64; ++i) {
     const ssize_t n = ::read(fd_, buffer.data(), buffer.size());
     if (n > 0) {
+      read_bytes_ += static_cast<std::uint64_t>(n);
       decoder_.feed(buffer.data(), static_cast<std::size_t>(n), [this](const input_event& e) {
         if (key_.apply(e) == Effect::kOverflow) read_key_state();
       });
@@ -154,7 +160,7 @@ std::string EvdevSwitch::summary() const {
                      c.repeats, " autorepeats; ", c.ignored, " other events ignored, ", c.garbled,
                      " garbled records, ", c.dropped_bytes,
                      " bytes of incomplete records dropped, ", c.overflows,
-                     " kernel buffer overflows; ", reconnects_, " reconnections");
+                     " kernel buffer overflows; ", reopenings_, " reopenings");
 }
 
 }  // namespace teleop::deadman

@@ -143,6 +143,44 @@ TEST_F(Fifo, AMissingPathIsTriedAgainUntilItExists) {
   EXPECT_TRUE(sw.connected());
 }
 
+TEST_F(Fifo, CountsEachReopeningOfTheDeviceAndNoRetryThatFoundItAbsent) {
+  open_writer();
+  EvdevSwitch sw(spec(), kRetryNs);
+  sw.poll(0);
+  ASSERT_TRUE(sw.connected());
+  close_writer();
+  sw.poll(1);
+  ASSERT_FALSE(sw.connected());
+  // Retries with no writer: the FIFO opens and ends at once, a device still away.
+  sw.poll(kRetryNs);
+  sw.poll(2 * kRetryNs);
+  EXPECT_EQ(sw.reopenings(), 0u) << "a retry that found no device counted as a reopening";
+  // Back for good: one reopening.
+  open_writer();
+  sw.poll(3 * kRetryNs);
+  ASSERT_TRUE(sw.connected());
+  EXPECT_EQ(sw.reopenings(), 1u);
+  // Gone, then back just long enough to send a press and a release before the retry: the
+  // device was opened again and read, though it ended within that read.
+  close_writer();
+  sw.poll(3 * kRetryNs + 1);
+  ASSERT_FALSE(sw.connected());
+  // A reader of the test's own keeps the FIFO's buffer until the switch has opened it.
+  const int holder = open(path_.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(holder, 0) << std::strerror(errno);
+  writer_ = open(path_.c_str(), O_WRONLY | O_NONBLOCK);
+  ASSERT_GE(writer_, 0) << std::strerror(errno);
+  write_event(event(EV_KEY, KEY_SPACE, 1));
+  write_event(event(EV_KEY, KEY_SPACE, 0));
+  close_writer();
+  sw.poll(4 * kRetryNs + 1);
+  close(holder);
+  EXPECT_FALSE(sw.connected());
+  EXPECT_EQ(sw.counters().presses, 1u) << "the reopened device was not read";
+  EXPECT_EQ(sw.reopenings(), 2u);
+  EXPECT_NE(sw.summary().find("; 2 reopenings"), std::string::npos) << sw.summary();
+}
+
 TEST(EvdevSwitch, ARegularFileStartsReleasedAndEndsReleased) {
   // No EVIOCGKEY on a regular file: released, and its end is the end of the device.
   const std::string path =

@@ -38,6 +38,10 @@ class EvdevSwitch {
 
   const Spec& spec() const { return spec_; }
   const Counters& counters() const { return key_.counters(); }
+  /// How often the device was opened again after its first opening: each open that found it
+  /// there (it stayed open, or gave records before it ended), not the retries that found it
+  /// absent or at end of file at once (a FIFO without a writer).
+  std::uint64_t reopenings() const { return reopenings_; }
   /// "N presses, N releases, ..." for the end-of-run log line.
   std::string summary() const;
 
@@ -63,7 +67,8 @@ class EvdevSwitch {
   std::int64_t next_check_ns_ = 0;  // next reopen (closed) or path check (open)
   dev_t dev_ = 0;
   ino_t ino_ = 0;
-  std::uint64_t reconnects_ = 0;
+  std::uint64_t reopenings_ = 0;
+  std::uint64_t read_bytes_ = 0;  // bytes the last read_available() call read
 };
 
 }  // namespace teleop::deadman
