@@ -6,12 +6,14 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "teleop/app/app.hpp"
@@ -48,7 +50,20 @@ RecordConfig load_config(const std::string& path) {
   return c;
 }
 
-/// "all" or a list of names -> the topics; throws a ConfigError naming the bad one.
+/// The names a topic is given by on the command line and in the config: its full name
+/// (teleop/hand/command), the same without "teleop/" (hand/command) or its file's name
+/// without ".csv" (hand_command).
+std::vector<std::string> topic_names(const session::TopicInfo& t) {
+  const std::string topic = t.topic;
+  std::string file = t.file;
+  file.resize(file.size() - 4);  // ".csv"
+  std::vector<std::string> names{topic, topic.substr(std::string_view("teleop/").size())};
+  if (file != names[1]) names.push_back(file);
+  return names;
+}
+
+/// "all" or a list of names -> the topics; throws a ConfigError naming the bad one and
+/// listing the valid names.
 std::vector<session::TopicId> parse_topics(const std::vector<std::string>& names,
                                            const std::string& where) {
   std::vector<session::TopicId> ids;
@@ -57,13 +72,16 @@ std::vector<session::TopicId> parse_topics(const std::vector<std::string>& names
       for (const auto& t : session::kTopics) ids.push_back(t.id);
       continue;
     }
-    const auto id = session::topic_from_name(n);
-    if (!id) {
-      throw ConfigError(where, "topics", n,
-                        "all or one of teleop/glove, teleop/wrist, teleop/hand/command, "
-                        "teleop/arm/command, teleop/hand/state, teleop/arm/state (or glove, "
-                        "wrist, hand_command, ...)");
+    std::optional<session::TopicId> id;
+    std::string valid = "all";
+    for (const auto& t : session::kTopics) {
+      const std::vector<std::string> aliases = topic_names(t);
+      if (std::find(aliases.begin(), aliases.end(), n) != aliases.end()) id = t.id;
+      valid += ", " + aliases[0] + " (or";
+      for (std::size_t i = 1; i < aliases.size(); ++i) valid += " " + aliases[i];
+      valid += ")";
     }
+    if (!id) throw ConfigError(where, "topics", n, "one of " + valid);
     ids.push_back(*id);
   }
   std::sort(ids.begin(), ids.end());
@@ -293,7 +311,8 @@ int main(int argc, char** argv) {
       ->excludes(insp);
   out->excludes(insp);
   cli.add_option("--topics", topics,
-                 "topics to record: all (default), or names such as teleop/glove or glove")
+                 "topics to record: all (default), or names such as teleop/hand/command, "
+                 "hand/command or hand_command")
       ->delimiter(',');
   cli.add_option("--duration", duration, "stop after S seconds (0: run until stopped)")
       ->check(CLI::NonNegativeNumber);

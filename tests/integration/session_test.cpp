@@ -100,6 +100,28 @@ TEST(Session, TheTrackerReplaysARecordedSessionsWristSamples) {
   }
 }
 
+TEST(Recorder, TakesATopicWithoutItsTeleopPrefixAndRefusesAWrongNameListingTheValidOnes) {
+  TestDomain domain;
+  const std::string dir = temp_path("alias");
+  Process recorder(bin("teleop-record"), {"--domain", domain.str(), "--out", dir, "--topics",
+                                          "hand/command", "--duration", "0.3"});
+  ASSERT_EQ(recorder.wait(30s), 0) << recorder.stderr_text();
+  const auto report = session::inspect(dir);
+  ASSERT_EQ(report.topics.size(), 1u);
+  EXPECT_EQ(report.topics[0].id, session::TopicId::kHandCommand);
+
+  Process wrong(bin("teleop-record"), {"--domain", domain.str(), "--out", temp_path("wrong"),
+                                       "--topics", "hand/commands"});
+  EXPECT_EQ(wrong.wait(30s), 2);
+  const std::string err = wrong.stderr_text();
+  EXPECT_NE(err.find("hand/commands"), std::string::npos) << err;
+  for (const char* valid : {"teleop/glove", "teleop/hand/command (or hand/command hand_command)",
+                            "teleop/arm/state (or arm/state arm_state)"}) {
+    EXPECT_NE(err.find(valid), std::string::npos) << valid << " not listed: " << err;
+  }
+  EXPECT_FALSE(fs::exists(temp_path("wrong"))) << "a refused recorder left a folder";
+}
+
 TEST(Session, ARecorderKilledWithSigkillLeavesAReadableSession) {
   TestDomain domain;
   const std::string dir = temp_path("killed");
