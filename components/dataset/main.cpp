@@ -81,7 +81,7 @@ int recover(const std::string& dir) {
 int inspect(const std::vector<std::string>& dirs) {
   std::vector<dataset::Dataset> sets;
   try {
-    for (const std::string& dir : dirs) sets.push_back(dataset::read_dataset(dir));
+    sets = dataset::read_datasets(dirs);
   } catch (const Error& e) {
     log::error("data set refused: ", e.what());
     return app::kExitConfigError;

@@ -179,12 +179,11 @@ std::string confusion_csv_rows(const std::string& who, const evaluation::Confusi
 int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
   std::vector<dataset::Dataset> sets;
   try {
-    for (const std::string& dir : o.data) {
-      sets.push_back(dataset::read_dataset(dir));
-      const dataset::Counts c = dataset::count(sets.back().labels);
-      log::info("data set ", dir, ": operator ", sets.back().info.operator_name,
-                "; labels: ", c.classifier, " classifier, ", c.progress, " progress, ", c.direct,
-                " direct");
+    sets = dataset::read_datasets(o.data);
+    for (const dataset::Dataset& d : sets) {
+      const dataset::Counts c = dataset::count(d.labels);
+      log::info("data set ", d.dir, ": operator ", d.info.operator_name, "; labels: ",
+                c.classifier, " classifier, ", c.progress, " progress, ", c.direct, " direct");
     }
   } catch (const Error& e) {
     log::error("data set refused: ", e.what());

@@ -157,11 +157,10 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
 int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
   std::vector<dataset::Dataset> sets;
   try {
-    for (const std::string& dir : o.data) {
-      sets.push_back(dataset::read_dataset(dir));
-      const auto& d = sets.back();
+    sets = dataset::read_datasets(o.data);
+    for (const dataset::Dataset& d : sets) {
       const dataset::Counts c = dataset::count(d.labels);
-      log::info("data set ", dir, ": operator ", d.info.operator_name, ", ", d.glove.size(),
+      log::info("data set ", d.dir, ": operator ", d.info.operator_name, ", ", d.glove.size(),
                 " glove samples; labels: ", c.classifier, " classifier, ", c.progress,
                 " progress, ", c.direct, " direct");
     }

@@ -292,6 +292,19 @@ TEST(TeleopTrainAndEval, BadDataSetsAreRefusedWithExitCode2NamingTheFile) {
   EXPECT_NE(inspect.stderr_text().find(glove + "/dataset.yaml:8: glove_model"), std::string::npos)
       << inspect.stderr_text();
 
+  // The same data set twice: refused by both tools before anything is trained.
+  Process twice("teleop-train", {"--data", ops.a, ops.b, ops.a + "/", "--out-dir", temp_path("m3")});
+  EXPECT_EQ(twice.wait(scaled(30s)), 2);
+  EXPECT_NE(twice.stderr_text().find(ops.a + "/: the same data set as " + ops.a + ", given twice"),
+            std::string::npos)
+      << twice.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(temp_path("m3") + "/gesture_manus.model"));
+  Process eval_twice("teleop-eval", {"--data", ops.a, ops.b, ops.b, "--out-dir", temp_path("e3")});
+  EXPECT_EQ(eval_twice.wait(scaled(30s)), 2);
+  EXPECT_NE(eval_twice.stderr_text().find(ops.b + ": the same data set as " + ops.b),
+            std::string::npos)
+      << eval_twice.stderr_text();
+
   Process none("teleop-train", {"--data", temp_path("absent"), "--out-dir", temp_path("m2")});
   EXPECT_EQ(none.wait(scaled(30s)), 2);
   EXPECT_NE(none.stderr_text().find(temp_path("absent") + "/dataset.yaml: missing"),

@@ -676,6 +676,35 @@ Dataset read_dataset(const std::string& dir, const Limits& limits) {
   return d;
 }
 
+std::vector<Dataset> read_datasets(std::span<const std::string> dirs, const Limits& limits) {
+  std::vector<Dataset> sets;
+  sets.reserve(dirs.size());
+  for (const std::string& dir : dirs) {
+    Dataset d = read_dataset(dir, limits);
+    for (const Dataset& e : sets) {
+      std::error_code ec;
+      if (std::filesystem::equivalent(e.dir, d.dir, ec)) {
+        throw Error(d.dir + ": the same data set as " + e.dir +
+                    ", given twice (the same folder): each data set counts once");
+      }
+      // A copy under another name: the same operator, and the same glove samples, stamps
+      // and labels. Two recordings never share their stamps.
+      const auto same_rows = [](const GloveRow& a, const GloveRow& b) {
+        return a.seq == b.seq && a.stamp_ns == b.stamp_ns && a.angles == b.angles;
+      };
+      if (e.info.operator_name == d.info.operator_name && e.glove.size() == d.glove.size() &&
+          e.labels.size() == d.labels.size() &&
+          std::equal(e.glove.begin(), e.glove.end(), d.glove.begin(), same_rows)) {
+        throw Error(d.dir + ": the same data set as " + e.dir +
+                    ", given twice (a copy: the same operator, glove samples and stamps): each "
+                    "data set counts once");
+      }
+    }
+    sets.push_back(std::move(d));
+  }
+  return sets;
+}
+
 Recovery recover_dataset(const std::string& dir) {
   const std::string yaml_path = dir + "/" + kDatasetFile;
   std::string status;

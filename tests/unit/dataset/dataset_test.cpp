@@ -139,6 +139,40 @@ std::string read_error(const std::string& dir, const Limits& limits = {}) {
   return error_of([&] { (void)read_dataset(dir, limits); });
 }
 
+TEST(Datasets, TheSameDataSetGivenTwiceIsRefusedNamingBothPaths) {
+  const std::string a = written("twice_a");
+  const std::string b = fresh_dir("twice_b");
+  write_dataset(b, small_dataset(6), "synthetic-6@simulated");
+  // Two data sets, each once: read in order.
+  const std::vector<std::string> two{a, b};
+  const std::vector<Dataset> sets = read_datasets(two);
+  ASSERT_EQ(sets.size(), 2u);
+  EXPECT_EQ(sets[0].dir, a);
+  EXPECT_EQ(sets[1].dir, b);
+
+  // The same folder, as given and under another path.
+  const std::vector<std::string> same{a, b, a};
+  EXPECT_EQ(error_of([&] { (void)read_datasets(same); }),
+            a + ": the same data set as " + a +
+                ", given twice (the same folder): each data set counts once");
+  const std::string link = fresh_dir("twice_link");
+  fs::create_directory_symlink(a, link);
+  const std::vector<std::string> linked{a, link + "/."};
+  EXPECT_EQ(error_of([&] { (void)read_datasets(linked); }),
+            link + "/.: the same data set as " + a +
+                ", given twice (the same folder): each data set counts once");
+
+  // A copy under another name.
+  const std::string copy = fresh_dir("twice_copy");
+  fs::copy(a, copy, fs::copy_options::recursive);
+  const std::vector<std::string> copied{a, copy};
+  EXPECT_EQ(error_of([&] { (void)read_datasets(copied); }),
+            copy + ": the same data set as " + a +
+                ", given twice (a copy: the same operator, glove samples and stamps): each data "
+                "set counts once");
+  fs::remove(link);
+}
+
 TEST(Dataset, WhatIsWrittenReadsBackExactly) {
   const Dataset d = small_dataset();
   const std::string dir = fresh_dir("roundtrip");

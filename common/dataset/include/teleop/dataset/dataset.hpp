@@ -134,6 +134,14 @@ struct Limits {
 /// @throws teleop::InputError "FILE:LINE: what" or teleop::Error "FILE: what" naming the file.
 Dataset read_dataset(const std::string& dir, const Limits& limits = {});
 
+/// Reads and checks each of `dirs` (read_dataset), in order, and refuses a data set given
+/// twice: the same folder under another path (a symbolic link, "a/./b"), or a copy of one
+/// (the same operator, glove samples and stamps), which would count its samples twice and,
+/// in leave-one-operator-out, put a held-out operator's samples into the training.
+/// @throws what read_dataset throws, or teleop::Error "DIR: the same data set as OTHER, given
+/// twice (...)" naming both.
+std::vector<Dataset> read_datasets(std::span<const std::string> dirs, const Limits& limits = {});
+
 // ---- Recovering a killed collection ----
 
 struct Recovery {
