@@ -102,4 +102,11 @@ void replace_file_atomic(const std::string& tmp, const std::string& path) {
   rename_and_sync(tmp, path);
 }
 
+std::string open_failure(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) return std::strerror(errno);
+  ::close(fd);
+  return "it opens now";
+}
+
 }  // namespace teleop

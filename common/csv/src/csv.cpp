@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/format.hpp"
 
 namespace teleop::csv {
@@ -191,7 +192,7 @@ Reader::Reader(const std::string& path) : path_(path) {
     throw Error(path + ": not a regular file (a device, FIFO or socket), expected a CSV file");
   }
   file_.open(path, std::ios::binary);
-  if (!file_) throw Error(path + ": cannot open the file");
+  if (!file_) throw Error(path + ": cannot open the file (" + open_failure(path) + ")");
   in_ = &file_;
   row_.reader_ = this;
   read_header();

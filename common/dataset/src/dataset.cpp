@@ -112,7 +112,7 @@ T integer_key(const std::string& path, const YAML::Node& n, const std::string& k
 /// The whole file at `path`. @throws teleop::Error naming it when it cannot be read.
 std::string file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path + ": cannot be read");
+  if (!in) throw Error(path + ": cannot open the file (" + open_failure(path) + ")");
   std::ostringstream out;
   out << in.rdbuf();
   if (in.bad()) throw Error(path + ": read error");

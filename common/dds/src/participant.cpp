@@ -16,6 +16,8 @@
 #include <set>
 #include <string_view>
 
+#include "teleop/core/file.hpp"
+
 namespace teleop::dds {
 
 namespace detail {
@@ -201,7 +203,8 @@ Participant::Participant(const ParticipantOptions& options) {
       if (std::FILE* f = std::fopen(options.qos_file.c_str(), "r")) {
         std::fclose(f);
       } else {
-        throw ConfigError(options.qos_file, "cannot open the QoS profiles file");
+        throw ConfigError(options.qos_file, "cannot open the QoS profiles file (" +
+                                                open_failure(options.qos_file) + ")");
       }
       if (factory->load_XML_profiles_file(options.qos_file) != ReturnCode_t::RETCODE_OK) {
         throw ConfigError(options.qos_file,

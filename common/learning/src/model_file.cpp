@@ -181,10 +181,10 @@ std::string read_model_text(const std::string& path) {
     // A FIFO or a device would block or never end; a folder is a mistyped path.
     throw ModelError(path, std::filesystem::exists(path, ec)
                                ? "cannot open the model file: not a regular file"
-                               : "cannot open the model file");
+                               : "cannot open the model file (" + open_failure(path) + ")");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(path, "cannot open the model file");
+  if (!in) throw ModelError(path, "cannot open the model file (" + open_failure(path) + ")");
   std::string text;
   char chunk[1 << 16];
   while (in) {

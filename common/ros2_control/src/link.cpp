@@ -22,6 +22,7 @@
 #include <teleop/idl/ros2_std/standard_msgsPubSubTypes.h>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 #include "teleop/core/log.hpp"
 
 namespace teleop::ros2_control {
@@ -61,7 +62,8 @@ void load_profiles(const Ros2ControlConfig& cfg) {
     if (std::FILE* f = std::fopen(cfg.qos_file.c_str(), "r")) {
       std::fclose(f);
     } else {
-      throw ConfigError(cfg.qos_file, "cannot open the QoS profiles file");
+      throw ConfigError(cfg.qos_file,
+                        "cannot open the QoS profiles file (" + open_failure(cfg.qos_file) + ")");
     }
     if (factory->load_XML_profiles_file(cfg.qos_file) != ReturnCode_t::RETCODE_OK) {
       throw ConfigError(cfg.qos_file,

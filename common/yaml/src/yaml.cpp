@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/file.hpp"
 
 namespace teleop::config {
 namespace {
@@ -121,8 +122,9 @@ YAML::Node parse_plain_yaml(const std::string& text, const std::string& file) {
 std::string read_yaml_text(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) {
-    throw ConfigError(path, std::filesystem::exists(path, ec) ? "cannot open the file: not a file"
-                                                              : "cannot open the file");
+    throw ConfigError(path, std::filesystem::exists(path, ec)
+                                ? "cannot open the file: not a file"
+                                : "cannot open the file (" + open_failure(path) + ")");
   }
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > kMaxYamlBytes) {
@@ -131,7 +133,7 @@ std::string read_yaml_text(const std::string& path) {
                                 " a YAML file of this project may be");
   }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "cannot open the file");
+  if (!in) throw ConfigError(path, "cannot open the file (" + open_failure(path) + ")");
   // Read at most one byte more than the bound: the file may grow after the size check.
   std::string text(kMaxYamlBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));

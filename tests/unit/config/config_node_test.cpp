@@ -319,10 +319,21 @@ TEST_F(ConfigNodeFile, LoadsAFileAndNamesItInErrors) {
             path + ": rate_hz: got '0', expected a number > 0");
 }
 
+TEST_F(ConfigNodeFile, SaysWhyAFileCannotBeOpened) {
+  const std::string loop = (dir_ / "loop.yaml").string();
+  std::filesystem::create_symlink(loop, loop);
+  EXPECT_EQ(error_of([&] { (void)ConfigNode::load_file(loop); }),
+            loop + ": cannot open the file (Too many levels of symbolic links)");
+  const std::string dangling = (dir_ / "dangling.yaml").string();
+  std::filesystem::create_symlink((dir_ / "gone.yaml").string(), dangling);
+  EXPECT_EQ(error_of([&] { (void)ConfigNode::load_file(dangling); }),
+            dangling + ": cannot open the file (No such file or directory)");
+}
+
 TEST_F(ConfigNodeFile, RejectsAMissingFile) {
   const std::string path = (dir_ / "absent.yaml").string();
   EXPECT_EQ(error_of([&] { (void)ConfigNode::load_file(path); }),
-            path + ": cannot open the file");
+            path + ": cannot open the file (No such file or directory)");
   try {
     (void)ConfigNode::load_file(path);
   } catch (const ConfigError& e) {

@@ -451,7 +451,7 @@ TEST_F(MappingConfigTest, RejectsUnknownKeysInTheNewSections) {
 
 TEST_F(MappingConfigTest, RejectsAMissingFile) {
   const std::string path = (dir_ / "absent.yaml").string();
-  EXPECT_EQ(load_error(path).what, path + ": cannot open the file");
+  EXPECT_EQ(load_error(path).what, path + ": cannot open the file (No such file or directory)");
 }
 
 // --- wrist: relative mapping keys ------------------------------------------------------------

@@ -93,7 +93,8 @@ TEST_F(WaypointsFile, AnEmptyPathIsRefused) {
 TEST_F(WaypointsFile, AMissingFileIsNamedAsTheMappingFilesKey) {
   EXPECT_EQ(error_of("gesture: {waypoints_file: nowhere.yaml}\n"),
             "mapping.yaml: gesture.waypoints_file: got 'nowhere.yaml', expected a waypoint file: " +
-                (dir_ / "nowhere.yaml").string() + ": cannot open the file");
+                (dir_ / "nowhere.yaml").string() +
+                ": cannot open the file (No such file or directory)");
 }
 
 TEST_F(WaypointsFile, AWaypointFileDoesNotNameAnother) {

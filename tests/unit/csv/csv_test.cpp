@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -119,6 +120,66 @@ TEST(Csv, ParsesOnlyWholeFieldsAndTellsOutOfRangeApart) {
   EXPECT_EQ(i, std::numeric_limits<std::int64_t>::max());
   EXPECT_EQ(parse_number("9223372036854775808", i), ParseStatus::kOutOfRange);
   EXPECT_EQ(i, std::numeric_limits<std::int64_t>::max());  // untouched on failure
+}
+
+std::string open_error(const std::string& path) {
+  try {
+    Reader r(path);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Reader, SaysWhyAFileCannotBeOpened) {
+  const std::string base = ::testing::TempDir() + "/" + std::to_string(::getpid()) + "_open_";
+  const std::string missing = base + "missing.csv";
+  std::filesystem::remove(missing);
+  EXPECT_EQ(open_error(missing), missing + ": cannot open the file (No such file or directory)");
+  // A link to itself, and one whose target is gone.
+  const std::string loop = base + "loop.csv", dangling = base + "dangling.csv";
+  std::filesystem::remove(loop);
+  std::filesystem::remove(dangling);
+  std::filesystem::create_symlink(loop, loop);
+  std::filesystem::create_symlink(missing, dangling);
+  EXPECT_EQ(open_error(loop), loop + ": cannot open the file (Too many levels of symbolic links)");
+  EXPECT_EQ(open_error(dangling), dangling + ": cannot open the file (No such file or directory)");
+  std::filesystem::remove(loop);
+  std::filesystem::remove(dangling);
+}
+
+TEST(Reader, SaysPermissionDeniedForAFileItMayNotRead) {
+  const std::string locked = write_file("locked.csv", "a\n1\n");
+  ASSERT_EQ(::chmod(locked.c_str(), 0), 0);
+  std::string got;
+  if (::geteuid() != 0) {
+    got = open_error(locked);
+  } else {
+    // Root opens a file of mode 000: the reader runs in a child as the user nobody.
+    int fds[2];
+    ASSERT_EQ(::pipe(fds), 0);
+    const pid_t child = ::fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      ::close(fds[0]);
+      const std::string e = ::setgid(65534) == 0 && ::setuid(65534) == 0
+                                ? open_error(locked)
+                                : std::string("(could not become the user nobody)");
+      (void)!::write(fds[1], e.data(), e.size());
+      ::_exit(0);
+    }
+    ::close(fds[1]);
+    char buffer[512];
+    ssize_t n = 0;
+    while ((n = ::read(fds[0], buffer, sizeof buffer)) > 0) {
+      got.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(fds[0]);
+    int status = 0;
+    ASSERT_EQ(::waitpid(child, &status, 0), child);
+  }
+  std::filesystem::remove(locked);
+  EXPECT_EQ(got, locked + ": cannot open the file (Permission denied)");
 }
 
 TEST(Reader, ReadsHeaderRowsAndLineNumbersSkippingBlankLines) {

@@ -91,7 +91,8 @@ TEST(WristReplay, ReportsAFileThatCannotBeOpened) {
     (void)load_wrist_csv("/nonexistent/wrist.csv");
     FAIL() << "no error";
   } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "/nonexistent/wrist.csv: cannot open the file");
+    EXPECT_STREQ(e.what(),
+                 "/nonexistent/wrist.csv: cannot open the file (No such file or directory)");
   }
   // A device or a FIFO is refused before it is opened (it could be endless, or block).
   try {

@@ -18,4 +18,10 @@ void write_file_atomic(const std::string& path, std::string_view contents);
 /// @throws teleop::Error naming `path`; `tmp` is removed then.
 void replace_file_atomic(const std::string& tmp, const std::string& path);
 
+/// Why `path` cannot be opened for reading, in the system's words (strerror: "No such file or
+/// directory", "Too many levels of symbolic links", "Permission denied"), for a message after
+/// an open failed. Tries the open itself (non-blocking: a FIFO never blocks it) and closes the
+/// file at once; "it opens now" when that open succeeds.
+std::string open_failure(const std::string& path);
+
 }  // namespace teleop
