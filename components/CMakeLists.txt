@@ -29,7 +29,7 @@ teleop_component(teleop-record SOURCES record/main.cpp
   LIBS teleop::dds teleop::config teleop::session teleop::mcap)
 target_compile_definitions(teleop-record PRIVATE PROJECT_VERSION="${PROJECT_VERSION}")
 teleop_component(teleop-calibrate SOURCES calibrate/main.cpp
-  LIBS teleop::dds teleop::config teleop::calibration teleop::session)
+  LIBS teleop::dds teleop::config teleop::calibration teleop::session teleop::gloves)
 teleop_component(teleop-train SOURCES train/main.cpp
   LIBS teleop::config teleop::gesture teleop::synthetic teleop::dataset teleop::evaluation)
 teleop_component(teleop-eval SOURCES eval/main.cpp

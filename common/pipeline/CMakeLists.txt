@@ -6,4 +6,5 @@ add_library(teleop_pipeline STATIC src/hand_pipeline.cpp)
 add_library(teleop::pipeline ALIAS teleop_pipeline)
 target_include_directories(teleop_pipeline PUBLIC include)
 target_link_libraries(teleop_pipeline PUBLIC teleop::config teleop::mapping teleop::gesture teleop::hand
+                      teleop::gloves
                       PRIVATE teleop::warnings)

@@ -21,10 +21,25 @@
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/gloves/glove_model.hpp"
 #include "teleop/session/session.hpp"
 
 namespace teleop::calibrate {
 namespace {
+
+/// Raw CyberGlove samples, all of one model: the 22 channels, or the 18 of a glove without
+/// the DIP sensors (cyberglove_raw18, its values in channel order).
+struct RawSamples {
+  GloveModel model = GLOVE_CYBERGLOVE_RAW22;
+  std::vector<std::vector<double>> values;
+  /// The channel of each value, for calibration::compute (empty: all 22 in order).
+  std::vector<std::size_t> channels() const {
+    if (model != GLOVE_CYBERGLOVE_RAW18) return {};
+    return {gloves::kRaw18Channels.begin(), gloves::kRaw18Channels.end()};
+  }
+};
+
+bool is_raw(GloveModel m) { return m == GLOVE_CYBERGLOVE_RAW22 || m == GLOVE_CYBERGLOVE_RAW18; }
 
 /// Records teleop/glove while the user follows the protocol, showing each step's progress.
 class LiveCalibration {
@@ -39,7 +54,7 @@ class LiveCalibration {
   LiveCalibration& operator=(const LiveCalibration&) = delete;
 
   /// Runs the protocol; returns the samples recorded (empty when interrupted).
-  std::vector<std::vector<double>> run() {
+  RawSamples run() {
     std::fprintf(stderr, "calibration: %zu steps, %.0f s. Put the glove on; the protocol "
                          "starts with the first glove sample.\n",
                  calibration::kProtocol.size(), calibration::protocol_duration_s());
@@ -76,22 +91,31 @@ class LiveCalibration {
     }
     if (tty) std::fprintf(stderr, "\n");
     const std::lock_guard lock(mutex_);
-    log::info("recorded ", samples_.size(), " glove samples (", rejected_, " rejected: not ",
-              channels_, " raw CyberGlove values)");
+    log::info("recorded ", samples_.values.size(), " glove samples of ",
+              session::glove_model_name(samples_.model), " (", rejected_,
+              " rejected: not raw CyberGlove values of the first sample's model)");
     return samples_;
   }
 
  private:
   void on_sample(const GloveSample& s) {
     const std::lock_guard lock(mutex_);
-    if (s.model() != GLOVE_CYBERGLOVE_RAW22 || s.values().size() != channels_) {
+    // The first raw sample's model is the glove's; a sample of another is not of it.
+    const std::size_t width = s.model() == GLOVE_CYBERGLOVE_RAW18
+                                  ? gloves::kRaw18Channels.size()
+                                  : channels_;
+    if (!is_raw(s.model()) || s.values().size() != width ||
+        (started_ != 0 && s.model() != samples_.model)) {
       ++rejected_;
       return;
     }
-    if (started_ == 0) started_ = monotonic_ns();
+    if (started_ == 0) {
+      started_ = monotonic_ns();
+      samples_.model = s.model();
+    }
     if (static_cast<double>(monotonic_ns() - started_) * 1e-9 <
         calibration::protocol_duration_s()) {
-      samples_.push_back(s.values());
+      samples_.values.push_back(s.values());
     }
   }
   std::int64_t started_ns() {
@@ -100,26 +124,30 @@ class LiveCalibration {
   }
   std::size_t count() {
     const std::lock_guard lock(mutex_);
-    return samples_.size();
+    return samples_.values.size();
   }
 
   std::size_t channels_;
   double wait_s_;
   std::mutex mutex_;
   std::int64_t started_ = 0;
-  std::vector<std::vector<double>> samples_;
+  RawSamples samples_;
   std::size_t rejected_ = 0;
   // DDS entities last: the reader calls back into the members above.
   dds::Participant participant_;
   dds::Reader<GloveSamplePubSubType> reader_;
 };
 
-std::vector<std::vector<double>> from_session(const std::string& path) {
-  std::vector<std::vector<double>> out;
+/// The raw CyberGlove samples of a session (one glove file holds one model).
+RawSamples from_session(const std::string& path) {
+  RawSamples out;
   for (auto& g : session::read_glove(path)) {
-    if (g.model == GLOVE_CYBERGLOVE_RAW22) out.push_back(std::move(g.values));
+    if (!is_raw(g.model)) continue;
+    out.model = g.model;
+    out.values.push_back(std::move(g.values));
   }
-  log::info("read ", out.size(), " CyberGlove samples from ", session::topic_path(path, session::TopicId::kGlove));
+  log::info("read ", out.values.size(), " CyberGlove samples (", session::glove_model_name(out.model),
+            ") from ", session::topic_path(path, session::TopicId::kGlove));
   return out;
 }
 
@@ -127,13 +155,23 @@ void print_result(const calibration::Result& r, const std::vector<mapping::Range
   std::printf("channel   x_min   x_max    span  %s\n", "");
   for (std::size_t c = 0; c < r.channels.size(); ++c) {
     const auto& ch = r.channels[c];
+    if (ch.absent) {
+      std::printf("%7zu       -       -       -  ABSENT: the glove has no such sensor; kept "
+                  "the previous range\n", c);
+      continue;
+    }
     std::printf("%7zu %7.1f %7.1f %7.1f  %s\n", c, ch.seen.min, ch.seen.max,
                 ch.seen.max - ch.seen.min,
                 ch.moved ? "" : "BARELY MOVED: kept the previous range");
   }
   const auto unmoved = r.unmoved();
+  const auto absent = r.absent();
   std::printf("%zu samples; %zu of %zu channels calibrated", r.samples,
-              r.channels.size() - unmoved.size(), r.channels.size());
+              r.channels.size() - unmoved.size() - absent.size(), r.channels.size());
+  if (!absent.empty()) {
+    std::printf("; absent (no such sensor):");
+    for (std::size_t c : absent) std::printf(" %zu", c);
+  }
   if (!unmoved.empty()) {
     std::printf("; barely moved:");
     for (std::size_t c : unmoved) {
@@ -185,7 +223,7 @@ int main(int argc, char** argv) {
       throw ConfigError("command line", "--user", "'" + user + "'", "a name without '/'");
     }
     if (out.empty()) out = "config/calibration/" + user + ".yaml";
-    std::vector<std::vector<double>> samples;
+    RawSamples samples;
     std::string source;
     try {
       if (!from.empty()) {
@@ -201,7 +239,14 @@ int main(int argc, char** argv) {
         }
         source = "live teleop/glove, domain " + std::to_string(common.domain);
       }
-      const calibration::Result result = calibration::compute(samples, previous, options);
+      if (samples.model == GLOVE_CYBERGLOVE_RAW18 && previous.size() != 22) {
+        throw ConfigError(common.config.empty() ? "(built-in defaults)" : common.config,
+                          "glove.channels",
+                          std::to_string(previous.size()),
+                          "22 for an 18-sensor CyberGlove (its 18 values are channels of the 22)");
+      }
+      const calibration::Result result =
+          calibration::compute(samples.values, previous, options, samples.channels());
       print_result(result, previous);
       calibration::write_file(out, result, options, {user, source});
       log::info("wrote ", out, " (use: --calibration ", user, ")");

@@ -149,6 +149,9 @@ GloveConfig load_config(const std::string& path) {
   return c;
 }
 
+/// The IDL's glove model of a teleop::gloves glove kind (the same numbers, session.cpp checks).
+GloveModel idl_model(gloves::GloveKind kind) { return static_cast<GloveModel>(kind); }
+
 /// Publishes glove samples: the synthetic operator at a fixed rate, or a recorded session.
 class GloveComponent {
  public:
@@ -311,16 +314,15 @@ class GloveComponent {
         try {
           const gloves::CyberGloveInfo info = driver.connect();
           ++connects;
-          int absent = 0;
-          for (const int s : driver.channel_map()) absent += s < 0 ? 1 : 0;
           log::info(connects == 1 ? "connected" : "reconnected", " to the CyberGlove on ",
                     c.driver.device, ": ", info.sensors, " sensors, ",
                     info.right_hand ? "right" : "left", " hand, ",
                     c.driver.stream ? "streaming at " + std::to_string(info.stream_rate_hz) + " Hz"
                                     : std::string("polled"),
-                    absent > 0 ? "; " + std::to_string(absent) +
-                                     " channels absent (published as -1, docs/cyberglove.md)"
-                               : std::string());
+                    driver.model() == gloves::GloveKind::kCyberGloveRaw18
+                        ? "; no DIP sensors: published as cyberglove_raw18 (18 values, "
+                          "docs/cyberglove.md)"
+                        : std::string());
           const double line_hz = gloves::line_record_rate_hz(c.driver.baud, info.sensors);
           if (c.driver.rate_hz > line_hz && info.sensors != line_warned_sensors) {
             log::warn("a rate of ", c.driver.rate_hz, " Hz is more than the line carries: at ",
@@ -350,7 +352,7 @@ class GloveComponent {
       const gloves::CyberGloveDriver::Read r = driver.read(channels, timeout_ms);
       const std::int64_t now = monotonic_ns();
       if (!held.empty() && cap.take_due(now)) {
-        publish(GLOVE_CYBERGLOVE_RAW22, std::move(held), -1);
+        publish(idl_model(driver.model()), std::move(held), -1);
         held = {};
       }
       using Read = gloves::CyberGloveDriver::Read;
@@ -360,7 +362,7 @@ class GloveComponent {
         last_record = now;
         if (cap.offer(now) == gloves::RateCap::Offer::kPublish) {
           held = {};  // none is held when one is published at once: the cap took it first
-          publish(GLOVE_CYBERGLOVE_RAW22, std::move(channels), -1);
+          publish(idl_model(driver.model()), std::move(channels), -1);
         } else {
           held = std::move(channels);
         }
@@ -493,9 +495,7 @@ class GloveComponent {
       }
       silent = false;
       last_accepted = now;
-      const GloveModel model = d.datagram->model == gloves::DatagramModel::kCyberGloveRaw22
-                                   ? GLOVE_CYBERGLOVE_RAW22
-                                   : GLOVE_JOINT_ANGLES20;
+      const GloveModel model = idl_model(gloves::kind_of(d.datagram->model));
       if (cap.offer(now) == gloves::RateCap::Offer::kPublish) {
         held.reset();  // none is held when one is published at once: the cap took it first
         publish(model, std::move(d.datagram->values), -1, origin);
@@ -542,10 +542,8 @@ class GloveComponent {
   /// SDK's own stamp); line: the replayed file's line, 0 for a live source.
   void publish(GloveModel model, std::vector<double> values, int performed,
                std::int64_t origin_ns = 0, std::size_t line = 0) {
-    const gloves::GloveKind kind = model == GLOVE_JOINT_ANGLES20
-                                       ? gloves::GloveKind::kJointAngles20
-                                       : gloves::GloveKind::kCyberGloveRaw22;
-    const std::string problem = gloves::check_glove_values(kind, values);
+    const std::string problem =
+        gloves::check_glove_values(static_cast<gloves::GloveKind>(model), values);
     if (!problem.empty()) {
       ++refused_;
       const std::int64_t mono = monotonic_ns();

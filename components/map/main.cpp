@@ -101,18 +101,21 @@ Counts run_mapping(pipeline::HandPipeline& hand, const std::string& in_path,
   if (session::is_session(in_path)) {
     source = session::topic_path(in_path, session::TopicId::kGlove);
     for (auto& g : session::read_glove(in_path)) {
-      const auto glove = g.model == GLOVE_JOINT_ANGLES20 ? pipeline::GloveKind::kJointAngles20
-                                                         : pipeline::GloveKind::kCyberGloveRaw22;
-      if (glove != hand.glove()) {
+      // The session reader checked the model: one of the glove kinds, number for number.
+      const auto glove = static_cast<pipeline::GloveKind>(g.model);
+      if (!hand.reads(glove)) {
         throw InputError(source, g.header.line,
                          "column 'model': got '" + std::string(pipeline::glove_kind_name(glove)) +
                              "', expected " + std::string(pipeline::glove_kind_name(hand.glove())) +
+                             (hand.glove() == pipeline::GloveKind::kCyberGloveRaw22
+                                  ? " or cyberglove_raw18"
+                                  : "") +
                              " (the glove the " + hand.mapping() + " mapping reads)");
       }
-      if (g.values.size() != channels) {
+      if (g.values.size() != hand.channels(glove)) {
         throw InputError(source, g.header.line,
-                         "expected " + std::to_string(channels) + " glove values, got " +
-                             std::to_string(g.values.size()));
+                         "expected " + std::to_string(hand.channels(glove)) +
+                             " glove values, got " + std::to_string(g.values.size()));
       }
       recorded.push_back({g.header.stamp_ns, glove, std::move(g.values), g.header.line});
     }

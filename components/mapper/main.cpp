@@ -61,8 +61,9 @@ class MapperComponent {
   /// One glove sample through the pipeline teleop-map runs, timed by the glove's stamp; its
   /// state is guarded in case the reader ever calls back from more than one thread.
   void on_glove(const GloveSample& in) {
-    const auto glove = in.model() == GLOVE_JOINT_ANGLES20 ? pipeline::GloveKind::kJointAngles20
-                                                          : pipeline::GloveKind::kCyberGloveRaw22;
+    // The IDL's models are the glove kinds, number for number; a number that is none of
+    // them is read by no mapping (kWrongGlove).
+    const auto glove = static_cast<pipeline::GloveKind>(in.model());
     HandCommand out;
     {
       const std::lock_guard<std::mutex> lock(hand_mutex_);

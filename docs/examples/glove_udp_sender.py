@@ -13,8 +13,9 @@ import socket
 import struct
 import time
 
-MODEL_CYBERGLOVE_RAW22 = 0  # 22 raw counts, 0..255 (-1: no such sensor)
+MODEL_CYBERGLOVE_RAW22 = 0  # 22 raw counts, 1..255
 MODEL_JOINT_ANGLES20 = 1    # 20 joint angles, rad
+MODEL_CYBERGLOVE_RAW18 = 2  # 18 raw counts, 1..255: a CyberGlove without DIP sensors
 
 
 def send_sample(sock, address, seq, model, values, stamp_ns=None):

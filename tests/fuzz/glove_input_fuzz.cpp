@@ -8,8 +8,8 @@
 //
 // Invariants: the stream in pieces splits into the same frames as in one piece; no frame holds
 // a NUL or is longer than kMaxFrame; a parsed record has exactly the glove's sensor count, no
-// sensor 0, and maps onto 22 channels that are each a count 1..255 or kAbsentSensor; a decoded
-// datagram has the count its model says and values in the documented ranges, and encodes back
+// sensor 0, and maps onto a sample of its map's model (22 counts, or 18 for the 18-sensor
+// glove) that the model's check accepts; a decoded datagram has the count its model says and values in the documented ranges, and encodes back
 // to the same bytes.
 
 #include <cmath>
@@ -45,17 +45,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!p.record) continue;
     FUZZ_CHECK(p.record->sensors.size() == static_cast<std::size_t>(sensors));
     const std::vector<double> ch = tg::to_channels(*p.record, map);
-    FUZZ_CHECK(ch.size() == tg::kProjectChannels);
-    for (const double v : ch) FUZZ_CHECK(v == tg::kAbsentSensor || (v >= 1.0 && v <= 255.0));
+    FUZZ_CHECK(ch.size() == (sensors == 18 ? 18u : 22u));
+    FUZZ_CHECK(tg::check_glove_values(tg::channel_map_model(map), ch).empty());
   }
 
   const tg::DatagramDecode d = tg::decode_datagram(stream);
   FUZZ_CHECK(d.datagram.has_value() == d.problem.empty());
   if (d.datagram) {
-    const bool raw = d.datagram->model == tg::DatagramModel::kCyberGloveRaw22;
-    FUZZ_CHECK(d.datagram->values.size() == (raw ? 22u : 20u));
+    const bool raw = d.datagram->model != tg::DatagramModel::kJointAngles20;
+    FUZZ_CHECK(d.datagram->values.size() ==
+               (d.datagram->model == tg::DatagramModel::kCyberGloveRaw22   ? 22u
+                : d.datagram->model == tg::DatagramModel::kCyberGloveRaw18 ? 18u
+                                                                           : 20u));
     for (const double v : d.datagram->values) {
-      FUZZ_CHECK(raw ? (v == -1.0 || (v >= 0.0 && v <= 255.0))
+      FUZZ_CHECK(raw ? (v >= 1.0 && v <= 255.0)
                      : (std::isfinite(v) && std::abs(v) <= 2.0 * std::numbers::pi));
     }
     const std::vector<std::uint8_t> again = tg::encode_datagram(*d.datagram);

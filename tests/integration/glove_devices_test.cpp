@@ -57,12 +57,15 @@ struct GloveLog {
   dds::Reader<GloveSamplePubSubType> reader;
 };
 
-/// The glove's sensor bytes behind a published sample, through the channel map.
+/// The glove's sensor bytes behind a published sample, through the channel map: a sample
+/// holds the channels the map feeds, in channel order (22, or 18 without the DIP ones).
 std::vector<std::uint8_t> native_of(const GloveSample& s, int sensors) {
   const gloves::ChannelMap map = gloves::default_channel_map(sensors);
   std::vector<std::uint8_t> native(static_cast<std::size_t>(sensors), 0);
+  std::size_t k = 0;
   for (std::size_t c = 0; c < map.size(); ++c) {
-    if (map[c] >= 0) native[static_cast<std::size_t>(map[c])] = static_cast<std::uint8_t>(s.values()[c]);
+    if (map[c] < 0) continue;
+    native[static_cast<std::size_t>(map[c])] = static_cast<std::uint8_t>(s.values()[k++]);
   }
   return native;
 }
@@ -75,13 +78,14 @@ std::size_t expect_samples_are_sent_records(const std::vector<GloveSample>& samp
                                             int sensors) {
   std::size_t next = 0;
   std::optional<std::size_t> first;
+  // An 18-sensor glove is a model of its own: 18 values, none of them a marker.
+  const GloveModel model = sensors == 18 ? GLOVE_CYBERGLOVE_RAW18 : GLOVE_CYBERGLOVE_RAW22;
+  const std::size_t count = sensors == 18 ? 18u : 22u;
   for (const GloveSample& s : samples) {
-    EXPECT_EQ(s.model(), GLOVE_CYBERGLOVE_RAW22);
-    EXPECT_EQ(s.values().size(), 22u);
-    if (s.values().size() != 22u) return 0;
-    for (const double v : s.values()) {
-      EXPECT_TRUE(v == gloves::kAbsentSensor || (v >= 1.0 && v <= 254.0)) << v;
-    }
+    EXPECT_EQ(s.model(), model);
+    EXPECT_EQ(s.values().size(), count);
+    if (s.values().size() != count) return 0;
+    for (const double v : s.values()) EXPECT_TRUE(v >= 1.0 && v <= 254.0) << v;
     const std::vector<std::uint8_t> native = native_of(s, sensors);
     const auto it = std::find(sent.begin() + static_cast<std::ptrdiff_t>(next), sent.end(), native);
     EXPECT_NE(it, sent.end()) << "sample seq " << s.header().seq() << " is no record the glove sent";
@@ -176,23 +180,21 @@ TEST_F(CyberGlove, PublishesEveryRecordAndSurvivesNoiseSilenceTheGloveOutOfItsUn
   EXPECT_NE(err.find("runs of line noise dropped"), std::string::npos);
 }
 
-TEST_F(CyberGlove, AnEighteenSensorGloveIsPublishedOn22ChannelsWithItsDistalSensorsAbsent) {
+TEST_F(CyberGlove, AnEighteenSensorGloveIsPublishedAsItsOwnModelOf18Values) {
   SimulatedCyberGlove glove(link, 18);
   GloveLog log(domain.id());
   Process p(bin("teleop-glove"), {"--domain", domain.str(), "--device", link, "--mode", "poll",
                                   "--rate", "50"});
   ASSERT_TRUE(eventually([&] { return log.count() >= 40; }, 10s)) << p.stderr_text();
   ASSERT_EQ(p.stop(5s), 0) << p.stderr_text();
-  EXPECT_NE(p.stderr_text().find("18 sensors, right hand, polled; 4 channels absent"),
+  EXPECT_NE(p.stderr_text().find("18 sensors, right hand, polled; no DIP sensors: published as "
+                                 "cyberglove_raw18 (18 values"),
             std::string::npos)
       << p.stderr_text();
   // 50 Hz at 115200 baud: within the line's 548.6 records a second.
   EXPECT_EQ(p.stderr_text().find("more than the line carries"), std::string::npos)
       << p.stderr_text();
   const std::vector<GloveSample> samples = log.copy();
-  for (const GloveSample& s : samples) {
-    for (const std::size_t c : {8u, 12u, 16u, 20u}) EXPECT_EQ(s.values()[c], gloves::kAbsentSensor);
-  }
   // Polled: every record asked for and answered is published.
   EXPECT_EQ(samples.size(), expect_samples_are_sent_records(samples, glove.sent(), 18));
 }
@@ -277,14 +279,17 @@ TEST_F(CyberGlove, LiveCalibrationRunsOnIt) {
   Process p(bin("teleop-glove"), {"--domain", domain.str(), "--device", link});
   ASSERT_EQ(calibrate.wait(90s), 0) << calibrate.stderr_text() << p.stderr_text();
   ASSERT_EQ(p.stop(5s), 0);
-  // The sweep covers 1..254 on every sensor the glove has; its four absent DIP channels
-  // (-1 throughout) barely moved and keep the nominal range.
-  EXPECT_NE(calibrate.stdout_text().find("18 of 22 channels calibrated; barely moved: 8 (kept "
-                                         "0..255) 12 (kept 0..255) 16 (kept 0..255) 20 (kept 0..255)"),
+  // The sweep covers 1..254 on every sensor the glove has; its four DIP channels are not in
+  // its samples (cyberglove_raw18): absent, they keep the nominal range.
+  EXPECT_NE(calibrate.stdout_text().find("18 of 22 channels calibrated; absent (no such "
+                                         "sensor): 8 12 16 20\n"),
             std::string::npos)
       << calibrate.stdout_text() << calibrate.stderr_text();
   const std::string yaml = slurp(out);
-  EXPECT_NE(yaml.find("unmoved_channels: [8, 12, 16, 20]"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("unmoved_channels: []"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("# Channels the glove does not have (its samples lack them): 8, 12, 16, 20"),
+            std::string::npos)
+      << yaml;
 }
 
 TEST_F(CyberGlove, DrivesTheSimulatedHandAndAnUnplugPutsItInItsSafePoseUntilTheGloveIsBack) {
@@ -324,7 +329,7 @@ TEST_F(CyberGlove, DrivesTheSimulatedHandAndAnUnplugPutsItInItsSafePoseUntilTheG
   ASSERT_TRUE(eventually([&] { return status_since(replugged, HAND_OK); }, 10s))
       << p.stderr_text() << server.stderr_text();
   EXPECT_TRUE(p.running() && mapper.running() && server.running() && sim.running());
-  // The mapper refused none of the 18-sensor glove's samples (-1 on its DIP channels).
+  // The mapper refused none of the 18-sensor glove's samples (cyberglove_raw18).
   ASSERT_EQ(mapper.stop(5s), 0) << mapper.stderr_text();
   EXPECT_NE(mapper.stderr_text().find("rejected 0 glove"), std::string::npos) << mapper.stderr_text();
 }

@@ -136,8 +136,8 @@ TEST_P(BadSession, IsRefusedByInspectNamingTheFirstBadSampleAndTheirCount) {
   Process p(bin("teleop-record"), {"--inspect", path});
   EXPECT_EQ(p.wait(30s), 1) << p.stderr_text();
   const std::string err = p.stderr_text();
-  EXPECT_NE(err.find("value 4 is nan (expected a raw count 1..255, or -1: no such sensor): 5 glove "
-                     "samples are out of their model's range"),
+  EXPECT_NE(err.find("value 4 is nan (expected a raw count 1..255): 5 glove samples are out of "
+                     "their model's range"),
             std::string::npos)
       << err;
   // The line: the CSV file's line 7 (the header, then samples 0..5), the MCAP's message 6

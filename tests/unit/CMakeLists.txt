@@ -85,7 +85,7 @@ teleop_test(unit_pipeline_hand_pipeline SOURCES pipeline/hand_pipeline_test.cpp
 
 # calibration
 teleop_test(unit_calibration_calibration SOURCES calibration/calibration_test.cpp
-            LIBS teleop::calibration teleop::config teleop::synthetic)
+            LIBS teleop::calibration teleop::config teleop::synthetic teleop::gloves)
 
 # learning
 teleop_test(unit_learning_svm SOURCES learning/svm_test.cpp

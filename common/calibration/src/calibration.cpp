@@ -48,7 +48,15 @@ std::size_t step_at(double t_s) {
 std::vector<std::size_t> Result::unmoved() const {
   std::vector<std::size_t> out;
   for (std::size_t c = 0; c < channels.size(); ++c) {
-    if (!channels[c].moved) out.push_back(c);
+    if (!channels[c].moved && !channels[c].absent) out.push_back(c);
+  }
+  return out;
+}
+
+std::vector<std::size_t> Result::absent() const {
+  std::vector<std::size_t> out;
+  for (std::size_t c = 0; c < channels.size(); ++c) {
+    if (channels[c].absent) out.push_back(c);
   }
   return out;
 }
@@ -60,7 +68,8 @@ std::vector<mapping::Range> Result::ranges() const {
 }
 
 Result compute(const std::vector<std::vector<double>>& samples,
-               const std::vector<mapping::Range>& previous, const Options& options) {
+               const std::vector<mapping::Range>& previous, const Options& options,
+               const std::vector<std::size_t>& channels) {
   if (!(options.low_percentile >= 0.0 && options.low_percentile < options.high_percentile &&
         options.high_percentile <= 100.0)) {
     throw Error("calibration: percentiles must satisfy 0 <= low < high <= 100, got " +
@@ -68,25 +77,46 @@ Result compute(const std::vector<std::vector<double>>& samples,
   }
   if (!(options.min_span > 0.0)) throw Error("calibration: min_span must be > 0");
   const std::size_t n = previous.size();
+  // value k of a sample -> its channel
+  std::vector<std::size_t> channel_of = channels;
+  if (channel_of.empty()) {
+    for (std::size_t c = 0; c < n; ++c) channel_of.push_back(c);
+  }
+  std::vector<bool> fed(n, false);
+  for (const std::size_t c : channel_of) {
+    if (c >= n || fed[c]) {
+      throw Error("calibration: channel " + std::to_string(c) + " is " +
+                  (c >= n ? "beyond the " + std::to_string(n) + " channels" : "given twice"));
+    }
+    fed[c] = true;
+  }
+  const std::size_t width = channel_of.size();
   std::vector<std::vector<double>> per_channel(n);
   Result result;
   for (const auto& s : samples) {
-    if (s.size() != n || !std::all_of(s.begin(), s.end(), [](double v) {
+    if (s.size() != width || !std::all_of(s.begin(), s.end(), [](double v) {
           return std::isfinite(v);
         })) {
       continue;
     }
-    for (std::size_t c = 0; c < n; ++c) per_channel[c].push_back(s[c]);
+    for (std::size_t k = 0; k < width; ++k) per_channel[channel_of[k]].push_back(s[k]);
     ++result.samples;
   }
   if (result.samples == 0) {
     throw Error("calibration: no usable sample (" + std::to_string(samples.size()) +
-                " samples, none with " + std::to_string(n) + " finite values)");
+                " samples, none with " + std::to_string(width) + " finite values)");
   }
   for (std::size_t c = 0; c < n; ++c) {
+    ChannelResult ch;
+    if (!fed[c]) {
+      ch.absent = true;
+      ch.moved = false;
+      ch.seen = ch.range = previous[c];
+      result.channels.push_back(ch);
+      continue;
+    }
     std::vector<double>& v = per_channel[c];
     std::sort(v.begin(), v.end());
-    ChannelResult ch;
     ch.seen = {percentile(v, options.low_percentile), percentile(v, options.high_percentile)};
     ch.moved = ch.seen.max - ch.seen.min >= options.min_span;
     ch.range = ch.moved ? ch.seen : previous[c];
@@ -112,6 +142,8 @@ void write_file(const std::string& path, const Result& result, const Options& op
   };
   std::string unmoved;
   for (std::size_t c : result.unmoved()) unmoved += (unmoved.empty() ? "" : ", ") + std::to_string(c);
+  std::string absent;
+  for (std::size_t c : result.absent()) absent += (absent.empty() ? "" : ", ") + std::to_string(c);
   y << "# Glove calibration written by teleop-calibrate (docs/calibration.md).\n"
     << "# Use: teleop-mapper --calibration " << provenance.user
     << " (or --calibration FILE); the calibration section replaces the nominal 0..255.\n"
@@ -124,6 +156,9 @@ void write_file(const std::string& path, const Result& result, const Options& op
     << "min_span: " << number(options.min_span) << "\n"
     << "# Channels that barely moved keep their previous range; check them and rerun.\n"
     << "unmoved_channels: [" << unmoved << "]\n"
+    << (absent.empty() ? std::string()
+                       : "# Channels the glove does not have (its samples lack them): " + absent +
+                             "; they keep their previous range.\n")
     << "calibration:\n"
     << "  x_min: " << list([](const ChannelResult& c) { return c.range.min; }) << "\n"
     << "  x_max: " << list([](const ChannelResult& c) { return c.range.max; }) << "\n";

@@ -166,16 +166,38 @@ std::string check_channel_map(const ChannelMap& map, int sensors) {
     }
     used[static_cast<std::size_t>(s)] = true;
   }
+  // The two models: every channel, or all but the four DIP ones (cyberglove_raw18).
+  int absent_dip = 0;
+  for (const std::size_t c : kRaw18Absent) absent_dip += map[c] == -1 ? 1 : 0;
+  for (std::size_t c = 0; c < map.size(); ++c) {
+    const bool dip = std::find(kRaw18Absent.begin(), kRaw18Absent.end(), c) != kRaw18Absent.end();
+    if (map[c] == -1 && !dip) {
+      return "channel " + std::to_string(c) +
+             " is -1 (absent), but only the DIP channels 8, 12, 16 and 20 may be (a glove "
+             "without them is cyberglove_raw18)";
+    }
+  }
+  if (absent_dip != 0 && absent_dip != 4) {
+    return std::to_string(absent_dip) +
+           " of the DIP channels 8, 12, 16 and 20 are -1 (absent): all four or none";
+  }
   return {};
 }
 
+GloveKind channel_map_model(const ChannelMap& map) {
+  return map[kRaw18Absent[0]] == -1 ? GloveKind::kCyberGloveRaw18 : GloveKind::kCyberGloveRaw22;
+}
+
 std::vector<double> to_channels(const CyberGloveRecord& record, const ChannelMap& map) {
-  std::vector<double> out(kProjectChannels, kAbsentSensor);
+  std::vector<double> out;
+  out.reserve(kProjectChannels);
   for (std::size_t c = 0; c < map.size(); ++c) {
     const int s = map[c];
-    if (s >= 0 && static_cast<std::size_t>(s) < record.sensors.size()) {
-      out[c] = static_cast<double>(record.sensors[static_cast<std::size_t>(s)]);
-    }
+    if (s < 0) continue;  // a channel this glove lacks: not in its model's sample
+    // The record's length is the glove's sensor count, which the map was checked against.
+    out.push_back(static_cast<std::size_t>(s) < record.sensors.size()
+                      ? static_cast<double>(record.sensors[static_cast<std::size_t>(s)])
+                      : 0.0);
   }
   return out;
 }

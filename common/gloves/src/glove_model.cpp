@@ -7,11 +7,10 @@
 namespace teleop::gloves {
 namespace {
 
-constexpr GloveModelSpec kRaw22{"cyberglove_raw22", 22, 1.0, 255.0, true,
-                                "a raw count 1..255, or -1: no such sensor"};
+constexpr GloveModelSpec kRaw22{"cyberglove_raw22", 22, 1.0, 255.0, "a raw count 1..255"};
 constexpr GloveModelSpec kAngles20{"joint_angles20", 20, -2.0 * std::numbers::pi,
-                                   2.0 * std::numbers::pi, false,
-                                   "an angle in rad, |v| <= 2 pi"};
+                                   2.0 * std::numbers::pi, "an angle in rad, |v| <= 2 pi"};
+constexpr GloveModelSpec kRaw18{"cyberglove_raw18", 18, 1.0, 255.0, "a raw count 1..255"};
 
 std::string text(double v) {
   if (std::isnan(v)) return "nan";
@@ -24,7 +23,23 @@ std::string text(double v) {
 }  // namespace
 
 const GloveModelSpec& glove_model(GloveKind kind) {
-  return kind == GloveKind::kJointAngles20 ? kAngles20 : kRaw22;
+  switch (kind) {
+    case GloveKind::kJointAngles20:
+      return kAngles20;
+    case GloveKind::kCyberGloveRaw18:
+      return kRaw18;
+    case GloveKind::kCyberGloveRaw22:
+      break;
+  }
+  return kRaw22;
+}
+
+std::optional<GloveKind> glove_kind_from_name(std::string_view name) {
+  for (const GloveKind k :
+       {GloveKind::kCyberGloveRaw22, GloveKind::kJointAngles20, GloveKind::kCyberGloveRaw18}) {
+    if (name == glove_model(k).name) return k;
+  }
+  return std::nullopt;
 }
 
 std::string check_glove_values(GloveKind kind, std::span<const double> values) {
@@ -35,7 +50,6 @@ std::string check_glove_values(GloveKind kind, std::span<const double> values) {
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double v = values[i];
-    if (m.absent_allowed && v == kAbsentCount) continue;
     // Written so that NaN fails: every comparison with it is false.
     if (!(v >= m.min && v <= m.max)) {
       return "value " + std::to_string(i) + " is " + text(v) + " (expected " + m.expected + ")";

@@ -57,8 +57,12 @@ DatagramDecode decode_datagram(std::span<const std::uint8_t> b) {
   } else if (b[5] == 1) {
     d.model = DatagramModel::kJointAngles20;
     expected = 20;
+  } else if (b[5] == 2) {
+    d.model = DatagramModel::kCyberGloveRaw18;
+    expected = 18;
   } else {
-    r.problem = "model " + std::to_string(b[5]) + " (expected 0: CyberGlove raw 22, 1: joint angles 20)";
+    r.problem = "model " + std::to_string(b[5]) +
+                " (expected 0: CyberGlove raw 22, 1: joint angles 20, 2: CyberGlove raw 18)";
     return r;
   }
   const std::size_t count = load<std::uint16_t>(b, 6);

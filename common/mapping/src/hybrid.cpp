@@ -68,8 +68,9 @@ void HybridMapping::reset() {
 }
 
 std::optional<MappingResult> HybridMapping::step(std::span<const double> raw,
-                                                 std::int64_t stamp_ns) {
-  const std::optional<NormalisedGlove> g = normalise_glove(raw, joint_space_);
+                                                 std::int64_t stamp_ns,
+                                                 const AbsentChannels& absent) {
+  const std::optional<NormalisedGlove> g = normalise_glove(raw, joint_space_, absent);
   if (!g) return std::nullopt;
   MappingResult r = select(*g);
   shape_output(r, stamp_ns);

@@ -1,6 +1,7 @@
 #include "teleop/mapping/joint_space.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -17,29 +18,40 @@ double scale(double y, const Range& joint_range) {
 }
 
 std::optional<NormalisedGlove> normalise_glove(std::span<const double> raw,
-                                               const JointSpaceConfig& config) {
+                                               const JointSpaceConfig& config,
+                                               const AbsentChannels& absent) {
   const GloveLayout& l = config.layout;
   if (raw.size() != l.channel_count || config.channel_ranges.size() != l.channel_count) {
     return std::nullopt;
   }
+  const std::array<std::size_t, 4> distal{l.thumb_distal, l.index_distal, l.middle_distal,
+                                          l.ring_distal};
+  const auto is_absent = [&](std::size_t channel) {
+    return channel < absent.size() && absent.test(channel);
+  };
   for (std::size_t channel : l.channels()) {
-    if (channel >= raw.size() || !std::isfinite(raw[channel])) return std::nullopt;
+    if (channel >= raw.size()) return std::nullopt;
+    if (is_absent(channel)) {
+      // Only a distal sensor has a stand-in (its finger's medium one).
+      if (std::find(distal.begin(), distal.end(), channel) == distal.end()) return std::nullopt;
+      continue;
+    }
+    if (!std::isfinite(raw[channel])) return std::nullopt;
   }
   const auto n = [&](std::size_t channel) {
     return normalise(raw[channel], config.channel_ranges[channel]);
   };
-  // A distal sensor the glove does not have (a count of exactly -1: the 18-sensor CyberGlove
-  // has no DIP sensors, docs/cyberglove.md) reads as its finger's medium sensor, the coupling
-  // the hand's own distal joints have. Any other count below x_min saturates to 0 as usual.
-  const auto distal = [&](std::size_t d, std::size_t m) {
-    return raw[d] == kAbsentGloveSensor ? n(m) : n(d);
-  };
+  // A distal sensor the glove does not have (the 18-sensor CyberGlove has no DIP sensors,
+  // docs/cyberglove.md; its model says so) reads as its finger's medium sensor, the coupling
+  // the hand's own distal joints have.
+  // A medium channel is never absent here: the check above refused that sample.
+  const auto distal_of = [&](std::size_t d, std::size_t m) { return is_absent(d) ? n(m) : n(d); };
   return NormalisedGlove{
       n(l.thumb_base),     n(l.thumb_index_abduction), n(l.thumb_medium),
-      distal(l.thumb_distal, l.thumb_medium), n(l.index_proximal), n(l.index_medium),
-      distal(l.index_distal, l.index_medium), n(l.index_middle_abduction), n(l.middle_proximal),
-      n(l.middle_medium),  distal(l.middle_distal, l.middle_medium), n(l.middle_ring_abduction),
-      n(l.ring_proximal),  n(l.ring_medium),           distal(l.ring_distal, l.ring_medium)};
+      distal_of(l.thumb_distal, l.thumb_medium), n(l.index_proximal), n(l.index_medium),
+      distal_of(l.index_distal, l.index_medium), n(l.index_middle_abduction), n(l.middle_proximal),
+      n(l.middle_medium),  distal_of(l.middle_distal, l.middle_medium), n(l.middle_ring_abduction),
+      n(l.ring_proximal),  n(l.ring_medium),           distal_of(l.ring_distal, l.ring_medium)};
 }
 
 void flexion_mapping(const NormalisedGlove& g, const JointSpaceConfig& c, SahJoints& out) {
@@ -95,8 +107,9 @@ SahJoints joint_space_mapping(const NormalisedGlove& g, const JointSpaceConfig& 
 }
 
 std::optional<SahJoints> joint_space_mapping(std::span<const double> raw,
-                                             const JointSpaceConfig& config) {
-  const std::optional<NormalisedGlove> g = normalise_glove(raw, config);
+                                             const JointSpaceConfig& config,
+                                             const AbsentChannels& absent) {
+  const std::optional<NormalisedGlove> g = normalise_glove(raw, config, absent);
   if (!g) return std::nullopt;
   return joint_space_mapping(*g, config);
 }

@@ -5,9 +5,7 @@
 
 namespace teleop::pipeline {
 
-std::string_view glove_kind_name(GloveKind g) {
-  return g == GloveKind::kJointAngles20 ? "joint_angles20" : "cyberglove_raw22";
-}
+std::string_view glove_kind_name(GloveKind g) { return gloves::glove_model(g).name; }
 
 HandPipeline::HandPipeline(const std::string& mapping, const config::MappingConfig& config,
                            const std::string& config_file)
@@ -34,15 +32,34 @@ GloveKind HandPipeline::glove() const {
   return paper1_ ? GloveKind::kCyberGloveRaw22 : GloveKind::kJointAngles20;
 }
 std::size_t HandPipeline::channels() const { return channels_; }
+bool HandPipeline::reads(GloveKind g) const {
+  if (g == glove()) return true;
+  // The 18-sensor glove's values go into the 22 channels by their fixed channel numbers.
+  return paper1_ && g == GloveKind::kCyberGloveRaw18 && channels_ == gloves::glove_model(GloveKind::kCyberGloveRaw22).count;
+}
+std::size_t HandPipeline::channels(GloveKind g) const {
+  return g == glove() ? channels_ : gloves::glove_model(g).count;
+}
 std::size_t HandPipeline::joints() const {
   return paper1_ ? mapping::kSahJointCount : gesture::kMotors;
 }
 
 StepStatus HandPipeline::step(GloveKind glove_kind, std::span<const double> values,
                               std::int64_t stamp_ns, HandOutput& out) {
-  if (glove_kind != glove()) return StepStatus::kWrongGlove;
+  if (!reads(glove_kind)) return StepStatus::kWrongGlove;
   if (paper1_) {
-    const auto r = paper1_->step(values, stamp_ns);
+    mapping::AbsentChannels absent;
+    if (glove_kind == GloveKind::kCyberGloveRaw18) {
+      if (values.size() != gloves::kRaw18Channels.size()) return StepStatus::kBadValues;
+      // The absent channels hold 0 here, and the mapping never reads them.
+      channels22_.assign(channels_, 0.0);
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        channels22_[gloves::kRaw18Channels[k]] = values[k];
+      }
+      for (const std::size_t c : gloves::kRaw18Absent) absent.set(c);
+      values = channels22_;
+    }
+    const auto r = paper1_->step(values, stamp_ns, absent);
     if (!r) return StepStatus::kBadValues;
     out.mode = r->mode == mapping::OutputMode::kPose ? CommandMode::kPose : CommandMode::kJoint;
     out.grasp_type = mapping::gt_of(r->gt);

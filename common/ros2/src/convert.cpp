@@ -104,7 +104,7 @@ std::string to_ros(const GloveSample& in, rmsg::GloveSample_& out) {
 
 std::string from_ros(const rmsg::GloveSample_& in, GloveSample& out) {
   if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  if (std::string e = enum_from_ros("model", in.model(), GLOVE_JOINT_ANGLES20, out.model());
+  if (std::string e = enum_from_ros("model", in.model(), GLOVE_CYBERGLOVE_RAW18, out.model());
       !e.empty()) {
     return e;
   }

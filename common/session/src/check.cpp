@@ -210,10 +210,7 @@ void check_timeline(const std::string& path, const std::optional<Manifest>& mani
 
 namespace {
 std::string glove_problem(const RecordedGlove& g) {
-  return gloves::check_glove_values(g.model == GLOVE_JOINT_ANGLES20
-                                        ? gloves::GloveKind::kJointAngles20
-                                        : gloves::GloveKind::kCyberGloveRaw22,
-                                    g.values);
+  return gloves::check_glove_values(static_cast<gloves::GloveKind>(g.model), g.values);
 }
 }  // namespace
 

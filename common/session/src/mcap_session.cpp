@@ -309,10 +309,11 @@ McapSession read_session(const std::string& file) {
         const GloveSample g = decode<GloveSamplePubSubType>(m, file);
         RecordedGlove r;
         r.header = header_of(g.header(), m, file);
-        if (g.model() != GLOVE_CYBERGLOVE_RAW22 && g.model() != GLOVE_JOINT_ANGLES20) {
+        if (g.model() != GLOVE_CYBERGLOVE_RAW22 && g.model() != GLOVE_JOINT_ANGLES20 &&
+            g.model() != GLOVE_CYBERGLOVE_RAW18) {
           throw InputError(file, m.index,
                            "glove model " + std::to_string(static_cast<int>(g.model())) +
-                               ", expected cyberglove_raw22 or joint_angles20");
+                               ", expected cyberglove_raw22, joint_angles20 or cyberglove_raw18");
         }
         if (!s.gloves.empty() && g.model() != s.gloves.front().model) {
           throw InputError(file, m.index,

@@ -9,6 +9,7 @@
 #include "teleop/config/yaml.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/log.hpp"
+#include "teleop/gloves/glove_model.hpp"
 #include "teleop/session/mcap_session.hpp"
 #include "teleop/session/session.hpp"
 
@@ -102,8 +103,16 @@ std::optional<TopicId> topic_from_name(const std::string& name) {
   return std::nullopt;
 }
 
+// The IDL's glove models are teleop::gloves' glove kinds, number for number.
+static_assert(static_cast<int>(GLOVE_CYBERGLOVE_RAW22) ==
+              static_cast<int>(gloves::GloveKind::kCyberGloveRaw22));
+static_assert(static_cast<int>(GLOVE_JOINT_ANGLES20) ==
+              static_cast<int>(gloves::GloveKind::kJointAngles20));
+static_assert(static_cast<int>(GLOVE_CYBERGLOVE_RAW18) ==
+              static_cast<int>(gloves::GloveKind::kCyberGloveRaw18));
+
 const char* glove_model_name(GloveModel m) {
-  return m == GLOVE_JOINT_ANGLES20 ? "joint_angles20" : "cyberglove_raw22";
+  return gloves::glove_model(static_cast<gloves::GloveKind>(m)).name;
 }
 const char* mapping_mode_name(MappingMode m) {
   switch (m) {
@@ -229,12 +238,10 @@ Recording<RecordedGlove> load_glove(const std::string& path) {
     RecordedGlove g;
     g.header = header_of(*row);
     const std::string& model = row->text(5);
-    if (model == "cyberglove_raw22") {
-      g.model = GLOVE_CYBERGLOVE_RAW22;
-    } else if (model == "joint_angles20") {
-      g.model = GLOVE_JOINT_ANGLES20;
+    if (const std::optional<gloves::GloveKind> kind = gloves::glove_kind_from_name(model)) {
+      g.model = static_cast<GloveModel>(*kind);
     } else {
-      row->bad(5, "cyberglove_raw22 or joint_angles20");
+      row->bad(5, "cyberglove_raw22, joint_angles20 or cyberglove_raw18");
     }
     if (!out.empty() && g.model != out.front().model) {
       row->bad(5, std::string(glove_model_name(out.front().model)) + " as on line " +

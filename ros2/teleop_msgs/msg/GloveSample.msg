@@ -2,8 +2,9 @@
 # Units: SI (m, rad, s) unless a field says otherwise.
 
 # model: the glove and what its values are
-uint8 GLOVE_CYBERGLOVE_RAW22=0  # CyberGlove: 22 raw sensor counts, 0..255
+uint8 GLOVE_CYBERGLOVE_RAW22=0  # CyberGlove: 22 raw sensor counts, 1..255
 uint8 GLOVE_JOINT_ANGLES20=1    # 20 glove joint angles in rad (Manus-like)
+uint8 GLOVE_CYBERGLOVE_RAW18=2  # CyberGlove without DIP sensors: 18 raw counts, 1..255 (channels 8, 12, 16, 20 absent)
 
 std_msgs/Header header          # stamp: when this sample was made (CLOCK_REALTIME); frame_id: ""
 uint64 seq                      # per publisher, starts at 0, +1 per sample

@@ -14,6 +14,7 @@
 
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/core/error.hpp"
+#include "teleop/gloves/glove_model.hpp"
 #include "teleop/mapping/joint_space.hpp"
 #include "teleop/synthetic/synthetic_calibration.hpp"
 
@@ -69,6 +70,36 @@ TEST(Calibration, FlagsAChannelThatNeverMovedAndKeepsItsPreviousRange) {
   EXPECT_FALSE(r.channels[21].moved);
   EXPECT_EQ(r.channels[21].range, (mapping::Range{10.0, 200.0}));
   EXPECT_LT(r.channels[21].seen.max - r.channels[21].seen.min, 25.0);
+}
+
+TEST(Calibration, AnEighteenSensorGlovesSamplesCalibrateItsChannelsAndLeaveTheDipOnesAbsent) {
+  synthetic::SyntheticCalibration user({7, 1.0});
+  std::vector<mapping::Range> previous = nominal();
+  previous[12] = {5.0, 250.0};
+  std::vector<std::vector<double>> samples;
+  for (const std::vector<double>& s : play_protocol(user)) {
+    std::vector<double> raw18;
+    for (const std::size_t c : gloves::kRaw18Channels) raw18.push_back(s[c]);
+    samples.push_back(raw18);
+  }
+  const std::vector<std::size_t> channels(gloves::kRaw18Channels.begin(),
+                                          gloves::kRaw18Channels.end());
+  const Result r = compute(samples, previous, {}, channels);
+  ASSERT_EQ(r.channels.size(), 22u);
+  EXPECT_EQ(r.samples, samples.size());
+  EXPECT_EQ(r.absent(), (std::vector<std::size_t>{8, 12, 16, 20}));
+  EXPECT_EQ(r.unmoved(), std::vector<std::size_t>{synthetic::SyntheticCalibration::kStillChannel})
+      << "absent channels are not 'barely moved'";
+  EXPECT_EQ(r.channels[12].range, (mapping::Range{5.0, 250.0}));
+  for (const std::size_t c : {6u, 7u, 9u, 10u}) {
+    EXPECT_NEAR(r.channels[c].range.min, user.true_ranges()[c].min, 2.0) << c;
+    EXPECT_NEAR(r.channels[c].range.max, user.true_ranges()[c].max, 2.0) << c;
+  }
+  // A 22-wide sample is not of this glove.
+  samples.push_back(std::vector<double>(22, 100.0));
+  EXPECT_EQ(compute(samples, previous, {}, channels).samples, samples.size() - 1);
+  EXPECT_THROW((void)compute(samples, previous, {}, {0, 0}), Error);
+  EXPECT_THROW((void)compute(samples, previous, {}, {22}), Error);
 }
 
 TEST(Calibration, SkipsSamplesOfAnotherWidthOrWithNonFiniteValues) {

@@ -172,18 +172,39 @@ TEST(ChannelMap, The22SensorMapUsesEverySensorOnce) {
   EXPECT_EQ(m[21], 20);
 }
 
-TEST(ChannelMap, The18SensorGloveHasNoDistalSensorsAndTheyAreMarkedAbsent) {
+TEST(ChannelMap, The18SensorGloveHasNoDistalSensorsAndGivesSamplesOfItsOwnModel) {
   const ChannelMap m = default_channel_map(18);
   EXPECT_EQ(check_channel_map(m, 18), "");
   for (const std::size_t c : {8u, 12u, 16u, 20u}) EXPECT_EQ(m[c], -1) << c;
+  EXPECT_EQ(channel_map_model(m), GloveKind::kCyberGloveRaw18);
+  EXPECT_EQ(channel_map_model(default_channel_map(22)), GloveKind::kCyberGloveRaw22);
   CyberGloveRecord r;
   for (int i = 0; i < 18; ++i) r.sensors.push_back(static_cast<std::uint8_t>(100 + i));
   const std::vector<double> ch = to_channels(r, m);
-  ASSERT_EQ(ch.size(), 22u);
-  EXPECT_EQ(ch[8], kAbsentSensor);
-  EXPECT_EQ(ch[7], 105.0);  // index PIP is the 18-sensor glove's sensor 5
-  EXPECT_EQ(ch[10], 106.0);  // middle MCP, sensor 6
-  EXPECT_EQ(std::count(ch.begin(), ch.end(), kAbsentSensor), 4);
+  // 18 values, channel k of kRaw18Channels each: no placeholder for the absent four.
+  ASSERT_EQ(ch.size(), 18u);
+  EXPECT_EQ(check_glove_values(GloveKind::kCyberGloveRaw18, ch), "");
+  EXPECT_EQ(ch[7], 105.0);  // channel 7, index PIP, is the 18-sensor glove's sensor 5
+  EXPECT_EQ(ch[8], 108.0);  // channel 9 (8 is absent), middle-index abduction: sensor 8
+  EXPECT_EQ(ch[9], 106.0);  // channel 10, middle MCP: sensor 6
+  for (std::size_t k = 0; k < ch.size(); ++k) {
+    EXPECT_EQ(ch[k], 100.0 + m[kRaw18Channels[k]]) << k;
+  }
+}
+
+TEST(ChannelMap, OnlyAllFourDipChannelsMayBeAbsent) {
+  ChannelMap m = default_channel_map(22);
+  m[3] = -1;
+  EXPECT_EQ(check_channel_map(m, 22),
+            "channel 3 is -1 (absent), but only the DIP channels 8, 12, 16 and 20 may be (a "
+            "glove without them is cyberglove_raw18)");
+  m = default_channel_map(22);
+  m[8] = -1;
+  EXPECT_EQ(check_channel_map(m, 22),
+            "1 of the DIP channels 8, 12, 16 and 20 are -1 (absent): all four or none");
+  for (const std::size_t c : kRaw18Absent) m[c] = -1;
+  EXPECT_EQ(check_channel_map(m, 22), "") << "a 22-sensor glove whose DIP sensors are not used";
+  EXPECT_EQ(channel_map_model(m), GloveKind::kCyberGloveRaw18);
 }
 
 TEST(ChannelMap, RefusesAnotherCountASensorTheGloveLacksAndASensorUsedTwice) {

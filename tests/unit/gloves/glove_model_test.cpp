@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -18,32 +19,54 @@ namespace {
 
 std::string check(GloveKind k, const std::vector<double>& v) { return check_glove_values(k, v); }
 
-TEST(GloveModel, ACyberGloveSampleIs22CountsFrom1To255OrMinusOneForAnAbsentSensor) {
+TEST(GloveModel, ACyberGloveSampleIs22CountsFrom1To255AndMinusOneIsNoMarker) {
   std::vector<double> v(22, 128.0);
   EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, v), "");
   v[0] = 1.0;
   v[1] = 255.0;
-  v[8] = -1.0;
   v[9] = 37.25;  // a synthetic operator's noisy count
   EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, v), "");
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  // What a replay of a bad session published before: each is refused, naming the value.
-  for (const double bad : {nan, inf, -inf, 1e9, -5.0, 300.0, 0.0, -0.0, 0.5, -1.5, 255.5,
+  // What a replay of a bad session published before: each is refused, naming the value. -1
+  // among them: absence is a model's (cyberglove_raw18), never a value.
+  for (const double bad : {nan, inf, -inf, 1e9, -5.0, 300.0, 0.0, -0.0, 0.5, -1.0, -1.5, 255.5,
                            std::numeric_limits<double>::denorm_min()}) {
     std::vector<double> b(22, 128.0);
     b[5] = bad;
     const std::string p = check(GloveKind::kCyberGloveRaw22, b);
     EXPECT_EQ(p.rfind("value 5 is ", 0), 0u) << bad << ": " << p;
-    EXPECT_NE(p.find("(expected a raw count 1..255, or -1: no such sensor)"), std::string::npos) << p;
+    EXPECT_NE(p.find("(expected a raw count 1..255)"), std::string::npos) << p;
   }
   std::vector<double> b(22, 128.0);
   b[3] = nan;
-  EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, b),
-            "value 3 is nan (expected a raw count 1..255, or -1: no such sensor)");
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, b), "value 3 is nan (expected a raw count 1..255)");
   b[3] = 300.0;
-  EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, b),
-            "value 3 is 300 (expected a raw count 1..255, or -1: no such sensor)");
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, b), "value 3 is 300 (expected a raw count 1..255)");
+  b[3] = 128.0;
+  b[8] = -1.0;  // once read as an absent DIP sensor
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw22, b), "value 8 is -1 (expected a raw count 1..255)");
+}
+
+TEST(GloveModel, An18SensorCyberGloveSampleIs18CountsFrom1To255) {
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw18, std::vector<double>(18, 128.0)), "");
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw18, std::vector<double>(22, 128.0)),
+            "22 values (expected 18 for cyberglove_raw18)");
+  std::vector<double> b(18, 128.0);
+  b[17] = -1.0;
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw18, b), "value 17 is -1 (expected a raw count 1..255)");
+  b[17] = 0.0;
+  EXPECT_EQ(check(GloveKind::kCyberGloveRaw18, b), "value 17 is 0 (expected a raw count 1..255)");
+  // Its values are the 22 channels but the four DIP ones, in channel order.
+  std::vector<std::size_t> all(kRaw18Channels.begin(), kRaw18Channels.end());
+  all.insert(all.end(), kRaw18Absent.begin(), kRaw18Absent.end());
+  std::sort(all.begin(), all.end());
+  for (std::size_t c = 0; c < 22; ++c) EXPECT_EQ(all[c], c);
+  EXPECT_TRUE(std::is_sorted(kRaw18Channels.begin(), kRaw18Channels.end()));
+  EXPECT_EQ(glove_kind_from_name("cyberglove_raw18"), GloveKind::kCyberGloveRaw18);
+  EXPECT_EQ(glove_kind_from_name("cyberglove_raw22"), GloveKind::kCyberGloveRaw22);
+  EXPECT_EQ(glove_kind_from_name("joint_angles20"), GloveKind::kJointAngles20);
+  EXPECT_FALSE(glove_kind_from_name("cyberglove"));
 }
 
 TEST(GloveModel, AJointAngleSampleIs20FiniteAnglesWithin2Pi) {

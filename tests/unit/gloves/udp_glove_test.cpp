@@ -84,12 +84,13 @@ TEST(Datagram, RefusesEachMalformedDatagramSayingWhatIsWrong) {
   EXPECT_NE(problem(encode_datagram(stamp)).find("stamp_ns -5"), std::string::npos);
 }
 
-TEST(Datagram, RawCountsAre1To255OrMinusOneForAnAbsentSensorAsTheGloveSendsThem) {
+TEST(Datagram, RawCountsAre1To255AsTheGloveSendsThem) {
   GloveDatagram d;
   d.model = DatagramModel::kCyberGloveRaw22;
   d.values.assign(22, 128.0);
-  d.values[8] = -1.0;
   EXPECT_TRUE(decode_datagram(encode_datagram(d)).datagram.has_value());
+  d.values[8] = -1.0;  // no marker: a glove without a sensor sends model 2
+  EXPECT_NE(decode_datagram(encode_datagram(d)).problem.find("value 8 is -1"), std::string::npos);
   d.values[8] = -0.5;
   EXPECT_NE(decode_datagram(encode_datagram(d)).problem.find("value 8 is"), std::string::npos);
   d.values[8] = 256.0;
@@ -103,6 +104,22 @@ TEST(Datagram, RawCountsAre1To255OrMinusOneForAnAbsentSensorAsTheGloveSendsThem)
   EXPECT_NE(decode_datagram(encode_datagram(d)).problem.find("value 8 is 4.94"), std::string::npos);
   d.values[8] = 1.0;
   EXPECT_TRUE(decode_datagram(encode_datagram(d)).datagram.has_value());
+}
+
+TEST(Datagram, AGloveWithoutDipSensorsSendsModel2With18Counts) {
+  GloveDatagram d;
+  d.model = DatagramModel::kCyberGloveRaw18;
+  d.values.assign(18, 90.0);
+  const DatagramDecode ok = decode_datagram(encode_datagram(d));
+  ASSERT_TRUE(ok.datagram.has_value()) << ok.problem;
+  EXPECT_EQ(kind_of(ok.datagram->model), GloveKind::kCyberGloveRaw18);
+  EXPECT_EQ(ok.datagram->values.size(), 18u);
+  d.values.assign(22, 90.0);
+  EXPECT_EQ(decode_datagram(encode_datagram(d)).problem, "count 22 for model 2 (expected 18)");
+  std::vector<std::uint8_t> b = encode_datagram(d);
+  b[5] = 3;
+  EXPECT_EQ(decode_datagram(b).problem,
+            "model 3 (expected 0: CyberGlove raw 22, 1: joint angles 20, 2: CyberGlove raw 18)");
 }
 
 TEST(DatagramGate, DropsOutOfOrderAndDuplicatesAndOtherSenders) {

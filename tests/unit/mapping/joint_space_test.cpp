@@ -404,39 +404,62 @@ TEST(JointSpaceMapping, IgnoresNaNInEveryUnreadChannel) {
 // --- Seeded properties --------------------------------------------------------------------
 
 TEST(NormaliseGlove, AnAbsentDistalSensorReadsAsItsFingersMediumSensor) {
-  // The 18-sensor CyberGlove has no DIP sensors; its driver marks them -1 (docs/cyberglove.md).
+  // The 18-sensor CyberGlove has no DIP sensors; its model says so (docs/cyberglove.md),
+  // and whatever the sample holds in those channels is not read.
   const JointSpaceConfig c = percent_config();
   std::vector<double> raw = raw_sample(10.0);
   raw[c.layout.index_medium] = 40.0;
-  raw[c.layout.index_distal] = -1.0;
+  raw[c.layout.index_distal] = std::numeric_limits<double>::quiet_NaN();
   raw[c.layout.middle_medium] = 70.0;
-  raw[c.layout.middle_distal] = -1.0;
+  raw[c.layout.middle_distal] = 99.0;
   raw[c.layout.ring_distal] = 25.0;  // present: read as itself
-  const std::optional<NormalisedGlove> g = normalise_glove(raw, c);
+  AbsentChannels absent;
+  absent.set(c.layout.index_distal);
+  absent.set(c.layout.middle_distal);
+  const std::optional<NormalisedGlove> g = normalise_glove(raw, c, absent);
   ASSERT_TRUE(g.has_value());
   EXPECT_NEAR(g->index_distal, 0.40, kEps);
   EXPECT_NEAR(g->middle_distal, 0.70, kEps);
   EXPECT_NEAR(g->ring_distal, 0.25, kEps);
   EXPECT_NEAR(g->thumb_distal, 0.10, kEps);
   // Medium flexion = scale((M + D) / 2): with D absent it is scale(M).
-  const std::optional<SahJoints> j = joint_space_mapping(raw, c);
+  const std::optional<SahJoints> j = joint_space_mapping(raw, c, absent);
   ASSERT_TRUE(j.has_value());
   const Range r = c.joint_ranges[kIndexMedium];
   EXPECT_NEAR((*j)[kIndexMedium], r.min + 0.40 * (r.max - r.min), kEps);
 }
 
-TEST(NormaliseGlove, AnyOtherCountBelowTheRangeAndMinusOneOutsideADistalChannelSaturateToZero) {
+TEST(NormaliseGlove, MinusOneIsACountBelowTheRangeLikeAnyOtherNeverAnAbsentSensor) {
+  // Once -1 in a distal channel meant "no such sensor", and a 22-sensor sample holding it
+  // (a replay, a bad calibration) doubled the medium sensor's weight.
   const JointSpaceConfig c = percent_config();
   std::vector<double> raw = raw_sample(50.0);
-  raw[c.layout.index_medium] = -1.0;   // not a distal channel: no sensor is "absent" there
-  raw[c.layout.middle_distal] = -0.5;  // below x_min, not the marker
+  raw[c.layout.index_medium] = -1.0;
+  raw[c.layout.index_distal] = -1.0;
+  raw[c.layout.middle_medium] = 80.0;
+  raw[c.layout.middle_distal] = -1.0;
   raw[c.layout.ring_distal] = -3.0;
   const std::optional<NormalisedGlove> g = normalise_glove(raw, c);
   ASSERT_TRUE(g.has_value());
   EXPECT_EQ(g->index_medium, 0.0);
-  EXPECT_NEAR(g->index_distal, 0.5, kEps);
-  EXPECT_EQ(g->middle_distal, 0.0);
+  EXPECT_EQ(g->index_distal, 0.0);
+  EXPECT_EQ(g->middle_distal, 0.0) << "read as the medium sensor (0.8): an in-band marker";
   EXPECT_EQ(g->ring_distal, 0.0);
+  const std::optional<SahJoints> j = joint_space_mapping(raw, c);
+  ASSERT_TRUE(j.has_value());
+  const Range r = c.joint_ranges[kMiddleMedium];
+  EXPECT_NEAR((*j)[kMiddleMedium], r.min + 0.40 * (r.max - r.min), kEps);
+}
+
+TEST(NormaliseGlove, AnAbsentChannelTheMappingNeedsOtherThanADistalOneRefusesTheSample) {
+  const JointSpaceConfig c = percent_config();
+  const std::vector<double> raw = raw_sample(50.0);
+  AbsentChannels absent;
+  absent.set(c.layout.index_medium);
+  EXPECT_FALSE(normalise_glove(raw, c, absent).has_value());
+  AbsentChannels unread;
+  unread.set(0);  // the palm arch: not read by the mapping
+  EXPECT_TRUE(normalise_glove(raw, c, unread).has_value());
 }
 
 TEST(JointSpaceMapping, KeepsEveryJointWithinItsRangeForRandomRawSamples) {

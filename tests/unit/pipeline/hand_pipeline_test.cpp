@@ -9,6 +9,7 @@
 #include <random>
 
 #include "teleop/core/error.hpp"
+#include "teleop/gloves/glove_model.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
 #include "teleop/synthetic/synthetic_glove.hpp"
 
@@ -76,6 +77,45 @@ TEST(HandPipeline, RefusesAnotherGloveAndBadValuesLeavingItsStateAsItWas) {
     ASSERT_EQ(twin.step(GloveKind::kCyberGloveRaw22, raw, stamp, twin_out), StepStatus::kOk);
     ASSERT_EQ(out.joints, twin_out.joints) << "sample " << i;
   }
+}
+
+TEST(HandPipeline, ReadsAnEighteenSensorGloveAsItsOwnModelAndMinusOneAsACount) {
+  const config::MappingConfig config;  // nominal 0..255 on every channel
+  for (const char* mapping : {"joint", "fuzzy", "hybrid"}) {
+    HandPipeline h22(mapping, config, "");
+    HandPipeline h18(mapping, config, "");
+    EXPECT_TRUE(h18.reads(GloveKind::kCyberGloveRaw18));
+    EXPECT_FALSE(h18.reads(GloveKind::kJointAngles20));
+    EXPECT_EQ(h18.channels(GloveKind::kCyberGloveRaw18), 18u);
+    synthetic::SyntheticGlove glove({});
+    HandOutput o22, o18;
+    for (int i = 0; i < 200; ++i) {
+      const std::int64_t stamp = kT0 + i * kStep;
+      std::vector<double> raw = glove.sample(i * 0.05);
+      // The 18-sensor glove's sample: the 22 channels but the DIP ones.
+      std::vector<double> raw18;
+      for (const std::size_t c : gloves::kRaw18Channels) raw18.push_back(raw[c]);
+      // With equal ranges, a distal channel read as its medium one is the medium's count.
+      for (const std::size_t c : gloves::kRaw18Absent) raw[c] = raw[c - 1];
+      ASSERT_EQ(h22.step(GloveKind::kCyberGloveRaw22, raw, stamp, o22), StepStatus::kOk);
+      ASSERT_EQ(h18.step(GloveKind::kCyberGloveRaw18, raw18, stamp, o18), StepStatus::kOk);
+      ASSERT_EQ(o18.joints, o22.joints) << mapping << ", sample " << i;
+      ASSERT_EQ(o18.grasp_type, o22.grasp_type) << mapping << ", sample " << i;
+    }
+    EXPECT_EQ(h18.step(GloveKind::kCyberGloveRaw18, std::vector<double>(22, 100.0), kT0, o18),
+              StepStatus::kBadValues);
+  }
+  // A 22-sensor sample holding -1 (out of range) is a count below x_min, not an absent
+  // sensor: the index medium joint is scale((M + 0) / 2), not scale(M).
+  HandPipeline hand("joint", config, "");
+  std::vector<double> raw(22, 200.0);
+  raw[8] = -1.0;  // index DIP
+  HandOutput out;
+  ASSERT_EQ(hand.step(GloveKind::kCyberGloveRaw22, raw, kT0, out), StepStatus::kOk);
+  const mapping::Range r = config.joint_space.joint_ranges[mapping::kIndexMedium];
+  EXPECT_NEAR(out.joints[mapping::kIndexMedium], r.min + (200.0 / 255.0) / 2.0 * (r.max - r.min),
+              1e-12)
+      << "the medium sensor counted twice";
 }
 
 class Paper2 : public ::testing::TestWithParam<const char*> {};

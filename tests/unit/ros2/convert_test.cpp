@@ -223,9 +223,12 @@ TEST(Convert, RefusesEnumValuesAndStampsFromTheWire) {
   HandState h;
   EXPECT_NE(from_ros(hs, h).find("status: 7 is none of its constants (0..6)"), std::string::npos);
   rmsg::GloveSample_ gs;
-  gs.model(2);
+  gs.model(3);  // one past GLOVE_CYBERGLOVE_RAW18
   GloveSample g;
-  EXPECT_NE(from_ros(gs, g).find("model: 2"), std::string::npos);
+  EXPECT_NE(from_ros(gs, g).find("model: 3 is none of its constants (0..2)"), std::string::npos);
+  gs.model(2);
+  EXPECT_EQ(from_ros(gs, g).find("model:"), std::string::npos);
+  EXPECT_EQ(g.model(), GLOVE_CYBERGLOVE_RAW18);
   rmsg::CollectPrompt_ cp;
   cp.phase(7);
   CollectPrompt c;

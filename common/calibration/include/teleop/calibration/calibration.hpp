@@ -47,21 +47,32 @@ struct ChannelResult {
   mapping::Range range;    // [x_min, x_max] in raw counts, the range to use
   mapping::Range seen;     // the percentiles found, raw counts
   bool moved = true;       // false: span below min_span, `range` is the previous one
+  /// The glove lacks this channel (no value of its samples is this channel's, as an
+  /// 18-sensor CyberGlove's DIP channels): `range` is the previous one, `seen` too, and
+  /// `moved` false.
+  bool absent = false;
 };
 
 struct Result {
   std::vector<ChannelResult> channels;
   std::size_t samples = 0;
-  /// The channels that did not move enough (kept their previous range).
+  /// The channels that did not move enough (kept their previous range), absent ones not.
   std::vector<std::size_t> unmoved() const;
+  /// The channels the glove lacks (kept their previous range).
+  std::vector<std::size_t> absent() const;
   std::vector<mapping::Range> ranges() const;
 };
 
-/// Computes each channel's range from `samples` (each of `previous.size()` raw values).
-/// Samples of another width or with a non-finite value are skipped (counted out of
-/// `samples`). @throws teleop::Error when no usable sample is left or the options are bad.
+/// Computes each channel's range from `samples`. `channels`: the channel of each value of a
+/// sample (value k is channel channels[k], each below previous.size(), none twice), as the
+/// glove's model says (gloves::kRaw18Channels for an 18-sensor CyberGlove); a channel no
+/// value is of is absent and keeps its previous range. Empty: every sample holds all
+/// previous.size() channels in order. Samples of another width or with a non-finite value
+/// are skipped (counted out of `samples`). @throws teleop::Error when no usable sample is
+/// left, or the options or `channels` are bad.
 Result compute(const std::vector<std::vector<double>>& samples,
-               const std::vector<mapping::Range>& previous, const Options& options = {});
+               const std::vector<mapping::Range>& previous, const Options& options = {},
+               const std::vector<std::size_t>& channels = {});
 
 /// Where the calibration came from, written into the file.
 struct Provenance {

@@ -21,15 +21,16 @@
 #include <string>
 #include <vector>
 
+#include "teleop/gloves/glove_model.hpp"
+
 namespace teleop::gloves {
 
 inline constexpr std::uint8_t kNul = 0x00;
 inline constexpr std::uint8_t kCtrlC = 0x03;  // stops a stream or the command in progress
-/// The project's CyberGlove sample: 22 channels (docs/mapping.md, Fig. 3 ids a..u and the
-/// wrist), each a raw count 0..255, or kAbsentSensor for a sensor the glove does not have
-/// (the mapping's kAbsentGloveSensor: teleop::gloves does not depend on teleop::mapping).
+/// The project's CyberGlove channels: 22 (docs/mapping.md, Fig. 3 ids a..u and the wrist),
+/// each a raw count 1..255. A glove without the finger DIP sensors gives the other 18
+/// (glove_model.hpp's cyberglove_raw18): absence is its model's, never a value.
 inline constexpr std::size_t kProjectChannels = 22;
-inline constexpr double kAbsentSensor = -1.0;
 /// The longest frame a CyberGlove sends: header, 22 sensors, a 5-byte time stamp, the status
 /// byte and two error pairs. A longer run without a NUL is line noise.
 inline constexpr std::size_t kMaxFrame = 1 + 22 + 5 + 1 + 4;
@@ -102,15 +103,21 @@ std::size_t record_bytes(int sensors);
 double line_record_rate_hz(int baud, int sensors);
 
 /// Which sensor of the glove feeds each of the project's 22 channels: map[c] is the glove's
-/// sensor index (its record order), or -1 when the glove has no such sensor.
+/// sensor index (its record order), or -1 when the glove has no such sensor. Only the four
+/// finger DIP channels (kRaw18Absent) may be -1, all four or none.
 using ChannelMap = std::array<int, kProjectChannels>;
 /// The documented map for an 18- or 22-sensor glove (docs/cyberglove.md, "Channels").
 /// @throws teleop::Error for another count.
 ChannelMap default_channel_map(int sensors);
 /// Checks a configured map against the glove's count: every entry -1 or a sensor index below
-/// `sensors`, no sensor used twice. Returns the problem, empty when the map is good.
+/// `sensors`, no sensor used twice, -1 on all four DIP channels or on none and nowhere else.
+/// Returns the problem, empty when the map is good.
 std::string check_channel_map(const ChannelMap& map, int sensors);
-/// The project's 22 channels of a record: raw counts, kAbsentSensor where map[c] is -1.
+/// The model of the samples a (checked) map gives: cyberglove_raw18 when it lacks the DIP
+/// channels, cyberglove_raw22 otherwise.
+GloveKind channel_map_model(const ChannelMap& map);
+/// The channels of a record as a sample of channel_map_model(map): 22 raw counts, or the 18
+/// channels the map feeds, in channel order.
 std::vector<double> to_channels(const CyberGloveRecord& record, const ChannelMap& map);
 
 }  // namespace teleop::gloves

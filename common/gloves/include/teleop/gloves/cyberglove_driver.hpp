@@ -59,7 +59,7 @@ class CyberGloveDriver {
   void close();
 
   enum class Read {
-    kRecord,   // `out` holds the project's 22 channels of a new record
+    kRecord,   // `out` holds a new record's channels, a sample of model()
     kGloveOut, // a record said the glove is out of its interface unit: nothing to publish
     kTimeout,  // nothing whole within the timeout
     kGone,     // the device went away: close() and connect() again later
@@ -70,6 +70,9 @@ class CyberGloveDriver {
   const CyberGloveCounters& counters() const { return counters_; }
   const CyberGloveInfo& info() const { return info_; }
   const ChannelMap& channel_map() const { return map_; }
+  /// The model of the samples read() gives, once connected: cyberglove_raw18 for a glove
+  /// (or a map) without the DIP sensors, cyberglove_raw22 otherwise.
+  GloveKind model() const { return channel_map_model(map_); }
   /// Why the last kGone happened, for a log line.
   std::string gone_reason() const;
 

@@ -7,10 +7,11 @@
 //   offset  size  field
 //        0     4  magic "TGLV"
 //        4     1  version: 1
-//        5     1  model: 0 CyberGlove raw counts (22 values, 1..255, or -1 for a sensor the
-//                 glove lacks), 1 joint angles (20 values, rad, |v| <= 2 pi): the values
-//                 are checked by the model's check_glove_values (glove_model.hpp)
-//        6     2  count: the number of values (22 or 20, as the model says)
+//        5     1  model: 0 CyberGlove raw counts (22 values, 1..255), 1 joint angles (20
+//                 values, rad, |v| <= 2 pi), 2 CyberGlove raw counts without the four DIP
+//                 sensors (18 values, 1..255): the values are checked by the model's
+//                 check_glove_values (glove_model.hpp)
+//        6     2  count: the number of values (22, 20 or 18, as the model says)
 //        8     8  seq: the sender's sample counter, +1 a sample
 //       16     8  stamp_ns: when the SDK read the glove (CLOCK_REALTIME, ns), or 0: unknown
 //       24  8*count  values, IEEE 754 doubles
@@ -32,13 +33,14 @@ namespace teleop::gloves {
 inline constexpr std::uint8_t kDatagramVersion = 1;
 inline constexpr std::size_t kDatagramHeader = 24;
 
-enum class DatagramModel : std::uint8_t { kCyberGloveRaw22 = 0, kJointAngles20 = 1 };
+enum class DatagramModel : std::uint8_t {
+  kCyberGloveRaw22 = 0,
+  kJointAngles20 = 1,
+  kCyberGloveRaw18 = 2,
+};
 
-/// The glove model a datagram's model byte names.
-constexpr GloveKind kind_of(DatagramModel m) {
-  return m == DatagramModel::kCyberGloveRaw22 ? GloveKind::kCyberGloveRaw22
-                                              : GloveKind::kJointAngles20;
-}
+/// The glove model a datagram's model byte names (the same numbers).
+constexpr GloveKind kind_of(DatagramModel m) { return static_cast<GloveKind>(m); }
 
 struct GloveDatagram {
   DatagramModel model = DatagramModel::kJointAngles20;

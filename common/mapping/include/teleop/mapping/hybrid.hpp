@@ -87,11 +87,12 @@ class HybridMapping {
                 const PoseConfig& poses, const HybridConfig& hybrid);
 
   /// Maps one raw glove sample stamped `stamp_ns` (ns, any epoch, non-decreasing; a stamp
-  /// going back counts as no time passing). nullopt when the sample is refused as
-  /// joint_space_mapping refuses it; a refused sample leaves the state untouched.
-  /// Not thread-safe: one caller at a time.
+  /// going back counts as no time passing), lacking the channels in `absent` (its glove
+  /// model's). nullopt when the sample is refused as joint_space_mapping refuses it; a
+  /// refused sample leaves the state untouched. Not thread-safe: one caller at a time.
   [[nodiscard]] std::optional<MappingResult> step(std::span<const double> raw,
-                                                  std::int64_t stamp_ns);
+                                                  std::int64_t stamp_ns,
+                                                  const AbsentChannels& absent = {});
 
   /// Forgets the history: the next sample is mapped as if it were the first.
   void reset();

@@ -2,6 +2,7 @@
 // Paper 1's joint-space mapping (Section III, Algorithms 1-4), as docs/mapping.md
 // reads it. Pure functions: no state, no clock, no I/O.
 
+#include <bitset>
 #include <optional>
 #include <span>
 #include <vector>
@@ -42,17 +43,19 @@ struct NormalisedGlove {
   double ring_proximal, ring_medium, ring_distal;
 };
 
-/// The count that marks a sensor the glove does not have (the 18-sensor CyberGlove's DIP
-/// sensors; docs/cyberglove.md).
-inline constexpr double kAbsentGloveSensor = -1.0;
+/// The channels a glove sample lacks (bit c: channel c), as the sample's glove model says:
+/// none for a 22-sensor CyberGlove, the four finger DIP channels for the 18-sensor one
+/// (docs/cyberglove.md). Never read from the values: no count means "absent".
+using AbsentChannels = std::bitset<32>;
 
-/// Normalises the channels of one raw glove sample. kAbsentGloveSensor in a distal channel
-/// reads as the same finger's medium channel. Returns nullopt when the sample has the
-/// wrong number of channels, the layout names a channel beyond it, or a channel the mapping
-/// reads is not finite (garbage is never mapped). Requires x_max > x_min for every channel
-/// (the loader checks it).
+/// Normalises the channels of one raw glove sample. A distal channel in `absent` reads as
+/// the same finger's medium channel (its value is not read). Returns nullopt when the
+/// sample has the wrong number of channels, the layout names a channel beyond it, any other
+/// channel the mapping reads is in `absent`, or one it reads is not finite (garbage is never
+/// mapped). Requires x_max > x_min for every channel (the loader checks it).
 [[nodiscard]] std::optional<NormalisedGlove> normalise_glove(std::span<const double> raw,
-                                                             const JointSpaceConfig& config);
+                                                             const JointSpaceConfig& config,
+                                                             const AbsentChannels& absent = {});
 
 // Algorithms 1-4. Each writes only the joints it owns into `out`.
 /// Algorithm 1: proximal and medium flexion of index, middle and ring.
@@ -72,6 +75,7 @@ SahJoints joint_space_mapping(const NormalisedGlove& g, const JointSpaceConfig& 
 /// The whole joint-space mapping: all 13 SAH joints in rad, each within its joint range.
 /// nullopt when the sample is rejected (see normalise_glove).
 [[nodiscard]] std::optional<SahJoints> joint_space_mapping(std::span<const double> raw,
-                                                           const JointSpaceConfig& config);
+                                                           const JointSpaceConfig& config,
+                                                           const AbsentChannels& absent = {});
 
 }  // namespace teleop::mapping

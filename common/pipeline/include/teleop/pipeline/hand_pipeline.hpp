@@ -20,13 +20,15 @@
 #include "teleop/gesture/direct.hpp"
 #include "teleop/hand/profile.hpp"
 #include "teleop/gesture/gesture.hpp"
+#include "teleop/gloves/glove_model.hpp"
 #include "teleop/mapping/hybrid.hpp"
 
 namespace teleop::pipeline {
 
-/// The glove a sample comes from (as the GloveSample's model says).
-enum class GloveKind { kCyberGloveRaw22, kJointAngles20 };
-/// "cyberglove_raw22", "joint_angles20" (the session files' names).
+/// The glove a sample comes from (as the GloveSample's model says): the glove models of
+/// teleop::gloves.
+using gloves::GloveKind;
+/// "cyberglove_raw22", "joint_angles20", "cyberglove_raw18" (the session files' names).
 std::string_view glove_kind_name(GloveKind g);
 
 /// Which mapping produced a command (as the HandCommand's mode says): the hand library's
@@ -50,8 +52,9 @@ struct HandOutput {
 
 enum class StepStatus {
   kOk,
-  kWrongGlove,  // the sample's glove is not the one this mapping reads
-  kBadValues,   // the wrong number of values, or one the mapping reads is not finite
+  kWrongGlove,  // the sample's glove is not one this mapping reads
+  kBadValues,   // the wrong number of values, or one the mapping reads is not finite (or
+                // absent, for a layout that reads a non-distal DIP channel)
 };
 
 class HandPipeline {
@@ -68,10 +71,16 @@ class HandPipeline {
   GloveKind glove() const;
   std::size_t channels() const;
   std::size_t joints() const;
+  /// True when this mapping reads samples of `g`: paper 1's read cyberglove_raw22 and, with
+  /// the 22-channel layout, cyberglove_raw18 (its DIP channels absent: each finger's distal
+  /// reads as its medium); paper 2's read joint_angles20.
+  bool reads(GloveKind g) const;
+  /// The values a sample of `g` holds for this mapping (channels() for glove()).
+  std::size_t channels(GloveKind g) const;
 
-  /// Maps one sample stamped `stamp_ns` (ns, any epoch; paper 1's hybrid times its latching
-  /// and blending by it) into `out` (its joints are reused: no allocation once sized).
-  /// A refused sample leaves `out` and the state untouched. Not thread-safe.
+  /// Maps one sample of `glove` stamped `stamp_ns` (ns, any epoch; paper 1's hybrid times
+  /// its latching and blending by it) into `out` (its joints are reused: no allocation once
+  /// sized). A refused sample leaves `out` and the state untouched. Not thread-safe.
   [[nodiscard]] StepStatus step(GloveKind glove, std::span<const double> values,
                                 std::int64_t stamp_ns, HandOutput& out);
 
@@ -81,6 +90,7 @@ class HandPipeline {
   std::optional<gesture::GestureMapping> gesture_;
   std::optional<gesture::DirectMapping> direct_;
   std::size_t channels_ = 0;
+  std::vector<double> channels22_;  // a cyberglove_raw18 sample in the 22 channels
 };
 
 }  // namespace teleop::pipeline
