@@ -154,6 +154,12 @@ Counts run_mapping(pipeline::HandPipeline& hand, const std::string& in_path,
     if (r.mode == pipeline::CommandMode::kPose) ++counts.pose_samples;
     ++counts.samples;
   }
+  // An input with no sample is refused like any bad input (exit 1, no output): a file of
+  // commands mapped from nothing would look like a run that worked (README, "Empty inputs").
+  if (counts.samples == 0) {
+    throw Error(source + ": no glove sample to map (the file holds none: cut short, or the "
+                         "recording ended before the first sample)");
+  }
   write_file_atomic(out_path, out);
   return counts;
 }

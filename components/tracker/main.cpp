@@ -267,6 +267,11 @@ class TrackerComponent {
     if (frames_->is_file()) (void)writer_.wait_for_acknowledgments(2 * kNsPerS);
     log::info("camera: ", played, " frames, the band seen in ", seen);
     log_end();
+    // A video that ends before its first frame decodes is an empty input: refused, exit 1
+    // (README, "Empty inputs"), not a run that tracked nothing and looks fine.
+    if (frames_->is_file() && played == 0 && !shutdown_requested()) {
+      throw Error(frames_->name() + ": no frame of the video could be decoded (nothing published)");
+    }
   }
 
   void log_end() const {

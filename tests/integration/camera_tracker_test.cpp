@@ -21,6 +21,7 @@
 #include <cstring>
 #include <fstream>
 #include <future>
+#include <iterator>
 #include <map>
 #include <mutex>
 #include <opencv2/videoio.hpp>
@@ -299,6 +300,57 @@ TEST(CameraTracker, AVideoThatIsNoVideoIsRefusedNamingTheConfigKey) {
   ASSERT_EQ(lines.size(), 1u) << tracker.stderr_text();
   EXPECT_NE(lines[0].find(config + ": video: got " + text), std::string::npos) << lines[0];
   EXPECT_NE(lines[0].find("no OpenCV backend can decode it"), std::string::npos) << lines[0];
+}
+
+TEST(CameraTracker, AVideoOfWhichNoFrameDecodesIsAnEmptyInputAndExits1) {
+  // An AVI whose container and index are whole but whose frames hold no JPEG: the data of
+  // every video chunk ("00dc") of its movi list zeroed.
+  const camera::SceneConfig scene;
+  const std::string video = render_video(scene);
+  if (video.empty()) GTEST_SKIP() << "this OpenCV cannot write MJPG";
+  std::string bytes;
+  {
+    std::ifstream in(video, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const auto u32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    std::memcpy(&v, bytes.data() + at, sizeof v);  // RIFF is little-endian, as this host
+    return static_cast<std::size_t>(v);
+  };
+  const std::size_t movi = bytes.find("movi");
+  const std::size_t idx1 = bytes.find("idx1");
+  ASSERT_NE(movi, std::string::npos);
+  std::size_t zeroed = 0;
+  for (std::size_t at = movi + 4; at + 8 <= bytes.size() && at < idx1;) {
+    const std::string id = bytes.substr(at, 4);
+    if (id == "LIST") {  // a sub-list (rec): its chunks follow its type
+      at += 12;
+      continue;
+    }
+    const std::size_t size = u32(at + 4);
+    ASSERT_LE(at + 8 + size, bytes.size()) << "a chunk beyond the file at " << at;
+    if (id.substr(2) == "dc") {
+      std::fill_n(bytes.begin() + static_cast<std::ptrdiff_t>(at + 8), size, '\0');
+      ++zeroed;
+    }
+    at += 8 + size + (size & 1);
+  }
+  ASSERT_EQ(zeroed, static_cast<std::size_t>(kFrames));
+  const std::string undecodable = temp_path("undecodable.avi");
+  std::ofstream(undecodable, std::ios::binary) << bytes;
+  TestDomain domain;
+  Process tracker("teleop-tracker", {"--domain", domain.str(), "--video", undecodable});
+  const auto code = tracker.wait(30s);
+  ASSERT_TRUE(code.has_value()) << "still running on an undecodable video";
+  if (*code == 2) {
+    GTEST_SKIP() << "this OpenCV refuses the broken file at open (exit 2, also not 0): "
+                 << tracker.stderr_text();
+  }
+  EXPECT_EQ(*code, 1) << tracker.stderr_text();
+  EXPECT_NE(tracker.stderr_text().find(undecodable + ": no frame of the video could be decoded"),
+            std::string::npos)
+      << tracker.stderr_text();
 }
 
 TEST(CameraTracker, ARateIsRefusedTheFrameRateSetsIt) {

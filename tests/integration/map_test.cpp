@@ -101,6 +101,34 @@ TEST(TeleopMap, MalformedLineFailsWithLineNumberAndLeavesNoOutput) {
   EXPECT_FALSE(std::filesystem::exists(out + ".tmp"));
 }
 
+TEST(EmptyInput, IsRefusedWithExitCode1ByTheMapAndTheReplayLeavingNoOutput) {
+  // The rule (README, "Empty inputs"): an input with nothing to work on is refused as a bad
+  // one, exit 1 and a line naming it, and nothing is written or published.
+  const std::string header_only = write_csv("header_only.csv", {});
+  const std::string out = temp_path("empty_out.csv");
+  Process plain("teleop-map", {"--in", header_only, "--out", out});
+  EXPECT_EQ(plain.wait(10s), 1) << plain.stderr_text();
+  EXPECT_NE(plain.stderr_text().find(header_only + ": no glove sample to map"), std::string::npos)
+      << plain.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  // An MCAP session whose recorder saw no glove sample: 0 messages.
+  TestDomain domain;
+  const std::string mcap = temp_path("empty.mcap");
+  Process recorder("teleop-record", {"--domain", domain.str(), "--out", mcap, "--format", "mcap",
+                                     "--topics", "glove", "--duration", "0.2"});
+  ASSERT_EQ(recorder.wait(30s), 0) << recorder.stderr_text();
+  Process map("teleop-map", {"--in", mcap, "--out", out});
+  EXPECT_EQ(map.wait(10s), 1) << map.stderr_text();
+  EXPECT_NE(map.stderr_text().find("no glove sample to map"), std::string::npos)
+      << map.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(out));
+  Process replay("teleop-glove", {"--domain", domain.str(), "--source", "replay", mcap});
+  EXPECT_EQ(replay.wait(30s), 1) << replay.stderr_text();
+  EXPECT_NE(replay.stderr_text().find("no glove sample to replay"), std::string::npos)
+      << replay.stderr_text();
+}
+
 TEST(TeleopMap, NonNumericValueIsNamedWithItsColumn) {
   std::vector<std::vector<double>> none;
   std::string row = "7";
