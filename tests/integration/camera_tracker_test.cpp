@@ -63,14 +63,14 @@ std::size_t count_lines_with(const std::string& text, const std::string& needle)
   return n;
 }
 
-/// The test's video: kFrames of the scripted band at kFps, MJPG in AVI. Empty when OpenCV
-/// cannot write it.
-std::string render_video(const camera::SceneConfig& scene) {
+/// The test's video: `frames` (kFrames unless told) of the scripted band at kFps, MJPG in
+/// AVI. Empty when OpenCV cannot write it.
+std::string render_video(const camera::SceneConfig& scene, int frames = kFrames) {
   const std::string video = temp_path("band.avi");
   cv::VideoWriter writer(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), kFps,
                          cv::Size(scene.width, scene.height));
   if (!writer.isOpened()) return "";
-  for (int i = 0; i < kFrames; ++i) {
+  for (int i = 0; i < frames; ++i) {
     writer.write(camera::render_scene(scene, camera::scripted_band(i / kFps, kLengthS),
                                       static_cast<std::uint64_t>(i)));
   }
@@ -305,8 +305,9 @@ TEST(CameraTracker, AVideoThatIsNoVideoIsRefusedNamingTheConfigKey) {
 TEST(CameraTracker, AVideoOfWhichNoFrameDecodesIsAnEmptyInputAndExits1) {
   // An AVI whose container and index are whole but whose frames hold no JPEG: the data of
   // every video chunk ("00dc") of its movi list zeroed.
+  constexpr int kShort = 10;  // a third of a second: enough frames, seconds of test
   const camera::SceneConfig scene;
-  const std::string video = render_video(scene);
+  const std::string video = render_video(scene, kShort);
   if (video.empty()) GTEST_SKIP() << "this OpenCV cannot write MJPG";
   std::string bytes;
   {
@@ -336,7 +337,7 @@ TEST(CameraTracker, AVideoOfWhichNoFrameDecodesIsAnEmptyInputAndExits1) {
     }
     at += 8 + size + (size & 1);
   }
-  ASSERT_EQ(zeroed, static_cast<std::size_t>(kFrames));
+  ASSERT_EQ(zeroed, static_cast<std::size_t>(kShort));
   const std::string undecodable = temp_path("undecodable.avi");
   std::ofstream(undecodable, std::ios::binary) << bytes;
   TestDomain domain;
