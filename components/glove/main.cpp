@@ -401,18 +401,13 @@ class GloveComponent {
     (void)writer_.wait_for_acknowledgments(2 * kNsPerS);
   }
 
-  /// Glove datagrams on UDP (docs/glove-udp.md). Only a datagram that decodes, comes from
-  /// the sender followed and is newer than the last one is published; every other is
-  /// dropped and counted, and a kind of drop is logged at most once a second.
+  /// Glove datagrams on UDP (docs/glove-udp.md). What is published, dropped, counted and
+  /// logged is gloves::DatagramReceiver's; this loop owns the socket, the clock and the cap.
   void run_udp() {
     const UdpConfig& c = config_.udp;
     gloves::UdpGloveSocket socket(c.bind, c.port);
-    gloves::DatagramGate gate;
+    gloves::DatagramReceiver receiver(duration_ns(c.silence_s));
     const std::int64_t start = monotonic_ns();
-    const std::int64_t silence_ns = duration_ns(c.silence_s);
-    std::uint64_t received = 0, malformed = 0, out_of_order = 0, other_sender = 0, clock_off = 0;
-    std::int64_t last_accepted = 0, last_drop_log = 0;
-    bool silent = false;
     gloves::RateCap cap(c.rate_hz, gloves::RateCap::burst_for(c.rate_hz));
     struct Held {
       GloveModel model = GLOVE_JOINT_ANGLES20;
@@ -420,14 +415,6 @@ class GloveComponent {
       std::int64_t origin_ns = 0;
     };
     std::optional<Held> held;  // the latest datagram the cap holds back
-    const auto drop = [&](std::uint64_t& counter, const std::string& why) {
-      ++counter;
-      const std::int64_t now = monotonic_ns();
-      if (now - last_drop_log >= kNsPerS) {
-        log::warn("glove datagram dropped: ", why);
-        last_drop_log = now;
-      }
-    };
     log::info("publishing ", dds::kGlove.name, " from glove datagrams on udp ", c.bind, ":",
               socket.port(), ", at most ", c.rate_hz, " samples a second",
               config_.duration_s > 0 ? " for " + std::to_string(config_.duration_s) + " s" : "",
@@ -445,69 +432,30 @@ class GloveComponent {
         held.reset();
       }
       if (!r) {
-        if (last_accepted > 0 && !silent && now - last_accepted >= silence_ns) {
-          log::warn("no glove datagram from ", gate.sender(), " for ", c.silence_s,
-                    " s: publishing nothing until one comes");
-          silent = true;
-        }
+        if (const std::optional<std::string> line = receiver.quiet(now)) log::warn(*line);
         continue;
       }
-      ++received;
-      if (r->truncated) {
-        drop(malformed, "from " + r->from + ": longer than any glove datagram");
+      gloves::DatagramReceiver::Outcome o =
+          receiver.offer(r->bytes, r->from, r->truncated, now, realtime_ns());
+      if (!o.kind) {
+        if (o.log_drop) log::warn("glove datagram dropped: ", o.why);
         continue;
       }
-      gloves::DatagramDecode d = gloves::decode_datagram(r->bytes);
-      if (!d.datagram) {
-        drop(malformed, "from " + r->from + ": " + d.problem);
-        continue;
-      }
-      // The sender's stamp is the sample's origin when it is this machine's clock's (within
-      // 1 s ahead, 10 s behind); another clock would make every latency figure a lie.
-      const std::int64_t rt = realtime_ns();
-      std::int64_t origin = rt;
-      if (d.datagram->stamp_ns != 0) {
-        if (d.datagram->stamp_ns > rt + kNsPerS || d.datagram->stamp_ns < rt - 10 * kNsPerS) {
-          drop(clock_off, "from " + r->from + ": stamp_ns is " +
-                              std::to_string(static_cast<double>(d.datagram->stamp_ns - rt) * 1e-9) +
-                              " s from this machine's clock (send 0 to let teleop-glove stamp)");
-          continue;
-        }
-        origin = d.datagram->stamp_ns;
-      }
-      switch (gate.offer(r->from, d.datagram->seq, now)) {
-        case gloves::DatagramGate::Verdict::kOutOfOrder:
-          drop(out_of_order, "from " + r->from + ": seq " + std::to_string(d.datagram->seq) +
-                                 " is not after the last one published");
-          continue;
-        case gloves::DatagramGate::Verdict::kOtherSender:
-          drop(other_sender, "from " + r->from + ": another sender than " + gate.sender() +
-                                 ", which is followed");
-          continue;
-        case gloves::DatagramGate::Verdict::kAccept:
-          break;
-      }
-      if (gate.take_restart() || last_accepted == 0) {
-        log::info("following the glove datagrams of ", gate.sender(), " from seq ",
-                  d.datagram->seq);
-      } else if (silent) {
-        log::info("glove datagrams from ", gate.sender(), " again: publishing");
-      }
-      silent = false;
-      last_accepted = now;
-      const GloveModel model = idl_model(gloves::kind_of(d.datagram->model));
+      if (!o.note.empty()) log::info(o.note);
+      const GloveModel model = idl_model(*o.kind);
       if (cap.offer(now) == gloves::RateCap::Offer::kPublish) {
         held.reset();  // none is held when one is published at once: the cap took it first
-        publish(model, std::move(d.datagram->values), -1, origin);
+        publish(model, std::move(o.values), -1, o.origin_ns);
       } else {
-        held = Held{model, std::move(d.datagram->values), origin};
+        held = Held{model, std::move(o.values), o.origin_ns};
       }
     }
     // A datagram still held at the end was superseded by the end of the run.
     const std::uint64_t superseded = cap.superseded() + (held ? 1 : 0);
-    log::info("published ", seq_, " samples from ", received, " datagrams; dropped ", malformed,
-              " malformed, ", out_of_order, " out of order, ", other_sender,
-              " from another sender, ", clock_off, " with another clock's stamp, ", superseded,
+    const gloves::DatagramReceiver::Counters& n = receiver.counters();
+    log::info("published ", seq_, " samples from ", n.received, " datagrams; dropped ",
+              n.malformed, " malformed, ", n.out_of_order, " out of order, ", n.other_sender,
+              " from another sender, ", n.clock_off, " with another clock's stamp, ", superseded,
               " superseded by a newer one (at most ", c.rate_hz, " a second); ",
               writer_.matched(), " readers matched at the end");
     (void)writer_.wait_for_acknowledgments(2 * kNsPerS);

@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/format.hpp"
 
 namespace teleop::gloves {
 namespace {
@@ -99,6 +100,87 @@ std::vector<std::uint8_t> encode_datagram(const GloveDatagram& d) {
   store<std::int64_t>(b, d.stamp_ns);
   for (const double v : d.values) store<double>(b, v);
   return b;
+}
+
+DatagramReceiver::DatagramReceiver(std::int64_t silence_ns, std::int64_t takeover_ns)
+    : silence_ns_(silence_ns), gate_(takeover_ns) {}
+
+DatagramReceiver::Outcome DatagramReceiver::dropped(Drop kind, std::uint64_t& counter,
+                                                    std::string why, std::int64_t mono_ns) {
+  ++counter;
+  Outcome o;
+  o.drop = kind;
+  o.why = std::move(why);
+  if (!drop_logged_ || mono_ns - last_drop_log_ns_ >= 1'000'000'000) {
+    o.log_drop = true;
+    drop_logged_ = true;
+    last_drop_log_ns_ = mono_ns;
+  }
+  return o;
+}
+
+DatagramReceiver::Outcome DatagramReceiver::offer(std::span<const std::uint8_t> bytes,
+                                                  const std::string& from, bool truncated,
+                                                  std::int64_t mono_ns, std::int64_t realtime_ns) {
+  ++counters_.received;
+  if (truncated) {
+    return dropped(Drop::kMalformed, counters_.malformed,
+                   "from " + from + ": longer than any glove datagram", mono_ns);
+  }
+  DatagramDecode d = decode_datagram(bytes);
+  if (!d.datagram) {
+    return dropped(Drop::kMalformed, counters_.malformed, "from " + from + ": " + d.problem,
+                   mono_ns);
+  }
+  std::int64_t origin = realtime_ns;
+  if (d.datagram->stamp_ns != 0) {
+    const std::int64_t off = d.datagram->stamp_ns - realtime_ns;
+    if (off > kStampAheadNs || off < -kStampBehindNs) {
+      return dropped(Drop::kClockOff, counters_.clock_off,
+                     "from " + from + ": stamp_ns is " +
+                         std::to_string(static_cast<double>(off) * 1e-9) +
+                         " s from this machine's clock (send 0 to let teleop-glove stamp)",
+                     mono_ns);
+    }
+    origin = d.datagram->stamp_ns;
+  }
+  switch (gate_.offer(from, d.datagram->seq, mono_ns)) {
+    case DatagramGate::Verdict::kOutOfOrder:
+      return dropped(Drop::kOutOfOrder, counters_.out_of_order,
+                     "from " + from + ": seq " + std::to_string(d.datagram->seq) +
+                         " is not after the last one published",
+                     mono_ns);
+    case DatagramGate::Verdict::kOtherSender:
+      return dropped(Drop::kOtherSender, counters_.other_sender,
+                     "from " + from + ": another sender than " + gate_.sender() +
+                         ", which is followed",
+                     mono_ns);
+    case DatagramGate::Verdict::kAccept:
+      break;
+  }
+  Outcome o;
+  if (gate_.take_restart() || last_accepted_ns_ == 0) {
+    o.note = "following the glove datagrams of " + gate_.sender() + " from seq " +
+             std::to_string(d.datagram->seq);
+  } else if (silent_) {
+    o.note = "glove datagrams from " + gate_.sender() + " again: publishing";
+  }
+  silent_ = false;
+  last_accepted_ns_ = mono_ns;
+  o.kind = kind_of(d.datagram->model);
+  o.values = std::move(d.datagram->values);
+  o.origin_ns = origin;
+  return o;
+}
+
+std::optional<std::string> DatagramReceiver::quiet(std::int64_t mono_ns) {
+  if (last_accepted_ns_ == 0 || silent_ || mono_ns - last_accepted_ns_ < silence_ns_) {
+    return std::nullopt;
+  }
+  silent_ = true;
+  return "no glove datagram from " + gate_.sender() + " for " +
+         format_double(static_cast<double>(silence_ns_) * 1e-9) +
+         " s: publishing nothing until one comes";
 }
 
 DatagramGate::Verdict DatagramGate::offer(const std::string& from, std::uint64_t seq,

@@ -122,6 +122,70 @@ TEST(Datagram, AGloveWithoutDipSensorsSendsModel2With18Counts) {
             "model 3 (expected 0: CyberGlove raw 22, 1: joint angles 20, 2: CyberGlove raw 18)");
 }
 
+constexpr std::int64_t kS = 1'000'000'000;
+constexpr std::int64_t kRt = 1'800'000'000 * kS;  // CLOCK_REALTIME "now" of these tests
+
+std::vector<std::uint8_t> angles(std::uint64_t seq, std::int64_t stamp_ns) {
+  GloveDatagram d;
+  d.model = DatagramModel::kJointAngles20;
+  d.seq = seq;
+  d.stamp_ns = stamp_ns;
+  d.values.assign(20, 0.25);
+  return encode_datagram(d);
+}
+
+TEST(DatagramReceiver, TakesAStampWithin1sAheadAnd10sBehindAndOtherwiseDropsIt) {
+  DatagramReceiver r(kS);
+  const auto o = r.offer(angles(1, kRt + kS), "h:1", false, 10, kRt);
+  ASSERT_TRUE(o.kind.has_value()) << o.why;
+  EXPECT_EQ(o.origin_ns, kRt + kS);
+  EXPECT_EQ(o.note, "following the glove datagrams of h:1 from seq 1");
+  EXPECT_EQ(r.offer(angles(2, kRt - 10 * kS), "h:1", false, 20, kRt).origin_ns, kRt - 10 * kS);
+  const auto ahead = r.offer(angles(3, kRt + kS + 1), "h:1", false, 30, kRt);
+  EXPECT_FALSE(ahead.kind);
+  EXPECT_EQ(ahead.drop, DatagramReceiver::Drop::kClockOff);
+  EXPECT_EQ(ahead.why.rfind("from h:1: stamp_ns is 1.0", 0), 0u) << ahead.why;
+  EXPECT_FALSE(r.offer(angles(4, kRt - 10 * kS - 1), "h:1", false, 40, kRt).kind);
+  // 0: the receiver stamps it now.
+  EXPECT_EQ(r.offer(angles(5, 0), "h:1", false, 50, kRt).origin_ns, kRt);
+  EXPECT_EQ(r.counters().clock_off, 2u);
+  EXPECT_EQ(r.counters().received, 5u);
+}
+
+TEST(DatagramReceiver, ReportsASilenceOnceWhenItStartsAndOnceWhenDatagramsComeAgain) {
+  DatagramReceiver r(kS);
+  EXPECT_FALSE(r.quiet(5 * kS)) << "no silence before the first datagram";
+  ASSERT_TRUE(r.offer(angles(1, 0), "h:1", false, 10 * kS, kRt).kind);
+  EXPECT_FALSE(r.quiet(11 * kS - 1));
+  EXPECT_EQ(r.quiet(11 * kS), "no glove datagram from h:1 for 1 s: publishing nothing until one comes");
+  EXPECT_FALSE(r.quiet(12 * kS)) << "reported twice";
+  // The same sender's count going on: published again, and said once.
+  EXPECT_EQ(r.offer(angles(2, 0), "h:1", false, 12 * kS, kRt).note,
+            "glove datagrams from h:1 again: publishing");
+  EXPECT_FALSE(r.quiet(12 * kS + 1));
+  EXPECT_TRUE(r.offer(angles(3, 0), "h:1", false, 12 * kS + 2, kRt).note.empty());
+}
+
+TEST(DatagramReceiver, DropsAndCountsEachKindAndLogsAtMostOneDropASecond) {
+  DatagramReceiver r(kS);
+  ASSERT_TRUE(r.offer(angles(5, 0), "h:1", false, 0, kRt).kind);
+  const auto dup = r.offer(angles(5, 0), "h:1", false, 1, kRt);
+  EXPECT_EQ(dup.drop, DatagramReceiver::Drop::kOutOfOrder);
+  EXPECT_TRUE(dup.log_drop);
+  const auto other = r.offer(angles(6, 0), "h:2", false, 2, kRt);
+  EXPECT_EQ(other.drop, DatagramReceiver::Drop::kOtherSender);
+  EXPECT_FALSE(other.log_drop) << "a second drop logged within the second";
+  const auto cut = r.offer(angles(7, 0), "h:1", true, 3, kRt);
+  EXPECT_EQ(cut.why, "from h:1: longer than any glove datagram");
+  const std::vector<std::uint8_t> junk{'x', 'y'};
+  const auto bad = r.offer(junk, "h:1", false, kS + 1, kRt);
+  EXPECT_EQ(bad.drop, DatagramReceiver::Drop::kMalformed);
+  EXPECT_TRUE(bad.log_drop) << "a second later a drop is logged again";
+  EXPECT_EQ(r.counters().malformed, 2u);
+  EXPECT_EQ(r.counters().out_of_order, 1u);
+  EXPECT_EQ(r.counters().other_sender, 1u);
+}
+
 TEST(DatagramGate, DropsOutOfOrderAndDuplicatesAndOtherSenders) {
   DatagramGate g(1'000'000'000);
   using V = DatagramGate::Verdict;

@@ -84,6 +84,57 @@ class DatagramGate {
   bool restarted_ = false;
 };
 
+/// teleop-glove's datagram source without its socket and clock: each datagram received is
+/// decoded, its stamp checked against this machine's clock, passed through the DatagramGate,
+/// and published or dropped and counted; the sender's silence is reported once when it starts
+/// and once when datagrams come again; a drop is logged at most once a second. Time is passed
+/// in (CLOCK_MONOTONIC for silence and logging, CLOCK_REALTIME for the stamp window), so every
+/// rule is tested without waiting. Not thread-safe.
+class DatagramReceiver {
+ public:
+  /// `silence_ns`: no accepted datagram for this long is a silence; `takeover_ns`: the gate's.
+  explicit DatagramReceiver(std::int64_t silence_ns, std::int64_t takeover_ns = 1'000'000'000);
+
+  /// A sender's stamp is the sample's origin when it lies in this window around this
+  /// machine's clock: another clock would make every latency figure a lie.
+  static constexpr std::int64_t kStampAheadNs = 1'000'000'000;   // at most 1 s ahead
+  static constexpr std::int64_t kStampBehindNs = 10'000'000'000; // at most 10 s behind
+
+  enum class Drop { kNone, kMalformed, kClockOff, kOutOfOrder, kOtherSender };
+  struct Outcome {
+    /// The sample to publish (its model, values and origin stamp, CLOCK_REALTIME ns), or none.
+    std::optional<GloveKind> kind;
+    std::vector<double> values;
+    std::int64_t origin_ns = 0;
+    Drop drop = Drop::kNone;
+    std::string why;          // a drop's reason, "from ADDRESS:PORT: ..."
+    bool log_drop = false;    // the first drop in a second: log `why`
+    std::string note;         // a change to log once ("following ...", "... again"), or empty
+  };
+  /// One datagram from `from` (truncated: cut by the socket), received at `mono_ns`.
+  Outcome offer(std::span<const std::uint8_t> bytes, const std::string& from, bool truncated,
+                std::int64_t mono_ns, std::int64_t realtime_ns);
+  /// Nothing received by `mono_ns`: the line to log when a silence starts (once), else none.
+  std::optional<std::string> quiet(std::int64_t mono_ns);
+
+  struct Counters {
+    std::uint64_t received = 0, malformed = 0, clock_off = 0, out_of_order = 0, other_sender = 0;
+  };
+  const Counters& counters() const { return counters_; }
+  const std::string& sender() const { return gate_.sender(); }
+
+ private:
+  Outcome dropped(Drop kind, std::uint64_t& counter, std::string why, std::int64_t mono_ns);
+
+  std::int64_t silence_ns_;
+  DatagramGate gate_;
+  Counters counters_;
+  std::int64_t last_accepted_ns_ = 0;  // 0: none yet
+  std::int64_t last_drop_log_ns_ = 0;
+  bool drop_logged_ = false;
+  bool silent_ = false;
+};
+
 /// True for a dotted IPv4 address (what UdpGloveSocket binds to).
 bool is_ipv4_address(const std::string& address);
 
