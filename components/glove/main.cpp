@@ -149,6 +149,9 @@ GloveConfig load_config(const std::string& path) {
   return c;
 }
 
+/// The IDL's glove model of a teleop::gloves glove kind (the same numbers, session.cpp checks).
+GloveModel idl_model(gloves::GloveKind kind) { return static_cast<GloveModel>(kind); }
+
 /// Publishes glove samples: the synthetic operator at a fixed rate, or a recorded session.
 class GloveComponent {
  public:
@@ -311,16 +314,15 @@ class GloveComponent {
         try {
           const gloves::CyberGloveInfo info = driver.connect();
           ++connects;
-          int absent = 0;
-          for (const int s : driver.channel_map()) absent += s < 0 ? 1 : 0;
           log::info(connects == 1 ? "connected" : "reconnected", " to the CyberGlove on ",
                     c.driver.device, ": ", info.sensors, " sensors, ",
                     info.right_hand ? "right" : "left", " hand, ",
                     c.driver.stream ? "streaming at " + std::to_string(info.stream_rate_hz) + " Hz"
                                     : std::string("polled"),
-                    absent > 0 ? "; " + std::to_string(absent) +
-                                     " channels absent (published as -1, docs/cyberglove.md)"
-                               : std::string());
+                    driver.model() == gloves::GloveKind::kCyberGloveRaw18
+                        ? "; no DIP sensors: published as cyberglove_raw18 (18 values, "
+                          "docs/cyberglove.md)"
+                        : std::string());
           const double line_hz = gloves::line_record_rate_hz(c.driver.baud, info.sensors);
           if (c.driver.rate_hz > line_hz && info.sensors != line_warned_sensors) {
             log::warn("a rate of ", c.driver.rate_hz, " Hz is more than the line carries: at ",
@@ -350,7 +352,7 @@ class GloveComponent {
       const gloves::CyberGloveDriver::Read r = driver.read(channels, timeout_ms);
       const std::int64_t now = monotonic_ns();
       if (!held.empty() && cap.take_due(now)) {
-        publish(GLOVE_CYBERGLOVE_RAW22, std::move(held), -1);
+        publish(idl_model(driver.model()), std::move(held), -1);
         held = {};
       }
       using Read = gloves::CyberGloveDriver::Read;
@@ -360,7 +362,7 @@ class GloveComponent {
         last_record = now;
         if (cap.offer(now) == gloves::RateCap::Offer::kPublish) {
           held = {};  // none is held when one is published at once: the cap took it first
-          publish(GLOVE_CYBERGLOVE_RAW22, std::move(channels), -1);
+          publish(idl_model(driver.model()), std::move(channels), -1);
         } else {
           held = std::move(channels);
         }
@@ -399,18 +401,13 @@ class GloveComponent {
     (void)writer_.wait_for_acknowledgments(2 * kNsPerS);
   }
 
-  /// Glove datagrams on UDP (docs/glove-udp.md). Only a datagram that decodes, comes from
-  /// the sender followed and is newer than the last one is published; every other is
-  /// dropped and counted, and a kind of drop is logged at most once a second.
+  /// Glove datagrams on UDP (docs/glove-udp.md). What is published, dropped, counted and
+  /// logged is gloves::DatagramReceiver's; this loop owns the socket, the clock and the cap.
   void run_udp() {
     const UdpConfig& c = config_.udp;
     gloves::UdpGloveSocket socket(c.bind, c.port);
-    gloves::DatagramGate gate;
+    gloves::DatagramReceiver receiver(duration_ns(c.silence_s));
     const std::int64_t start = monotonic_ns();
-    const std::int64_t silence_ns = duration_ns(c.silence_s);
-    std::uint64_t received = 0, malformed = 0, out_of_order = 0, other_sender = 0, clock_off = 0;
-    std::int64_t last_accepted = 0, last_drop_log = 0;
-    bool silent = false;
     gloves::RateCap cap(c.rate_hz, gloves::RateCap::burst_for(c.rate_hz));
     struct Held {
       GloveModel model = GLOVE_JOINT_ANGLES20;
@@ -418,14 +415,6 @@ class GloveComponent {
       std::int64_t origin_ns = 0;
     };
     std::optional<Held> held;  // the latest datagram the cap holds back
-    const auto drop = [&](std::uint64_t& counter, const std::string& why) {
-      ++counter;
-      const std::int64_t now = monotonic_ns();
-      if (now - last_drop_log >= kNsPerS) {
-        log::warn("glove datagram dropped: ", why);
-        last_drop_log = now;
-      }
-    };
     log::info("publishing ", dds::kGlove.name, " from glove datagrams on udp ", c.bind, ":",
               socket.port(), ", at most ", c.rate_hz, " samples a second",
               config_.duration_s > 0 ? " for " + std::to_string(config_.duration_s) + " s" : "",
@@ -443,71 +432,30 @@ class GloveComponent {
         held.reset();
       }
       if (!r) {
-        if (last_accepted > 0 && !silent && now - last_accepted >= silence_ns) {
-          log::warn("no glove datagram from ", gate.sender(), " for ", c.silence_s,
-                    " s: publishing nothing until one comes");
-          silent = true;
-        }
+        if (const std::optional<std::string> line = receiver.quiet(now)) log::warn(*line);
         continue;
       }
-      ++received;
-      if (r->truncated) {
-        drop(malformed, "from " + r->from + ": longer than any glove datagram");
+      gloves::DatagramReceiver::Outcome o =
+          receiver.offer(r->bytes, r->from, r->truncated, now, realtime_ns());
+      if (!o.kind) {
+        if (o.log_drop) log::warn("glove datagram dropped: ", o.why);
         continue;
       }
-      gloves::DatagramDecode d = gloves::decode_datagram(r->bytes);
-      if (!d.datagram) {
-        drop(malformed, "from " + r->from + ": " + d.problem);
-        continue;
-      }
-      // The sender's stamp is the sample's origin when it is this machine's clock's (within
-      // 1 s ahead, 10 s behind); another clock would make every latency figure a lie.
-      const std::int64_t rt = realtime_ns();
-      std::int64_t origin = rt;
-      if (d.datagram->stamp_ns != 0) {
-        if (d.datagram->stamp_ns > rt + kNsPerS || d.datagram->stamp_ns < rt - 10 * kNsPerS) {
-          drop(clock_off, "from " + r->from + ": stamp_ns is " +
-                              std::to_string(static_cast<double>(d.datagram->stamp_ns - rt) * 1e-9) +
-                              " s from this machine's clock (send 0 to let teleop-glove stamp)");
-          continue;
-        }
-        origin = d.datagram->stamp_ns;
-      }
-      switch (gate.offer(r->from, d.datagram->seq, now)) {
-        case gloves::DatagramGate::Verdict::kOutOfOrder:
-          drop(out_of_order, "from " + r->from + ": seq " + std::to_string(d.datagram->seq) +
-                                 " is not after the last one published");
-          continue;
-        case gloves::DatagramGate::Verdict::kOtherSender:
-          drop(other_sender, "from " + r->from + ": another sender than " + gate.sender() +
-                                 ", which is followed");
-          continue;
-        case gloves::DatagramGate::Verdict::kAccept:
-          break;
-      }
-      if (gate.take_restart() || last_accepted == 0) {
-        log::info("following the glove datagrams of ", gate.sender(), " from seq ",
-                  d.datagram->seq);
-      } else if (silent) {
-        log::info("glove datagrams from ", gate.sender(), " again: publishing");
-      }
-      silent = false;
-      last_accepted = now;
-      const GloveModel model = d.datagram->model == gloves::DatagramModel::kCyberGloveRaw22
-                                   ? GLOVE_CYBERGLOVE_RAW22
-                                   : GLOVE_JOINT_ANGLES20;
+      if (!o.note.empty()) log::info(o.note);
+      const GloveModel model = idl_model(*o.kind);
       if (cap.offer(now) == gloves::RateCap::Offer::kPublish) {
         held.reset();  // none is held when one is published at once: the cap took it first
-        publish(model, std::move(d.datagram->values), -1, origin);
+        publish(model, std::move(o.values), -1, o.origin_ns);
       } else {
-        held = Held{model, std::move(d.datagram->values), origin};
+        held = Held{model, std::move(o.values), o.origin_ns};
       }
     }
     // A datagram still held at the end was superseded by the end of the run.
     const std::uint64_t superseded = cap.superseded() + (held ? 1 : 0);
-    log::info("published ", seq_, " samples from ", received, " datagrams; dropped ", malformed,
-              " malformed, ", out_of_order, " out of order, ", other_sender,
-              " from another sender, ", clock_off, " with another clock's stamp, ", superseded,
+    const gloves::DatagramReceiver::Counters& n = receiver.counters();
+    log::info("published ", seq_, " samples from ", n.received, " datagrams; dropped ",
+              n.malformed, " malformed, ", n.out_of_order, " out of order, ", n.other_sender,
+              " from another sender, ", n.clock_off, " with another clock's stamp, ", superseded,
               " superseded by a newer one (at most ", c.rate_hz, " a second); ",
               writer_.matched(), " readers matched at the end");
     (void)writer_.wait_for_acknowledgments(2 * kNsPerS);
@@ -542,10 +490,8 @@ class GloveComponent {
   /// SDK's own stamp); line: the replayed file's line, 0 for a live source.
   void publish(GloveModel model, std::vector<double> values, int performed,
                std::int64_t origin_ns = 0, std::size_t line = 0) {
-    const gloves::GloveKind kind = model == GLOVE_JOINT_ANGLES20
-                                       ? gloves::GloveKind::kJointAngles20
-                                       : gloves::GloveKind::kCyberGloveRaw22;
-    const std::string problem = gloves::check_glove_values(kind, values);
+    const std::string problem =
+        gloves::check_glove_values(static_cast<gloves::GloveKind>(model), values);
     if (!problem.empty()) {
       ++refused_;
       const std::int64_t mono = monotonic_ns();
