@@ -100,7 +100,18 @@ TEST_F(AdaptHand, TheGestureMappingDrivesTheSimulatedAdaptHandWithTwelveMotorCom
   Process glove("teleop-glove", with({"--operator", "gesture", "--rate", "100", "--duration", "5",
                                       "--wait-readers", "2"}));
   ASSERT_EQ(glove.wait(scaled(30s)), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(500ms);
+  // The glove exits once the mapper acknowledged its samples; the server's state turns stale
+  // once their commands stopped coming: the whole stream went through.
+  const std::size_t at_end = states().size();
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto all = states();
+        for (std::size_t i = at_end; i < all.size(); ++i) {
+          if (all[i].status == HAND_STALE_COMMAND) return true;
+        }
+        return false;
+      },
+      5s, "a stale hand state after the glove's last sample"));
   EXPECT_EQ(mapper.stop(scaled(5s)), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(scaled(5s)), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(scaled(5s)), 0) << sim.stderr_text();
@@ -156,8 +167,10 @@ TEST_F(AdaptHand, AnSahServerOnTheBusOfAnAdaptHandIsAFaultAndSendsNoSetpoint) {
     c.mode(MODE_JOINT);
     c.joints(std::vector<double>(13, 0.3));
     ASSERT_TRUE(writer.write(c));
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
   }
+  ASSERT_TRUE(writer.wait_for_acknowledgments(scaled(5s).count() * 1'000'000))
+      << "the hand server did not acknowledge the 100 commands";
   ASSERT_TRUE(eventually(
       [&] {
         for (const auto& s : states()) {
@@ -166,7 +179,6 @@ TEST_F(AdaptHand, AnSahServerOnTheBusOfAnAdaptHandIsAFaultAndSendsNoSetpoint) {
         return false;
       },
       3s));
-  std::this_thread::sleep_for(300ms);
   EXPECT_EQ(server.stop(scaled(5s)), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(scaled(5s)), 0) << sim.stderr_text();
 

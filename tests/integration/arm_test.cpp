@@ -102,7 +102,10 @@ TEST_P(ArmPipeline, TrackerMapperArmServerFollowTheWristHoldOnReleaseAndReanchor
   // release and one re-press.
   Process tracker("teleop-tracker", with({"--duration", "7", "--wait-readers", "1"}));
   ASSERT_EQ(tracker.wait(30s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // The tracker exits once the mapper acknowledged its samples; the arm turns stale once
+  // their commands stopped coming: the whole stream went through.
+  EXPECT_TRUE(wait_until([&] { return log.last() && log.last()->status == ARM_STALE_COMMAND; },
+                         5s, "a stale arm state after the tracker's last sample"));
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
 
@@ -207,7 +210,7 @@ class ArmFailSafe : public ::testing::Test {
       c.target().orientation().z(home_.ee[6]);
       c.engaged(engaged);
       ASSERT_TRUE(writer_->write(c));
-      std::this_thread::sleep_for(10ms);
+      std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
     }
   }
   bool status_becomes(ArmStatus s, std::chrono::milliseconds t) {
@@ -256,7 +259,7 @@ TEST_F(ArmFailSafe, AMissedDeadlineStopsTheArmAndTheNextCommandResumes) {
   send(40, true, 0.0, 0.25, 0.0);  // moving when the commands stop
   ASSERT_TRUE(status_becomes(ARM_STALE_COMMAND, 3s)) << server_->stderr_text();
   const std::vector<double> held = wait_at_rest();
-  std::this_thread::sleep_for(300ms);
+  std::this_thread::sleep_for(300ms);  // not a wait: 300 ms more of silence, the arm held
   EXPECT_EQ(log_.last()->joints, held);
   EXPECT_EQ(log_.last()->status, ARM_STALE_COMMAND);
   // No restart: the next valid command is followed.
@@ -399,7 +402,13 @@ TEST(TrackerReplay, PublishesTheFileWithItsDeadmanStatesInOrder) {
   Process tracker("teleop-tracker",
                   {"--domain", domain.str(), "--replay", csv, "--wait-readers", "1"});
   ASSERT_EQ(tracker.wait(20s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(200ms);
+  // The replay exits once this reader acknowledged its samples: the file's last row is here.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::lock_guard lock(mutex);
+        return !got.empty() && std::lround(got.back().first / 0.001) == 49;
+      },
+      2s, "the replay's last row (x 0.049)"));
   const std::lock_guard lock(mutex);
   // The writer may match this reader a moment before this reader matches it: the first
   // sample or two can go before discovery completes. The rest arrive, in order, intact.

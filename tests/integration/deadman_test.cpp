@@ -131,13 +131,18 @@ TEST(Deadman, FollowsTheKeyOfTheDeviceAndReleasesWhenItGoesAway) {
                                      "evdev:" + fifo + ":KEY_SPACE"});
   ASSERT_TRUE(eventually([&] { return wrist.size() >= 100; }, 10s))
       << "no wrist samples: " << tracker.stderr_text();
+  // What must not happen is watched over a number of the tracker's samples (each reads the
+  // device first), not over a time: a loaded machine publishes fewer in a given time.
+  const auto samples_after = [&](std::size_t from, std::size_t n) {
+    return wait_until([&] { return wrist.size() >= from + n; }, 10s,
+                      std::to_string(n) + " more wrist samples");
+  };
 
   // No device yet (no writer): released all along, the source's presses notwithstanding.
   {
     const std::size_t from = wrist.size();
-    std::this_thread::sleep_for(scaled(1000ms));
+    ASSERT_TRUE(samples_after(from, 50)) << tracker.stderr_text();
     const std::vector<bool> s = wrist.since(from);
-    ASSERT_GE(s.size(), 50u);
     EXPECT_EQ(std::count(s.begin(), s.end(), true), 0)
         << "deadman true with no device: the source's own dead-man was published";
   }
@@ -150,10 +155,9 @@ TEST(Deadman, FollowsTheKeyOfTheDeviceAndReleasesWhenItGoesAway) {
   const input_event press = key_event(KEY_SPACE, 1);
   std::size_t from = wrist.size();
   ASSERT_TRUE(device.write_bytes(&press, 10));
-  std::this_thread::sleep_for(scaled(200ms));
   {
+    ASSERT_TRUE(samples_after(from, 10)) << tracker.stderr_text();
     const std::vector<bool> s = wrist.since(from);
-    ASSERT_GE(s.size(), 5u);
     EXPECT_EQ(std::count(s.begin(), s.end(), true), 0) << "engaged on 10 bytes of a record";
   }
   from = wrist.size();
@@ -165,10 +169,9 @@ TEST(Deadman, FollowsTheKeyOfTheDeviceAndReleasesWhenItGoesAway) {
   from = wrist.size();
   ASSERT_TRUE(device.write_event(key_event(KEY_A, 0)));
   ASSERT_TRUE(device.write_event(key_event(KEY_SPACE, 2)));
-  std::this_thread::sleep_for(scaled(300ms));
   {
+    ASSERT_TRUE(samples_after(from, 20)) << tracker.stderr_text();
     const std::vector<bool> s = wrist.since(from);
-    ASSERT_GE(s.size(), 10u);
     EXPECT_EQ(std::count(s.begin(), s.end(), false), 0) << "KEY_A released the switch";
   }
 
@@ -180,10 +183,9 @@ TEST(Deadman, FollowsTheKeyOfTheDeviceAndReleasesWhenItGoesAway) {
   // Another key pressed: still released.
   from = wrist.size();
   ASSERT_TRUE(device.write_event(key_event(KEY_A, 1)));
-  std::this_thread::sleep_for(scaled(300ms));
   {
+    ASSERT_TRUE(samples_after(from, 20)) << tracker.stderr_text();
     const std::vector<bool> s = wrist.since(from);
-    ASSERT_GE(s.size(), 10u);
     EXPECT_EQ(std::count(s.begin(), s.end(), true), 0) << "KEY_A engaged the switch";
   }
 
@@ -196,13 +198,14 @@ TEST(Deadman, FollowsTheKeyOfTheDeviceAndReleasesWhenItGoesAway) {
   device.close();
   ASSERT_TRUE(eventually([&] { return wrist.settled_since(from, false); }, 500ms))
       << "still engaged after the device went away";
-  // Three retry periods later: still running, still released, the loss logged once.
+  // Three retry periods (0.5 s) later, 160 samples at 100 Hz: still running, still released,
+  // the loss logged once.
   from = wrist.size();
-  std::this_thread::sleep_for(scaled(1600ms));
+  ASSERT_TRUE(samples_after(from, 160))
+      << "the tracker stopped publishing while the device was away: " << tracker.stderr_text();
   ASSERT_TRUE(tracker.running()) << tracker.stderr_text();
   {
     const std::vector<bool> s = wrist.since(from);
-    ASSERT_GE(s.size(), 80u) << "the tracker stopped publishing while the device was away";
     EXPECT_EQ(std::count(s.begin(), s.end(), true), 0);
   }
   EXPECT_EQ(count_lines_with(tracker.stderr_text(), "ended (end of file)"), 1u)

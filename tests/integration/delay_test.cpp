@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <fstream>
 #include <mutex>
 #include <thread>
@@ -66,7 +67,7 @@ TEST(DelayProfile, ReaderSeesEverySampleAtItsSourceStampPlusTheDelayInOrder) {
     c.header().seq(i);
     c.header().stamp_ns(realtime_ns());
     ASSERT_TRUE(writer.write(c));
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
   }
   ASSERT_TRUE(eventually([&] {
     const std::lock_guard lock(mutex);
@@ -127,10 +128,12 @@ TEST(DelayedPipeline, HandStateLagsTheOperatorByOneSecondAndStaysOkUntilTheOpera
   std::vector<double> latency_ms;  // first state of each applied command
   std::vector<std::pair<std::int64_t, HandStatus>> statuses;  // (receive time, status)
   std::uint64_t last_applied = ~0ULL;
+  std::atomic<std::uint32_t> command_writers{0};
   dds::Reader<HandStatePubSubType> reader(
       participant, dds::kHandState,
       [&](const HandState& s, const dds::SampleMeta&) {
         const std::int64_t now = realtime_ns();
+        command_writers = s.command_writers();
         const std::lock_guard lock(mutex);
         statuses.emplace_back(now, s.status());
         if (s.header().origin_stamp_ns() != 0 && s.applied_command_seq() != last_applied) {
@@ -144,13 +147,25 @@ TEST(DelayedPipeline, HandStateLagsTheOperatorByOneSecondAndStaysOkUntilTheOpera
   Process server("teleop-hand-server", common);
   Process mapper("teleop-mapper", common);
   ASSERT_TRUE(eventually([&] { return reader.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_until([&] { return command_writers >= 1; }, 10s,
+                         "a hand state counting the mapper's command writer"))
+      << mapper.stderr_text();
   auto glove_args = common;
   glove_args.insert(glove_args.end(), {"--duration", "3"});
   Process glove("teleop-glove", glove_args);
   ASSERT_EQ(glove.wait(15s), 0) << glove.stderr_text();
   const std::int64_t operator_done = realtime_ns();
-  std::this_thread::sleep_for(2500ms);  // the last commands arrive 1 s late; then stale
+  // The last commands arrive 1 s late; then stale (1 s delay + 200 ms timeout).
+  const auto stale_after_end = [&] {
+    std::size_t n = 0;
+    const std::lock_guard lock(mutex);
+    for (const auto& [t, status] : statuses) {
+      n += t > operator_done + 1600 * kNsPerMs && status == HAND_STALE_COMMAND ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_TRUE(wait_until([&] { return stale_after_end() > 10; }, 5s,
+                         "more than 10 stale hand states 1.6 s after the operator stopped"));
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();

@@ -121,7 +121,7 @@ TEST_F(DynamixelServer, DrivesTheSimulatedLeapHandWithinItsSpeedLimitAndLeavesTo
   for (const auto& j : profile_.joints) spike.push_back(j.range.max);
   for (int i = 0; i < 200; ++i) {
     send(i == 100 ? spike : mid);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
   }
   ASSERT_TRUE(eventually(
       [&] {

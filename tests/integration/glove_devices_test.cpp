@@ -51,6 +51,13 @@ struct GloveLog {
     const std::lock_guard lock(mutex);
     return samples;
   }
+  /// How many samples were stamped (CLOCK_REALTIME, by the glove) after `t_ns`.
+  std::size_t stamped_after(std::int64_t t_ns) {
+    const std::lock_guard lock(mutex);
+    return static_cast<std::size_t>(std::count_if(samples.begin(), samples.end(), [&](const auto& s) {
+      return s.header().stamp_ns() > t_ns;
+    }));
+  }
   std::mutex mutex;
   std::vector<GloveSample> samples;
   dds::Participant participant;
@@ -111,12 +118,17 @@ TEST_F(CyberGlove, PublishesEveryRecordAndSurvivesNoiseSilenceTheGloveOutOfItsUn
 
   // Line noise: a run with no NUL, bytes with NULs among them, a record cut short, a
   // record broken by a stray NUL. Records keep coming after each.
+  const auto records_resume = [&](const char* after) {
+    const std::size_t n = log.count();
+    return wait_until([&] { return log.count() >= n + 3; }, 5s,
+                      std::string("three samples after ") + after);
+  };
   glove.inject(std::vector<std::uint8_t>(80, 'G'));
-  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(records_resume("a run with no NUL")) << p.stderr_text();
   glove.inject({0x00, 'S', 0x10, 0x00, 0x47, 0x53, 0x00, 0x01});
-  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(records_resume("bytes with NULs")) << p.stderr_text();
   glove.cut_next_record(9);
-  std::this_thread::sleep_for(50ms);
+  ASSERT_TRUE(records_resume("a record cut short")) << p.stderr_text();
   std::vector<std::uint8_t> broken{'S'};
   for (int i = 0; i < 10; ++i) broken.push_back(7);
   broken.push_back(0x00);
@@ -125,36 +137,45 @@ TEST_F(CyberGlove, PublishesEveryRecordAndSurvivesNoiseSilenceTheGloveOutOfItsUn
   ASSERT_TRUE(eventually([&] { return log.count() >= after_noise + 50; }, 5s)) << p.stderr_text();
 
   // Silence: nothing is published, the glove is reported and reconnected when it speaks.
+  // (What the glove publishes while it should not is a sample stamped after the report: a
+  // sample stamped before it may still be on its way.)
   glove.set_silent(true);
-  std::this_thread::sleep_for(200ms);
-  const std::size_t at_silence = log.count();
-  std::this_thread::sleep_for(1200ms);
-  EXPECT_EQ(log.count(), at_silence) << "samples published while the glove was silent";
-  EXPECT_NE(p.stderr_text().find("no record from the CyberGlove for 0.5 s"), std::string::npos)
+  ASSERT_TRUE(wait_until(
+      [&] { return p.stderr_text().find("no record from the CyberGlove for 0.5 s") != std::string::npos; },
+      5s, "the glove's silence reported"))
       << p.stderr_text();
+  const std::int64_t silence_seen = realtime_ns();
+  std::this_thread::sleep_for(700ms);  // not a wait: the SIMULATED glove stays silent
+  EXPECT_EQ(log.stamped_after(silence_seen), 0u) << "samples published while the glove was silent";
+  const std::size_t at_silence = log.count();
   glove.set_silent(false);
   ASSERT_TRUE(eventually([&] { return log.count() >= at_silence + 50; }, 5s)) << p.stderr_text();
 
   // The glove pulled out of its interface unit: nothing published until it is back.
   glove.set_glove_out(true);
-  std::this_thread::sleep_for(200ms);
-  const std::size_t at_out = log.count();
-  std::this_thread::sleep_for(500ms);
-  EXPECT_EQ(log.count(), at_out);
-  EXPECT_NE(p.stderr_text().find("not plugged into its interface unit"), std::string::npos)
+  ASSERT_TRUE(wait_until(
+      [&] { return p.stderr_text().find("not plugged into its interface unit") != std::string::npos; },
+      5s, "the glove out of its unit reported"))
       << p.stderr_text();
+  const std::int64_t out_seen = realtime_ns();
+  std::this_thread::sleep_for(500ms);  // not a wait: the SIMULATED glove stays out
+  EXPECT_EQ(log.stamped_after(out_seen), 0u) << "samples published while the glove was out";
+  const std::size_t at_out = log.count();
   glove.set_glove_out(false);
   ASSERT_TRUE(eventually([&] { return log.count() >= at_out + 50; }, 5s)) << p.stderr_text();
 
   // Unplugged: the device disappears; the process keeps running and retrying, and resumes
   // when it is plugged back in, with no restart.
   glove.unplug();
-  std::this_thread::sleep_for(300ms);
-  const std::size_t at_unplug = log.count();
-  std::this_thread::sleep_for(1000ms);
-  EXPECT_EQ(log.count(), at_unplug);
+  ASSERT_TRUE(wait_until(
+      [&] { return p.stderr_text().find("the device went away") != std::string::npos; }, 5s,
+      "the unplug reported"))
+      << p.stderr_text();
+  const std::int64_t unplug_seen = realtime_ns();
+  std::this_thread::sleep_for(1000ms);  // not a wait: the SIMULATED glove stays unplugged
+  EXPECT_EQ(log.stamped_after(unplug_seen), 0u) << "samples published while unplugged";
   EXPECT_TRUE(p.running());
-  EXPECT_NE(p.stderr_text().find("the device went away"), std::string::npos) << p.stderr_text();
+  const std::size_t at_unplug = log.count();
   glove.replug();
   ASSERT_TRUE(eventually([&] { return log.count() >= at_unplug + 50; }, 5s)) << p.stderr_text();
   EXPECT_NE(p.stderr_text().find("reconnected to the CyberGlove"), std::string::npos);
@@ -244,7 +265,11 @@ TEST_F(CyberGlove, ASecondReaderOfThePortIsKeptOutUntilTheFirstLetsGo) {
   ASSERT_TRUE(eventually([&] {
     return second.stderr_text().find(link + ": in use: another program holds its lock") != std::string::npos;
   }, 5s)) << second.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // While the first reads 20 more records, the second stays out.
+  const std::size_t held = log.count();
+  ASSERT_TRUE(wait_until([&] { return log.count() >= held + 20; }, 5s,
+                         "20 more samples of the first glove process"))
+      << first.stderr_text();
   EXPECT_EQ(second.stderr_text().find("connected to the CyberGlove"), std::string::npos) << second.stderr_text();
   ASSERT_EQ(first.stop(5s), 0) << first.stderr_text();
   const std::size_t before = log.count();
@@ -414,8 +439,6 @@ TEST(GloveDatagrams, OnlyWellFormedInOrderDatagramsOfOneSenderArePublished) {
     sender.send(gloves::encode_datagram(angles(seq++, 0.1)));
     return log.count() > 0;
   }, 10s)) << p.stderr_text();
-  std::this_thread::sleep_for(100ms);
-  const std::size_t before = log.count();
   const std::uint64_t first = seq;
   std::vector<std::uint8_t> good = gloves::encode_datagram(angles(first, 0.5));
   sender.send(good);                                                // published
@@ -434,10 +457,25 @@ TEST(GloveDatagrams, OnlyWellFormedInOrderDatagramsOfOneSenderArePublished) {
   Sender other(port);
   other.send(gloves::encode_datagram(angles(first + 5, 1.2)));        // another sender
   sender.send(gloves::encode_datagram(angles(first + 10, 1.1)));    // a gap: published
-  ASSERT_TRUE(eventually([&] { return log.count() >= before + 2; }, 5s)) << p.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // The gap's datagram, the last sent, published after all the others (one sender's
+  // datagrams are taken in order).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::vector<GloveSample> s = log.copy();
+        return !s.empty() && s.back().values().size() == 20 && s.back().values()[0] == 1.1;
+      },
+      5s, "the sample of the datagram after the gap"))
+      << p.stderr_text();
   ASSERT_EQ(p.stop(5s), 0) << p.stderr_text();
   const std::vector<GloveSample> samples = log.copy();
+  // The datagrams sent until the reader had the first (values from 0.1) come first, then
+  // exactly the two published here.
+  std::size_t before = 0;
+  while (before < samples.size() && samples[before].values().size() == 20 &&
+         samples[before].values()[0] == 0.1) {
+    ++before;
+  }
+  ASSERT_GT(before, 0u);
   ASSERT_EQ(samples.size(), before + 2) << p.stderr_text();
   EXPECT_EQ(samples[before].model(), GLOVE_JOINT_ANGLES20);
   EXPECT_EQ(samples[before].values()[0], 0.5);

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -39,6 +40,7 @@ class HandFaults : public ::testing::Test {
   HandFaults()
       : participant_({domain_.id(), "", "hand-faults-test"}),
         reader_(participant_, dds::kHandState, [this](const HandState& s, const dds::SampleMeta&) {
+          command_writers_ = s.command_writers();
           const std::lock_guard lock(mutex_);
           states_.push_back({monotonic_ns(), s.status(), s.applied_command_seq(),
                              s.header().origin_stamp_ns(),
@@ -103,6 +105,7 @@ class HandFaults : public ::testing::Test {
   dds::Participant participant_;
   std::mutex mutex_;
   std::vector<StateRecord> states_;
+  std::atomic<std::uint32_t> command_writers_{0};  // of the latest state
   dds::Reader<HandStatePubSubType> reader_;
 };
 
@@ -121,7 +124,17 @@ TEST_F(HandFaults, MissedCommandsHoldThenRampToTheSafePoseAndANewCommandResumes)
   ASSERT_TRUE(eventually([&] { return saw(HAND_STALE_COMMAND, stopped); }, 2s));
   ASSERT_TRUE(eventually([&] { return saw(HAND_SAFE_POSE, stopped); }, 2s));
   // The ramp reaches the safe pose (all zeros, clamped into the ranges): 1.6 rad at 4 rad/s.
-  std::this_thread::sleep_for(1500ms);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto all = states();
+        if (all.empty() || all.back().status != HAND_SAFE_POSE || all.back().joints.size() != 13)
+          return false;
+        for (double j : all.back().joints) {
+          if (std::abs(j) > 0.02) return false;
+        }
+        return true;
+      },
+      5s, "a safe-pose state at the safe pose (every joint within 0.02 rad of 0)"));
   {
     const auto all = states();
     ASSERT_FALSE(all.empty());
@@ -214,7 +227,11 @@ TEST_F(HandFaults, DroppedFramesNeverApplyAPartialVector) {
   wait_for_server();
   Process glove("teleop-glove", with({"--duration", "4"}));
   ASSERT_EQ(glove.wait(scaled(10s)), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // The glove exits once the mapper acknowledged its samples; the server's state turns stale
+  // once their commands stopped coming: the whole stream went through.
+  const std::int64_t glove_done = monotonic_ns();
+  EXPECT_TRUE(wait_until([&] { return saw(HAND_STALE_COMMAND, glove_done); }, 5s,
+                         "a stale hand state after the glove's last sample"));
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
@@ -239,7 +256,8 @@ TEST_F(HandFaults, GarbageCommandsNeverReachTheHand) {
   wait_for_server();
   dds::Writer<HandCommandPubSubType> writer(participant_, dds::kHandCommand);
   ASSERT_TRUE(eventually([&] { return writer.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until([&] { return command_writers_ >= 1; }, 10s,
+                         "a hand state counting this test's command writer"));
   const auto send = [&](std::uint64_t seq, std::vector<double> joints) {
     HandCommand c;
     c.header().seq(seq);
@@ -247,7 +265,7 @@ TEST_F(HandFaults, GarbageCommandsNeverReachTheHand) {
     c.header().origin_stamp_ns(realtime_ns());
     c.joints(joints);
     ASSERT_TRUE(writer.write(c));
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(20ms);  // not a wait: 50 Hz, each command a setpoint of its own
   };
   const std::vector<double> good(13, 0.3);
   std::vector<double> nan = good;
@@ -369,7 +387,7 @@ TEST_F(HandFaults, TwoServersOnOneCanBusNeitherCommandsTheHand) {
       c.header().origin_stamp_ns(realtime_ns());
       c.joints(std::vector<double>(13, 0.3));
       ASSERT_TRUE(writer.write(c));
-      std::this_thread::sleep_for(20ms);
+      std::this_thread::sleep_for(20ms);  // not a wait: the commands' 50 Hz
     }
   };
   stream_for(scaled(2s));

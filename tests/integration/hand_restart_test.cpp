@@ -31,6 +31,7 @@ struct StateRecord {
   HandStatus status;
   std::uint64_t applied;
   std::int64_t origin;
+  std::uint32_t command_writers;
 };
 
 constexpr std::int64_t kOrigin = 7'000'000'000;  // origin_stamp_ns of command seq 0, then +1
@@ -46,7 +47,8 @@ class HandServerRestart : public ::testing::Test {
                 [this](const HandState& s, const dds::SampleMeta&) {
                   const std::lock_guard lock(mutex_);
                   states_.push_back({monotonic_ns(), s.header().source().to_string(), s.status(),
-                                     s.applied_command_seq(), s.header().origin_stamp_ns()});
+                                     s.applied_command_seq(), s.header().origin_stamp_ns(),
+                                     s.command_writers()});
                 }),
         writer_(participant_, dds::kHandCommand) {}
 
@@ -101,12 +103,17 @@ TEST_F(HandServerRestart, NeverReportsOkForCommandsTheHandDidNotApplyAndAppliesT
   auto first = std::make_unique<Process>(
       "teleop-hand-server", args({"--config", server_cfg, "--name", "hand-server-first"}));
   ASSERT_TRUE(eventually([&] { return writer_.matched() >= 1 && reader_.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const auto all = states();
+        return !all.empty() && all.back().command_writers >= 1;
+      },
+      10s, "a state of the first server counting this test's command writer"));
 
   // The first run: commands 0..79 at 100 Hz, all applied.
   for (std::uint64_t seq = 0; seq < kFirstRunCommands; ++seq) {
     write(seq);
-    std::this_thread::sleep_for(10ms);
+    std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
   }
   ASSERT_TRUE(eventually(
       [&] {
@@ -128,13 +135,19 @@ TEST_F(HandServerRestart, NeverReportsOkForCommandsTheHandDidNotApplyAndAppliesT
   std::jthread commander([&](std::stop_token stop) {
     while (!stop.stop_requested()) {
       write(next_seq++);
-      std::this_thread::sleep_for(10ms);
+      std::this_thread::sleep_for(10ms);  // not a wait: the commands' 100 Hz
     }
   });
   Process second("teleop-hand-server",
                  args({"--config", server_cfg, "--name", "hand-server-second"}));
   const bool ok = eventually([&] { return saw("hand-server-second", HAND_OK); }, 10s);
-  std::this_thread::sleep_for(1s);
+  const auto ok_of_second = [&] {
+    std::size_t n = 0;
+    for (const auto& s : states()) n += s.source == "hand-server-second" && s.status == HAND_OK;
+    return n;
+  };
+  EXPECT_TRUE(wait_until([&] { return ok_of_second() > 50; }, 5s,
+                         "more than 50 OK states of the new server"));
   commander.request_stop();
   commander.join();
   EXPECT_EQ(second.stop(2s), 0) << second.stderr_text();

@@ -180,7 +180,7 @@ TEST_F(KillMatrix, EachComponentKilledGoesSafeWithinTwiceItsDeadlineAndRecoversO
   expect_flowing("at start", 15s);
   const auto twice = [](std::int64_t ms) { return static_cast<double>(2 * ms); };
   const auto restart = [&](const std::string& name) {
-    std::this_thread::sleep_for(200ms);  // in the safe state a while
+    std::this_thread::sleep_for(200ms);  // not a wait: the outage lasts 200 ms, in the safe state
     start(name);
   };
 
@@ -230,7 +230,7 @@ TEST_F(KillMatrix, EachComponentKilledGoesSafeWithinTwiceItsDeadlineAndRecoversO
     SCOPED_TRACE("hand-server");
     const std::int64_t t = kill("hand-server");
     // The server is gone: no hand state may claim anything for it (the hand holds on its own).
-    std::this_thread::sleep_for(300ms);
+    std::this_thread::sleep_for(300ms);  // not a wait: 300 ms in which no hand state may come
     const auto h = log_.hand();
     EXPECT_EQ(first(h, t + 100 * kNsPerMs, [](const Record&) { return true; }), nullptr)
         << "a hand state after its server was killed";
@@ -241,7 +241,7 @@ TEST_F(KillMatrix, EachComponentKilledGoesSafeWithinTwiceItsDeadlineAndRecoversO
   {
     SCOPED_TRACE("arm-server");
     const std::int64_t t = kill("arm-server");
-    std::this_thread::sleep_for(300ms);
+    std::this_thread::sleep_for(300ms);  // not a wait: 300 ms in which no arm state may come
     const auto a = log_.arm();
     EXPECT_EQ(first(a, t + 100 * kNsPerMs, [](const Record&) { return true; }), nullptr)
         << "an arm state after its server was killed";

@@ -247,8 +247,23 @@ TEST(LabWorkflow, CollectTrainEvaluateAndRunOnTheSimulatedAdaptHand) {
   Process glove("teleop-glove",
                 on(hand_domain, {"--config", glove_config("carol.yaml", 13, 20.4, 11.0, "tasks"),
                                  "--duration", "9", "--wait-readers", "2"}));
+  std::size_t states_at_end = 0;
   ASSERT_EQ(glove.wait(scaled(40s)), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(500ms);
+  {
+    const std::lock_guard lock(rec.mutex);
+    states_at_end = rec.states.size();
+  }
+  // The glove exits once the mapper acknowledged its samples; the server's state turns stale
+  // once their commands stopped coming: the whole stream went through.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::lock_guard lock(rec.mutex);
+        for (std::size_t i = states_at_end; i < rec.states.size(); ++i) {
+          if (rec.states[i].status() == HAND_STALE_COMMAND) return true;
+        }
+        return false;
+      },
+      5s, "a stale hand state after the glove's last sample"));
   EXPECT_EQ(mapper.stop(scaled(5s)), 0) << mapper.stderr_text();
   const std::lock_guard lock(rec.mutex);
   std::size_t ok = 0, from_mapper = 0;
@@ -341,7 +356,8 @@ TEST(LabWorkflow, TheCollectorAtATerminalPausesRedoesConfirmsAndKeepsWhatIsCompl
   ASSERT_TRUE(tool.wait_for("match the hand with your fingers", 20s, from));
   const auto matching = std::chrono::steady_clock::now();
   for (int pair = 0; pair < 2; ++pair) {
-    std::this_thread::sleep_for(800ms);  // the scripted operator matches the setting
+    // Not a wait: the SIMULATED operator's time to match the setting, as a person takes it.
+    std::this_thread::sleep_for(800ms);
     tool.type("\r");
     if (pair == 0) {
       ASSERT_TRUE(tool.wait_for("direct pair 2/2", 5s, from));

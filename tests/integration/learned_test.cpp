@@ -221,7 +221,14 @@ TEST_P(LiveMapper, PublishesGestureProgressAndMotorCommandsOnHandCommand) {
   Process glove("teleop-glove", {"--domain", domain.str(), "--operator", "gesture", "--rate", "100",
                                  "--duration", "5", "--wait-readers", "2"});
   ASSERT_EQ(glove.wait(scaled(30s)), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // The glove exits once its readers (this test's among them) acknowledged its samples: the
+  // command of its last sample is what ends the stream.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::lock_guard lock(mutex);
+        return !gloves.empty() && commands.count(gloves.rbegin()->first) == 1;
+      },
+      5s, "the command of the glove's last sample"));
   EXPECT_EQ(mapper.stop(scaled(5s)), 0) << mapper.stderr_text();
 
   const std::lock_guard lock(mutex);

@@ -21,6 +21,7 @@ struct Component {
   const char* executable;
   const char* typed_key;  // a numeric key of its config, for the wrong-type case
   std::vector<std::string> extra_args;  // arguments it needs besides the common ones
+  const char* ready = "";  // a line it logs once its participant is up and its loop starts
 };
 
 void PrintTo(const Component& c, std::ostream* os) { *os << c.executable; }
@@ -40,10 +41,17 @@ std::string yaml_for(const std::string& key, const std::string& value) {
 
 class LongRunning : public ::testing::TestWithParam<Component> {};
 
+/// Waits until `p` logged its line of being up (GetParam().ready).
+::testing::AssertionResult up(Process& p, const Component& c) {
+  return wait_until(
+      [&] { return p.stderr_text().find(c.ready) != std::string::npos || !p.running(); }, 10s,
+      std::string(c.executable) + " logged \"" + c.ready + "\"");
+}
+
 TEST_P(LongRunning, ExitsZeroOnSigtermWithinTwoSeconds) {
   TestDomain domain;
   Process p(GetParam().executable, {"--domain", domain.str()});
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(up(p, GetParam())) << p.stderr_text();
   ASSERT_TRUE(p.running()) << "exited early: " << p.stderr_text();
   EXPECT_EQ(p.stop(2s, SIGTERM), 0) << p.stderr_text();
 }
@@ -51,7 +59,7 @@ TEST_P(LongRunning, ExitsZeroOnSigtermWithinTwoSeconds) {
 TEST_P(LongRunning, ExitsZeroOnSigintWithinTwoSeconds) {
   TestDomain domain;
   Process p(GetParam().executable, {"--domain", domain.str()});
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(up(p, GetParam())) << p.stderr_text();
   EXPECT_EQ(p.stop(2s, SIGINT), 0) << p.stderr_text();
 }
 
@@ -101,14 +109,15 @@ TEST_P(BadTypedConfig, WrongTypeNamesKeyAndValue) {
 }
 
 const Component kLongRunning[] = {
-    {"teleop-glove", "rate_hz", {}},
-    {"teleop-tracker", "rate_hz", {}},
-    {"teleop-mapper", "joint_space.mu_deg", {}},
-    {"teleop-hand-server", "command_timeout_ms", {}},
-    {"teleop-hand-sim", "max_speed_rad_s", {}},
-    {"teleop-arm-server", "rate_hz", {}},
+    {"teleop-glove", "rate_hz", {}, "publishing teleop/glove"},
+    {"teleop-tracker", "rate_hz", {}, "publishing teleop/wrist"},
+    {"teleop-mapper", "joint_space.mu_deg", {}, "mapping teleop/glove"},
+    {"teleop-hand-server", "command_timeout_ms", {}, "driving the"},
+    {"teleop-hand-sim", "max_speed_rad_s", {}, "SIMULATED hand"},
+    {"teleop-arm-server", "rate_hz", {}, "kinematic arm"},
     // Last, so that BadTypedConfig can leave it out: no keys of its own, only an empty file.
-    {"teleop-monitor", "", {}},
+    // (It logs nothing more once its participant is up.)
+    {"teleop-monitor", "", {}, "security: off"},
 };
 
 const auto kName = [](const auto& param_info) {
@@ -156,7 +165,10 @@ TEST(DiscoveryPort, HeldBySomeoneElseIsNamedInAWarning) {
       << glove.stderr_text();
   // Beside Fast DDS's own listeners on the same port, no warning.
   Process other("teleop-glove", {"--domain", domain.str(), "--duration", "3"});
-  std::this_thread::sleep_for(1s);
+  ASSERT_TRUE(wait_until(
+      [&] { return other.stderr_text().find("publishing teleop/glove") != std::string::npos; }, 10s,
+      "the first glove's participant up (its listeners on the port)"))
+      << other.stderr_text();
   Process second("teleop-glove", {"--domain", domain.str(), "--duration", "0.5"});
   EXPECT_EQ(second.wait(20s), 0) << second.stderr_text();
   EXPECT_EQ(second.stderr_text().find("is held by a socket"), std::string::npos)

@@ -60,7 +60,6 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
   dds::Writer<GloveSamplePubSubType> writer(participant, dds::kGlove);
   Process mapper("teleop-mapper", {"--domain", domain.str(), "--mapping", mapping});
   ASSERT_TRUE(eventually([&] { return reader.matched() >= 1 && writer.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(300ms);
 
   // Paper 1: the synthetic operator's whole script (free motion and the nine grasps); paper 2:
   // the gesture operator's three gestures in turn; 100 Hz stamps.
@@ -102,10 +101,17 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
     s.values(raw);
     s.performed(-1);
     ASSERT_TRUE(writer.write(s));
+    // The first sample acknowledged: the mapper's reader has matched this writer too (a
+    // match is seen on each side on its own), and the stream may go.
+    if (i == 0) {
+      ASSERT_TRUE(writer.wait_for_acknowledgments(scaled(10s).count() * kNsPerMs))
+          << "the mapper never acknowledged the first glove sample: " << mapper.stderr_text();
+    }
     in << stamp;
     for (double v : raw) in << "," << v;
     in << "\n";
-    std::this_thread::sleep_for(2ms);  // well within the mapper's pace: nothing overwritten
+    // Not a wait: the samples' pace, well within the mapper's: nothing overwritten.
+    std::this_thread::sleep_for(2ms);
   }
   in.close();
   ASSERT_TRUE(eventually([&] {
@@ -175,7 +181,6 @@ TEST_P(MapperOnTheWire, GivesNoCommandForAGloveSampleItCannotMapAndGoesOn) {
   dds::Writer<GloveSamplePubSubType> writer(participant, dds::kGlove);
   Process mapper("teleop-mapper", {"--domain", domain.str(), "--mapping", mapping});
   ASSERT_TRUE(eventually([&] { return reader.matched() >= 1 && writer.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(300ms);
 
   synthetic::SyntheticGlove glove(synthetic::SyntheticGloveConfig{});
   synthetic::GestureScript gesture(synthetic::GestureScriptConfig{});
@@ -199,8 +204,13 @@ TEST_P(MapperOnTheWire, GivesNoCommandForAGloveSampleItCannotMapAndGoesOn) {
     s.values(values);
     s.performed(-1);
     ASSERT_TRUE(writer.write(s));
+    // The first sample acknowledged: the mapper's reader has matched this writer too.
+    if (seq == 1) {
+      ASSERT_TRUE(writer.wait_for_acknowledgments(scaled(10s).count() * kNsPerMs))
+          << "the mapper never acknowledged the first glove sample: " << mapper.stderr_text();
+    }
     (is_good ? sent_good : sent_bad).push_back(stamp);
-    std::this_thread::sleep_for(5ms);
+    std::this_thread::sleep_for(5ms);  // not a wait: the samples' pace
   };
   // Channels the mapping reads (paper 1's ignores the glove channels the SAH hand has no
   // joint for, docs/mapping.md; paper 2's reads all 20 angles).

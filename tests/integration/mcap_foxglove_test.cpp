@@ -20,6 +20,7 @@
 
 #include "support/mcap_recording.hpp"
 #include "support/process.hpp"
+#include "support/recorded.hpp"
 #include "teleop/csv/csv.hpp"
 #include "teleop/session/session.hpp"
 
@@ -245,9 +246,10 @@ TEST(McapFoxglove, EveryTopicOfAPipelineDecodesAsTheCsvSessionShowsIt) {
   const std::vector<std::string> d{"--domain", domain.str()};
   const std::string csv_dir = temp_path("csv");
   const std::string file = temp_path("all.mcap");
-  Process csv_recorder(bin("teleop-record"), {"--domain", domain.str(), "--out", csv_dir});
-  Process mcap_recorder(bin("teleop-record"),
-                        {"--domain", domain.str(), "--format", "mcap", "--out", file});
+  Process csv_recorder(bin("teleop-record"), {"--domain", domain.str(), "--out", csv_dir,
+                                              "--config", fast_flush_config()});
+  Process mcap_recorder(bin("teleop-record"), {"--domain", domain.str(), "--format", "mcap",
+                                               "--out", file, "--config", fast_flush_config()});
   ASSERT_TRUE(
       eventually([&] { return fs::exists(csv_dir + "/manifest.yaml") && fs::exists(file); }, 10s));
   Process sim(bin("teleop-hand-sim"), d);
@@ -260,11 +262,26 @@ TEST(McapFoxglove, EveryTopicOfAPipelineDecodesAsTheCsvSessionShowsIt) {
   Process tracker(bin("teleop-tracker"), publish);
   EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(scaled(500ms));
+  // The operator's samples are in both recorders (but for the last few, as for every topic
+  // below). Both recorders stop together, the servers still publishing: the last samples of
+  // those may be in one file only, as the first may.
+  const std::size_t gloves = published_samples(glove.stderr_text()).value_or(0);
+  const std::size_t wrists = published_samples(tracker.stderr_text()).value_or(0);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        for (const std::string& path : {csv_dir, file}) {
+          if (recorded_gloves(path) + kLastSamplesMayDiffer < gloves ||
+              recorded_wrists(path) + kLastSamplesMayDiffer < wrists)
+            return false;
+        }
+        return true;
+      },
+      5s, "both recorders holding the operator's samples"));
+  ASSERT_EQ(kill(csv_recorder.pid(), SIGTERM), 0);
+  ASSERT_EQ(kill(mcap_recorder.pid(), SIGTERM), 0);
+  EXPECT_EQ(csv_recorder.wait(20s), 0) << csv_recorder.stderr_text();
+  EXPECT_EQ(mcap_recorder.wait(20s), 0) << mcap_recorder.stderr_text();
   for (Process* p : {&mapper, &arm, &hand, &sim}) EXPECT_EQ(p->stop(20s), 0) << p->stderr_text();
-  std::this_thread::sleep_for(scaled(300ms));
-  EXPECT_EQ(csv_recorder.stop(20s), 0) << csv_recorder.stderr_text();
-  EXPECT_EQ(mcap_recorder.stop(20s), 0) << mcap_recorder.stderr_text();
 
   const json read = read_with_node(node, file);
   EXPECT_TRUE(read["indexed"].get<bool>()) << read["indexed_error"];

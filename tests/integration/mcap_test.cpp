@@ -126,26 +126,32 @@ TEST(Mcap, TheGloveReplaysAnMcapSessionValueForValue) {
   const std::string original = temp_path("original.mcap");
   {
     Process recorder(bin("teleop-record"), {"--domain", domain.str(), "--format", "mcap", "--out",
-                                            original, "--topics", "glove"});
+                                            original, "--topics", "glove", "--config",
+                                            fast_flush_config()});
     ASSERT_TRUE(eventually([&] { return fs::exists(original); }, 10s));
     Process glove(bin("teleop-glove"), {"--domain", domain.str(), "--duration", "2", "--rate",
                                         "100", "--wait-readers", "1"});
     EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
-    std::this_thread::sleep_for(scaled(300ms));
+    const auto published = published_samples(glove.stderr_text());
+    EXPECT_TRUE(wait_until([&] { return published && recorded_gloves(original) >= *published; },
+                           5s, "the MCAP recording holding every sample the glove published"))
+        << glove.stderr_text();
     EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   }
   const auto a = session::read_glove(original);
   ASSERT_GT(a.size(), 150U);
   const std::string replayed = temp_path("replayed");
-  Process recorder(bin("teleop-record"),
-                   {"--domain", second.str(), "--out", replayed, "--topics", "glove"});
+  Process recorder(bin("teleop-record"), {"--domain", second.str(), "--out", replayed, "--topics",
+                                          "glove", "--config", fast_flush_config()});
   ASSERT_TRUE(eventually([&] { return fs::exists(replayed + "/manifest.yaml"); }, 10s));
   Process replay(bin("teleop-glove"),
                  {"--domain", second.str(), "--source", "replay", original, "--wait-readers", "1"});
   EXPECT_EQ(replay.wait(60s), 0) << replay.stderr_text();
   EXPECT_NE(replay.stderr_text().find("replay of " + original), std::string::npos)
       << replay.stderr_text();
-  std::this_thread::sleep_for(scaled(300ms));
+  // The replay exits once the recorder acknowledged its samples; they are on the disk too.
+  EXPECT_TRUE(wait_until([&] { return recorded_gloves(replayed) >= a.size(); }, 5s,
+                         "the replay's recording holding the original's samples"));
   EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   const auto b = session::read_glove(replayed);
   ASSERT_EQ(b.size(), a.size());

@@ -64,9 +64,11 @@ TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
       s.header().origin_stamp_ns(realtime_ns() - 1'000'000);
       s.applied_command_seq(seq);
       ASSERT_TRUE(writer.write(s));
-      if (i % 10 == 9) std::this_thread::sleep_for(1ms);
+      if (i % 10 == 9) std::this_thread::sleep_for(1ms);  // not a wait: the flood's 10 kHz
     }
-    std::this_thread::sleep_for(200ms);
+    // The monitor has taken what it got (an acknowledged sample was read by its listener).
+    ASSERT_TRUE(writer.wait_for_acknowledgments(scaled(10s).count() * kNsPerMs))
+        << "the monitor did not acknowledge the flood's last states";
   };
   constexpr std::uint64_t kHalf = 100'000;
   flood(20'000);  // warm-up: the middleware's pools and the monitor's maps settle

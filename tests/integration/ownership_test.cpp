@@ -168,10 +168,22 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
       << ", arm: " << arm.last_source() << "\n"
       << hand_server.stderr_text();
   // Equal strengths: the lowest GUID owns (the DDS rule), and may take over from the first
-  // writer heard once its own first sample arrives: let the start-up settle.
-  std::this_thread::sleep_for(1s);
+  // writer heard once its own first sample arrives: the start-up has settled once 50 states
+  // of each server in a row follow one mapper.
+  const auto settled = [](const SourceLog& log, std::int64_t from) {
+    const auto e = log.since(from);
+    if (e.size() < 50) return false;
+    for (std::size_t i = e.size() - 50; i < e.size(); ++i) {
+      if (e[i].source.empty() || e[i].source != e.back().source) return false;
+    }
+    return true;
+  };
+  const std::int64_t matched = monotonic_ns();
+  ASSERT_TRUE(wait_until([&] { return settled(hand, matched) && settled(arm, matched); }, 10s,
+                         "50 states of each server in a row following one mapper"))
+      << "hand follows " << hand.last_source() << ", arm " << arm.last_source();
   const std::int64_t window1 = monotonic_ns();
-  std::this_thread::sleep_for(2500ms);
+  std::this_thread::sleep_for(2500ms);  // not a wait: 2.5 s in which no server may change owner
   const std::string hand_owner = hand.last_source();
   const std::string arm_owner = arm.last_source();
   ASSERT_TRUE(hand_owner == "mapper-hybrid" || hand_owner == "mapper-joint") << hand_owner;
@@ -209,9 +221,9 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
                            << arm.last_source();
   std::printf("hand-over after SIGKILL of the owner: %.0f ms (100 ms deadline + 50 ms alone)\n",
               static_cast<double>(handed_over_ns - killed) * 1e-6);
-  std::this_thread::sleep_for(300ms);
-  const std::int64_t window2 = monotonic_ns();
-  std::this_thread::sleep_for(1500ms);
+  // States arrive in order: from the hand-over on, every one must follow the survivor.
+  const std::int64_t window2 = handed_over_ns;
+  std::this_thread::sleep_for(1500ms);  // not a wait: 1.5 s in which nothing may flip back
   EXPECT_TRUE(all_from(hand.since(window2), other, 10)) << "hand server after the kill";
   EXPECT_TRUE(all_from(arm.since(window2), other, 10)) << "arm server after the kill";
 
@@ -245,9 +257,9 @@ TEST(Ownership, ServersObeyOneMapperHandOverWhenItDiesAndToAStrongerOne) {
   }
   std::printf("stronger writer obeyed by both servers %.0f ms after its start\n",
               static_cast<double>(monotonic_ns() - supervisor_started) * 1e-6);
-  std::this_thread::sleep_for(300ms);
+  // States arrive in order: from the take-over on, every one must follow the supervisor.
   const std::int64_t window3 = monotonic_ns();
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(1500ms);  // not a wait: 1.5 s in which nothing may flip back
   EXPECT_TRUE(all_from(hand.since(window3), "mapper-supervisor", 10)) << "hand server";
   EXPECT_TRUE(all_from(arm.since(window3), "mapper-supervisor", 10)) << "arm server";
   for (const auto& e : hand.since(window3)) EXPECT_GE(e.writers, 2u);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -38,13 +39,35 @@ struct StateLog {
   std::vector<std::uint64_t> applied;            // first appearance order
   std::map<std::uint64_t, std::int64_t> origin;  // applied seq -> origin stamp
   std::size_t samples = 0;
-  void add(std::uint64_t seq, std::int64_t origin_ns) {
+  std::atomic<std::uint32_t> command_writers{0};  // of the latest state
+  void add(std::uint64_t seq, std::int64_t origin_ns, std::uint32_t writers) {
+    command_writers = writers;
     const std::lock_guard lock(mutex);
     ++samples;
     if (origin_ns == 0) return;  // nothing applied yet
     if (origin.emplace(seq, origin_ns).second) applied.push_back(seq);
   }
+  bool carries(std::int64_t origin_ns) {
+    const std::lock_guard lock(mutex);
+    for (auto it = origin.rbegin(); it != origin.rend(); ++it) {
+      if (it->second == origin_ns) return true;
+    }
+    return false;
+  }
 };
+
+/// Whether a state carries the operator's last sample, seq `last_seq`, as this test's own
+/// reader received it (`stamps`: stamp -> seq): the end of the stream went through.
+bool last_sample_arrived(std::mutex& m, const std::map<std::int64_t, std::uint64_t>& stamps,
+                         std::uint64_t last_seq, StateLog& states) {
+  std::int64_t stamp = 0;
+  {
+    const std::lock_guard lock(m);
+    if (stamps.empty() || stamps.rbegin()->second != last_seq) return false;
+    stamp = stamps.rbegin()->first;
+  }
+  return states.carries(stamp);
+}
 
 /// Every applied command's origin is an operator sample's stamp: origin_stamp_ns travelled.
 /// `stamps` (stamp -> seq) are the operator samples this test's own reader received, from the
@@ -112,7 +135,7 @@ TEST_P(PipelineTest, HandStateFollowsGloveWithOriginStampsAndNoGaps) {
   std::size_t bad_joint_vectors = 0;
   dds::Reader<HandStatePubSubType> state_reader(
       participant, dds::kHandState, [&](const HandState& s, const dds::SampleMeta&) {
-        states.add(s.applied_command_seq(), s.header().origin_stamp_ns());
+        states.add(s.applied_command_seq(), s.header().origin_stamp_ns(), s.command_writers());
         const std::lock_guard lock(joints_mutex);
         if (s.joints().size() != 13) ++bad_joint_vectors;
       });
@@ -122,11 +145,18 @@ TEST_P(PipelineTest, HandStateFollowsGloveWithOriginStampsAndNoGaps) {
   Process mapper("teleop-mapper", with({}));
   ASSERT_TRUE(eventually([&] { return state_reader.matched() >= 1; }, 10s))
       << "the hand server's state writer never matched";
-  std::this_thread::sleep_for(500ms);  // let the mapper match the hand server
+  ASSERT_TRUE(wait_until([&] { return states.command_writers >= 1; }, 10s,
+                         "a hand state counting the mapper's command writer"))
+      << mapper.stderr_text();
   Process glove("teleop-glove", with({"--rate", "100", "--duration", "4"}));
 
   ASSERT_EQ(glove.wait(15s), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  const auto published = published_samples(glove.stderr_text());
+  ASSERT_TRUE(published && *published > 0) << glove.stderr_text();
+  EXPECT_TRUE(wait_until(
+      [&] { return last_sample_arrived(glove_mutex, glove_stamps, *published - 1, states); }, 5s,
+      "a hand state carrying the glove's last sample (seq " + std::to_string(*published - 1) +
+          ")"));
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(2s), 0) << sim.stderr_text();
@@ -166,17 +196,24 @@ TEST_P(PipelineTest, ArmStateFollowsWristWithOriginStampsAndNoGaps) {
   StateLog states;
   dds::Reader<ArmStatePubSubType> state_reader(
       participant, dds::kArmState, [&](const ArmState& s, const dds::SampleMeta&) {
-        states.add(s.applied_command_seq(), s.header().origin_stamp_ns());
+        states.add(s.applied_command_seq(), s.header().origin_stamp_ns(), s.command_writers());
       });
 
   Process server("teleop-arm-server", with({}));
   Process mapper("teleop-mapper", with({}));
   ASSERT_TRUE(eventually([&] { return state_reader.matched() >= 1; }, 10s));
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(wait_until([&] { return states.command_writers >= 1; }, 10s,
+                         "an arm state counting the mapper's command writer"))
+      << mapper.stderr_text();
   Process tracker("teleop-tracker", with({"--rate", "100", "--duration", "4"}));
 
   ASSERT_EQ(tracker.wait(15s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  const auto published = published_samples(tracker.stderr_text());
+  ASSERT_TRUE(published && *published > 0) << tracker.stderr_text();
+  EXPECT_TRUE(wait_until(
+      [&] { return last_sample_arrived(wrist_mutex, wrist_stamps, *published - 1, states); }, 5s,
+      "an arm state carrying the wrist's last sample (seq " + std::to_string(*published - 1) +
+          ")"));
   EXPECT_EQ(mapper.stop(2s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(2s), 0) << server.stderr_text();
 

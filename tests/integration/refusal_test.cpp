@@ -5,11 +5,13 @@
 // a slow start.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 #include <string>
@@ -177,7 +179,21 @@ TEST(CanDevice, NamedAndAbsentIsRefusedInsteadOfTheUdpFallback) {
 TEST(SlowStart, SigtermDuringTrainingEndsTheProcessAtOnceWritingNothing) {
   const std::string out = temp_path("models");
   Process p("teleop-train", {"--out-dir", out, "--models", "direct"});  // minutes of training
-  std::this_thread::sleep_for(1500ms);
+  // Under way: 0.5 s of its own CPU time spent (it logs nothing before training starts).
+  const auto cpu_s = [&] {
+    std::ifstream stat("/proc/" + std::to_string(p.pid()) + "/stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const std::size_t close = text.rfind(')');
+    if (close == std::string::npos) return 0.0;
+    std::istringstream in(text.substr(close + 2));
+    std::string field;
+    for (int i = 3; i <= 13; ++i) in >> field;  // state .. cmajflt
+    double utime = 0, stime = 0;
+    in >> utime >> stime;
+    return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+  };
+  ASSERT_TRUE(wait_until([&] { return cpu_s() >= 0.5 || !p.running(); }, 10s,
+                         "teleop-train spending 0.5 s of CPU time"));
   ASSERT_TRUE(p.running()) << "teleop-train finished too soon for this test: " << p.stderr_text();
   const auto code = p.stop(2s, SIGTERM);  // generous: the handler exits at once
   ASSERT_TRUE(code.has_value()) << "teleop-train did not answer SIGTERM within 2 s";

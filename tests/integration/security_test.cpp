@@ -124,7 +124,8 @@ TEST_F(Security, SecuredHandPipelineWorksEndToEnd) {
   Process glove("teleop-glove",
                 with("glove", {"--rate", "100", "--duration", "4", "--wait-readers", "1"}));
   ASSERT_EQ(glove.wait(30s), 0) << glove.stderr_text();
-  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(wait_until([&] { return states.from_operator() >= 200; }, 5s,
+                         "200 hand states carrying operator commands"));
   EXPECT_EQ(mapper.stop(3s), 0) << mapper.stderr_text();
   EXPECT_EQ(server.stop(3s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(3s), 0) << sim.stderr_text();
@@ -215,13 +216,13 @@ WireRun run_on_the_wire(const std::string& commander_qos, const std::string& mon
   const std::string report = temp_path(tag + "-report.json");
   Process monitor("teleop-monitor", {"--domain", domain.str(), "--qos", monitor_qos, "--report",
                                      report, "--name", "wire-monitor"});
-  std::this_thread::sleep_for(300ms);
+  // The commander waits for the monitor's reader (--wait-readers 1); what the check needs is
+  // 100 of its 200 commands at the monitor, not the last.
   Process commander(
       TELEOP_TEST_COMMANDER,
       {"--domain", domain.str(), "--qos", commander_qos, "--name", "wire-commander", "--source",
        canary, "--origin", "5000000000000", "--duration", "2", "--wait-readers", "1"});
   EXPECT_EQ(commander.wait(30s), 0) << commander.stderr_text();
-  std::this_thread::sleep_for(300ms);
   EXPECT_EQ(monitor.stop(5s), 0) << monitor.stderr_text();
   run.captured = capture.stop();
   std::ifstream in(report);
@@ -342,7 +343,8 @@ TEST_F(Security, RoguesCannotMoveTheHand) {
       no_permission->stderr_text().find("cannot create the DataWriter of teleop/hand/command"),
       std::string::npos)
       << no_permission->stderr_text();
-  std::this_thread::sleep_for(500ms);
+  EXPECT_TRUE(wait_until([&] { return states.from(kMapper) >= 100; }, 5s,
+                         "100 hand states of the mapper identity's commands"));
   EXPECT_EQ(server.stop(3s), 0) << server.stderr_text();
   EXPECT_EQ(sim.stop(3s), 0) << sim.stderr_text();
 

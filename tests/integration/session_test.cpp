@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "support/process.hpp"
+#include "support/recorded.hpp"
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/session/session.hpp"
 #include "teleop/synthetic/synthetic_calibration.hpp"
@@ -30,13 +31,23 @@ std::string record_while(const TestDomain& domain, const std::string& name,
                          std::vector<std::string> publisher_args, const std::string& topics,
                          const std::string& executable = "teleop-glove") {
   const std::string dir = temp_path(name);
-  Process recorder(bin("teleop-record"),
-                   {"--domain", domain.str(), "--out", dir, "--topics", topics});
+  Process recorder(bin("teleop-record"), {"--domain", domain.str(), "--out", dir, "--topics",
+                                          topics, "--config", fast_flush_config()});
   EXPECT_TRUE(eventually([&] { return fs::exists(dir + "/manifest.yaml"); }, 10s));
   publisher_args.insert(publisher_args.end(), {"--domain", domain.str(), "--wait-readers", "1"});
   Process publisher(bin(executable), publisher_args);
   EXPECT_EQ(publisher.wait(60s), 0) << publisher.stderr_text();
-  std::this_thread::sleep_for(scaled(300ms));  // the last samples reach the recorder
+  // Every sample the publisher published is on the disk.
+  const auto published = published_samples(publisher.stderr_text());
+  const bool wrist = executable == "teleop-tracker";
+  EXPECT_TRUE(wait_until(
+      [&] {
+        return published &&
+               (wrist ? recorded_wrists(dir) : recorded_gloves(dir)) >= *published;
+      },
+      5s, "the recorder's session holding the " + std::to_string(published.value_or(0)) +
+              " samples published"))
+      << publisher.stderr_text();
   EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   return dir;
 }
@@ -111,7 +122,7 @@ TEST(Session, ARecorderKilledWithSigkillLeavesAReadableSession) {
     std::error_code ec;
     return fs::file_size(dir + "/glove.csv", ec) > 20'000;
   }, 20s));
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(1500ms);  // not a wait: the kill comes in the middle of a second
   EXPECT_EQ(recorder.stop(5s, SIGKILL), 128 + SIGKILL);
   const auto report = session::inspect(dir);
   EXPECT_EQ(report.status, "recording");

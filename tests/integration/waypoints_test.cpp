@@ -356,7 +356,7 @@ TEST_F(Waypoints, WithASupervisorsStrengthTakesTheHandFromAMapperAndGivesItBack)
       c.mode(MODE_GESTURE);
       c.joints(std::vector<double>(12, 0.2));
       (void)mapper.write(c);
-      std::this_thread::sleep_for(20ms);
+      std::this_thread::sleep_for(20ms);  // not a wait: the stand-in mapper's 50 Hz
     }
   });
   struct Join {

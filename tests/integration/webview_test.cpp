@@ -23,6 +23,8 @@
 #include <cmath>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <filesystem>
@@ -564,6 +566,28 @@ std::size_t open_fds(pid_t pid) {
   return n;
 }
 
+/// Connections waiting in the accept queue of the listening TCP socket on `port` (IPv4 and
+/// IPv6): what a server has not taken yet.
+std::size_t accept_queue(int port) {
+  std::size_t n = 0;
+  for (const char* table : {"/proc/net/tcp", "/proc/net/tcp6"}) {
+    std::ifstream in(table);
+    std::string line;
+    std::getline(in, line);  // the titles
+    char local[64], state[8];
+    unsigned long tx = 0, rx = 0;
+    while (std::getline(in, line)) {
+      if (std::sscanf(line.c_str(), "%*s %63s %*s %7s %lx:%lx", local, state, &tx, &rx) != 4)
+        continue;
+      const char* colon = std::strrchr(local, ':');
+      if (colon != nullptr && std::strtol(colon + 1, nullptr, 16) == port &&
+          std::string(state) == "0A")
+        n += rx;
+    }
+  }
+  return n;
+}
+
 TEST(WebView, AFloodOfIdleConnectionsTakesNoMoreDescriptorsThanTheServerHasPlaces) {
   TestDomain domain;
   const std::string report = temp_path("report.json");
@@ -588,7 +612,18 @@ TEST(WebView, AFloodOfIdleConnectionsTakesNoMoreDescriptorsThanTheServerHasPlace
     connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));  // EINPROGRESS: not waited for
     flood.push_back(fd);
   }
-  std::this_thread::sleep_for(scaled(1500ms));
+  // The flood is in: every connection's handshake done (or refused: a SYN the full backlog
+  // dropped is sent again after 1 s) and none left in the accept queue for the server to take.
+  const auto settled = [&] {
+    std::vector<pollfd> p;
+    for (int fd : flood) p.push_back({fd, POLLOUT, 0});
+    if (poll(p.data(), p.size(), 0) < 0) return false;
+    for (const pollfd& e : p) {
+      if ((e.revents & (POLLOUT | POLLERR | POLLHUP)) == 0) return false;
+    }
+    return accept_queue(port) == 0;
+  };
+  ASSERT_TRUE(wait_until(settled, 10s, "the 400 connections made and taken by the server"));
   const std::size_t during = open_fds(monitor.pid());
   // 44 places (8 event streams and 36 others; each new connection beyond them closes the
   // oldest that is still sending its request), one being accepted, and 4 to spare.

@@ -244,7 +244,7 @@ TEST_F(CycloneTest, ProjectWritersReachCycloneWithEveryFieldOnEveryTopic) {
     EXPECT_TRUE(w_hand_state.write(hand_state));
     EXPECT_TRUE(w_arm_state.write(arm_state));
     EXPECT_TRUE(w_prompt.write(prompt));
-    std::this_thread::sleep_for(20ms);
+    std::this_thread::sleep_for(20ms);  // not a wait: the resend period, until all arrived
     all = received_all();
   }
   EXPECT_TRUE(all) << "the reader did not receive 3 samples of every topic in 10 s";
@@ -338,12 +338,37 @@ TEST_F(CycloneTest, RealComponentsInTheRos2ModeReachCyclone) {
       },
       15s))
       << reader.stderr_text() << hand_server.stderr_text();
-  std::this_thread::sleep_for(500ms);  // let the mapper match the servers
+  // The latest state of each server, as the reader received it: field -> value.
+  const auto latest = [&](const char* topic) {
+    const std::vector<Fields> got = of(parse(reader.stdout_text()), topic);
+    return got.empty() ? Fields{} : got.back();
+  };
+  const auto field = [](const Fields& f, const char* key) {
+    const auto it = f.find(key);
+    return it == f.end() ? std::string() : it->second;
+  };
+  // Both servers count the mapper's command writer.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string h = field(latest("rt/teleop/hand/state"), "command_writers");
+        const std::string a = field(latest("rt/teleop/arm/state"), "command_writers");
+        return !h.empty() && h != "0" && !a.empty() && a != "0";
+      },
+      15s, "both servers' states counting the mapper's command writer"))
+      << mapper.stderr_text();
   Process glove("teleop-glove", with({"--rate", "100", "--duration", "3"}));
   Process tracker("teleop-tracker", with({"--rate", "100", "--duration", "3"}));
   EXPECT_EQ(glove.wait(15s), 0) << glove.stderr_text();
   EXPECT_EQ(tracker.wait(15s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(300ms);
+  // The operator's samples went through once both servers are stale (HAND_STALE_COMMAND 2, or
+  // already HAND_SAFE_POSE 3; ARM_STALE_COMMAND 3): their commands stopped coming.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const std::string hand = field(latest("rt/teleop/hand/state"), "status");
+        return (hand == "2" || hand == "3") &&
+               field(latest("rt/teleop/arm/state"), "status") == "3";
+      },
+      5s, "both servers' states stale after the operator's last samples"));
   EXPECT_EQ(mapper.stop(3s), 0) << mapper.stderr_text();
   EXPECT_EQ(hand_server.stop(3s), 0) << hand_server.stderr_text();
   EXPECT_EQ(arm_server.stop(3s), 0) << arm_server.stderr_text();

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "support/process.hpp"
+#include "support/recorded.hpp"
 #include "teleop/session/mcap_session.hpp"
 
 namespace teleop::testing {
@@ -39,8 +40,9 @@ inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
     more.insert(more.end(), common.begin(), common.end());
     return more;
   };
-  Process csv(bin("teleop-record"), args({"--out", r.csv_dir}));
-  Process clean(bin("teleop-record"), args({"--format", "mcap", "--out", r.clean}));
+  Process csv(bin("teleop-record"), args({"--out", r.csv_dir, "--config", fast_flush_config()}));
+  Process clean(bin("teleop-record"),
+                args({"--format", "mcap", "--out", r.clean, "--config", fast_flush_config()}));
   Process killed(bin("teleop-record"), args({"--format", "mcap", "--out", r.killed}));
   EXPECT_TRUE(eventually(
       [&] {
@@ -64,11 +66,24 @@ inline McapRecording record_csv_and_mcap(const TestDomain& domain) {
         }
       },
       30s));
-  std::this_thread::sleep_for(500ms);
+  std::this_thread::sleep_for(500ms);  // not a wait: the kill comes midway, 0.5 s later
   EXPECT_EQ(killed.stop(5s, SIGKILL), 128 + SIGKILL);
   EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
   EXPECT_EQ(tracker.wait(60s), 0) << tracker.stderr_text();
-  std::this_thread::sleep_for(scaled(300ms));  // the last samples reach the recorders
+  // Both recorders hold what the publishers published but for the last few (above).
+  const std::size_t gloves = published_samples(glove.stderr_text()).value_or(0);
+  const std::size_t wrists = published_samples(tracker.stderr_text()).value_or(0);
+  EXPECT_TRUE(wait_until(
+      [&] {
+        for (const std::string& path : {r.csv_dir, r.clean + "/session.mcap"}) {
+          if (recorded_gloves(path) + kLastSamplesMayDiffer < gloves ||
+              recorded_wrists(path) + kLastSamplesMayDiffer < wrists)
+            return false;
+        }
+        return true;
+      },
+      5s, "both recorders holding the " + std::to_string(gloves) + " glove and " +
+              std::to_string(wrists) + " wrist samples published, but for the last few"));
   EXPECT_EQ(csv.stop(20s), 0) << csv.stderr_text();
   EXPECT_EQ(clean.stop(20s), 0) << clean.stderr_text();
   return r;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,12 +29,23 @@ std::string slurp(const std::string& path) {
   return s.str();
 }
 
-std::chrono::milliseconds scaled(std::chrono::milliseconds t) {
-  const char* s = std::getenv("TELEOP_TEST_TIMEOUT_SCALE");
-  const double k = s != nullptr ? std::max(1.0, std::atof(s)) : 1.0;
-  return std::chrono::milliseconds(static_cast<long long>(static_cast<double>(t.count()) * k));
-}
 std::string source_dir() { return TELEOP_SOURCE_DIR; }
+
+std::optional<std::uint64_t> published_samples(const std::string& stderr_text) {
+  const std::string key = "published ";
+  for (std::size_t at = stderr_text.rfind(key); at != std::string::npos;
+       at = at == 0 ? std::string::npos : stderr_text.rfind(key, at - 1)) {
+    std::size_t end = at + key.size();
+    std::uint64_t n = 0;
+    bool digits = false;
+    while (end < stderr_text.size() && std::isdigit(static_cast<unsigned char>(stderr_text[end]))) {
+      n = n * 10 + static_cast<std::uint64_t>(stderr_text[end++] - '0');
+      digits = true;
+    }
+    if (digits && stderr_text.compare(end, 8, " samples") == 0) return n;
+  }
+  return std::nullopt;
+}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -146,7 +158,7 @@ std::optional<int> Process::wait(std::chrono::milliseconds timeout) {
   const auto end = std::chrono::steady_clock::now() + timeout;
   while (running()) {
     if (std::chrono::steady_clock::now() >= end) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));  // the poll of a wait with a deadline
   }
   return exit_code_;
 }

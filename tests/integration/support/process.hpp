@@ -1,14 +1,19 @@
 #pragma once
 // Test support: real executables as child processes, and a DDS domain of the test's own.
 
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
-#include <thread>
 #include <string>
+#include <string_view>
+#include <thread>
 #include <vector>
+
+#include "wait.hpp"
 
 namespace teleop::testing {
 
@@ -22,20 +27,9 @@ std::string slurp(const std::string& path);
 /// The non-empty lines of `text` (a process's stderr, say), without their line breaks.
 std::vector<std::string> lines_of(const std::string& text);
 
-/// `t` times TELEOP_TEST_TIMEOUT_SCALE (at least 1): tests/vcan runs integration tests under
-/// software emulation, several times slower; what a test checks does not change.
-std::chrono::milliseconds scaled(std::chrono::milliseconds t);
-
-/// Polls `pred` every 10 ms until it holds or scaled(`timeout`) passes; returns pred().
-template <typename Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + scaled(timeout);
-  while (!pred()) {
-    if (std::chrono::steady_clock::now() >= end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return true;
-}
+/// The count N of a publisher's exit line "published N samples" in `stderr_text` (teleop-glove,
+/// -tracker), or nullopt when there is none.
+std::optional<std::uint64_t> published_samples(const std::string& stderr_text);
 
 /// A child process whose stdout and stderr go to files. Killed (SIGKILL) when destroyed
 /// if still running.

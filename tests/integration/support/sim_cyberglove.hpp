@@ -128,7 +128,7 @@ class SimulatedCyberGlove {
       if (n > 0) {
         done += static_cast<std::size_t>(n);
       } else {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));  // not a wait: a full line
       }
     }
   }
@@ -224,6 +224,7 @@ class SimulatedCyberGlove {
           }
         }
       }
+      // Not a wait: the SIMULATED glove's line timing (it polls its line every 0.5 ms).
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
   }

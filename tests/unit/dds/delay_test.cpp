@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../integration/support/wait.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/core/time.hpp"
 #include "teleop/dds/delay.hpp"
@@ -144,9 +145,10 @@ TEST(DelayLine, ReleasesEverySampleInOrderAndNeverEarly) {
     for (int i = 0; i < 200; ++i) {
       const std::int64_t now = realtime_ns();
       line.push(i, SampleMeta{now, now});
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
+      std::this_thread::sleep_for(std::chrono::microseconds(500));  // not a wait: 2 kHz
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_TRUE(teleop::testing::wait_until([&] { return line.stats().released == 200u; },
+                                            std::chrono::seconds(5), "all 200 samples released"));
     const DelayStats stats = line.stats();
     EXPECT_EQ(stats.released, 200u);
     EXPECT_GE(stats.error_mean_ms, 0.0);
@@ -165,6 +167,7 @@ TEST(DelayLine, StopsPromptlyWithSamplesInFlight) {
     DelayLine<int> line(p, [&](const int&, const SampleMeta&) { ++delivered; });
     const std::int64_t now = realtime_ns();
     for (int i = 0; i < 1000; ++i) line.push(i, SampleMeta{now, now});
+    // Not a wait: the line's thread holds the samples a while before it is destroyed.
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   EXPECT_EQ(delivered.load(), 0);

@@ -30,6 +30,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../integration/support/wait.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/webview/web_server.hpp"
 
@@ -115,12 +116,13 @@ TEST(WebServer, StalledStreamsDelayNeitherTheTickerNorOtherRequests) {
     EXPECT_EQ(r.rfind("HTTP/1.1 200", 0), 0u);
     EXPECT_GT(r.size(), big.size());
   }
-  std::this_thread::sleep_for(1500ms);
+  std::this_thread::sleep_for(1500ms);  // not a wait: 1.5 s more over which the ticker runs
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GT(calls.load() - before, static_cast<int>(s * 20 * 0.5)) << "20 Hz, within half";
   // The write timeout (5 s) drops the stalled streams and frees their places.
   bool freed = false;
   for (auto end = std::chrono::steady_clock::now() + 15s;
+       // Not a fixed wait: the retry period of a loop that ends when a place is free.
        !freed && std::chrono::steady_clock::now() < end; std::this_thread::sleep_for(200ms)) {
     Client again(server.port(), "/events");
     freed = again.read_some(12, 2s).rfind("HTTP/1.1 200", 0) == 0;
@@ -418,11 +420,9 @@ TEST(WebServer, AClientThatDoesNotTakeItsAnswerIsClosedAfterTheAnswersDeadline) 
   }
   // Each stalled one is closed by the server (its side leaves ESTABLISHED, its unsent rest
   // given up): reading now gives what the kernel still held, then the end, short of the file.
-  const auto t0 = std::chrono::steady_clock::now();
-  std::size_t open = 0;
-  while ((open = established_at(server.port())) > 0 && std::chrono::steady_clock::now() - t0 < 10s)
-    std::this_thread::sleep_for(20ms);
-  EXPECT_EQ(open, 0u) << "stalled answers still open after 10 s";
+  EXPECT_TRUE(teleop::testing::wait_until([&] { return established_at(server.port()) == 0; }, 10s,
+                                          "every stalled answer closed by the server"))
+      << established_at(server.port()) << " still open";
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_TRUE(stalled[i]->read_to_close(10s));
     EXPECT_LT(stalled[i]->got().size(), std::size_t{8 << 20});
@@ -458,7 +458,7 @@ TEST(WebServer, OutOfDescriptorsItSaysSoOnceAndServesTheClientThatWaited) {
   low.rlim_cur = static_cast<rlim_t>(highest) + 32;
   ASSERT_LE(low.rlim_cur, saved.rlim_max);
 
-  testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStderr();
   ASSERT_EQ(setrlimit(RLIMIT_NOFILE, &low), 0);
   std::vector<int> filler;
   for (int fd; (fd = open("/dev/null", O_RDONLY | O_CLOEXEC)) >= 0;) filler.push_back(fd);
@@ -474,7 +474,7 @@ TEST(WebServer, OutOfDescriptorsItSaysSoOnceAndServesTheClientThatWaited) {
   for (int fd : filler) close(fd);
   setrlimit(RLIMIT_NOFILE, &saved);
   client->read_answer(5s);
-  const std::string log = testing::internal::GetCapturedStderr();
+  const std::string log = ::testing::internal::GetCapturedStderr();
 
   EXPECT_EQ(open_errno, EMFILE);
   ASSERT_TRUE(sent) << "the client could not connect while the server was out of descriptors";
