@@ -8,8 +8,11 @@
 # component's resident set (VmRSS). At the end, the control path's own counts (what the glove
 # and tracker published, the mapper mapped, the hand server sent, the hand applied and the arm
 # server received, from their exit lines: samples the monitor alone missed are not lost to
-# the robot), and a verdict: PASS when no sample was lost and no component's RSS grew by 1 MB
-# or more from the end of minute 2 to the end; else FAIL, naming what failed. --rt-priority N
+# the robot), and a verdict (deploy/soak_verdict.py): PASS when each hop of the control path
+# lost no more than docs/bench.md ("What the control path may lose") allows a loaded 2-core
+# machine on this scheduler, every topic had samples every minute and no component's RSS grew
+# by 1 MB or more from the end of minute 2 to the end; else FAIL, naming the hop and its count
+# (or what else failed). What the monitor alone missed is reported, not judged. --rt-priority N
 # runs every component SCHED_FIFO at N, as deploy/operator.sh and robot.sh do (root).
 # Exit 0 on PASS, 1 on FAIL (or a component died, or SCHED_FIFO is not allowed), 2 on a bad
 # option, 130 on Ctrl-C (every component it started is stopped first).
@@ -34,7 +37,7 @@ while [ $# -gt 0 ]; do
     --out) out="$(realpath -m "$2")"; shift 2 ;;
     --no-build) build=0; shift ;;
     --rt-priority) rt_priority="${2:-}"; shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "soak: unknown option '$1'" >&2; usage >&2; exit 2 ;;
   esac
 done
@@ -43,7 +46,8 @@ done
 [[ "$rate" =~ ^[0-9]+$ ]] && [ "$rate" -ge 10 ] && [ "$rate" -le 2000 ] ||
   { echo "soak: --rate '$rate': expected an integer rate in [10, 2000] Hz" >&2; exit 2; }
 rt=()
-if [ -n "$rt_priority" ]; then teleop_rt_sched soak "$rt_priority" || exit $?; fi
+scheduler=normal
+if [ -n "$rt_priority" ]; then teleop_rt_sched soak "$rt_priority" || exit $?; scheduler=rt; fi
 command -v python3 >/dev/null || { echo "soak: FAILED: python3 is missing (deploy/setup.sh)" >&2; exit 1; }
 
 bin="$build_dir/bin"
@@ -169,68 +173,10 @@ for name in glove tracker mapper arm-server hand-server hand-sim monitor; do
 done
 trap - EXIT
 
-python3 - "$out/minutes.jsonl" "$out/rss.tsv" "$minutes" "$out" <<'PY' | tee -a "$out/table.txt"
-import json, re, sys
-lines = [json.loads(l) for l in open(sys.argv[1]) if l.strip()][: int(sys.argv[3])]
-rss = [l.rstrip("\n").split("\t") for l in open(sys.argv[2])]
-head, rows = rss[0][1:], [[int(v) for v in r[1:]] for r in rss[1:]]
-failed = []
-lost = {}
-for m in lines:
-    for t in m["topics"]:
-        lost[t["topic"]] = lost.get(t["topic"], 0) + t["lost"]
-        if t["samples"] == 0:
-            failed.append(f"{t['topic']}: no samples in minute {lines.index(m) + 1}")
-for topic, n in lost.items():
-    if n:
-        failed.append(f"{topic}: {n} samples lost")
-first = 1 if len(rows) >= 2 else 0  # the end of minute 2 (the warm-up is minute 1)
-growth = {h: (rows[-1][i] - rows[first][i]) for i, h in enumerate(head)}
-for h, kb in growth.items():
-    if kb >= 1024:
-        failed.append(f"{h}: RSS grew {kb} kB from minute {first + 1} to {len(rows)}")
-print("RSS growth from the end of minute %d to the end, kB: %s" %
-      (first + 1, ", ".join(f"{h} {kb:+d}" for h, kb in growth.items())))
-print("lost over %d min: %s" % (len(lines), ", ".join(f"{t} {n}" for t, n in lost.items())))
-print("latency percentiles: the monitor's fixed-bin histograms, within 1 % (count, min, max exact)")
-
-# The control path by the components' own counts (their exit lines), beside the monitor's view.
-def count(name, pattern):
-    try:
-        m = re.search(pattern, open(f"{sys.argv[4]}/{name}.log", errors="replace").read())
-    except OSError:
-        return None
-    return tuple(int(g) for g in m.groups()) if m else None
-glove = count("glove", r"published (\d+) samples")
-tracker = count("tracker", r"published (\d+) samples")
-mapper = count("mapper", r"mapped (\d+) glove samples .*? and (\d+) wrist samples; rejected (\d+) glove")
-server = count("hand-server", r"sent (\d+) commands \((\d+) rejected, \d+ saturated, \d+ speed-limited, "
-               r"(\d+) dropped by the rate limit of [0-9.e+]+ Hz, (\d+) pending at exit, (\d+) held back "
-               r"while bus-off, (\d+) held back while the hand was at fault, (\d+) held back for another "
-               r"host, (\d+) held back before the hand was ready, (\d+) held back before the hand reported")
-hand = count("hand-sim", r"applied (\d+) commands")
-arm = count("arm-server", r"received (\d+) commands")
-if None in (glove, tracker, mapper, server, hand, arm):
-    failed.append("control path: a component's exit line is missing or unreadable (its log in " + sys.argv[4] + ")")
-else:
-    at_server = server[0] + sum(server[1:])  # sent, refused, dropped by the rate limit, pending or held back
-    print(f"control path: glove published {glove[0]}, mapper took {mapper[0] + mapper[2]} "
-          f"({mapper[2]} rejected), hand server took {at_server} ({server[0]} sent to the hand), "
-          f"the hand applied {hand[0]}; tracker published {tracker[0]}, mapper mapped {mapper[1]}, "
-          f"arm server received {arm[0]}")
-    path_lost = {"glove -> mapper": glove[0] - mapper[0] - mapper[2],
-                 "mapper -> hand server": mapper[0] - at_server,
-                 "tracker -> mapper": tracker[0] - mapper[1],
-                 "mapper -> arm server": mapper[1] - arm[0]}
-    for hop, n in path_lost.items():
-        if n:
-            failed.append(f"control path {hop}: {n} samples lost")
-    if not any(path_lost.values()) and any(lost.values()):
-        print("control path: nothing lost; what was lost above, only the monitor missed")
-if len(rows) < 2:
-    print("note: with --minutes 1 there is no minute 2: the RSS check is over minute 1 only")
-if failed:
-    print("soak: FAIL: " + "; ".join(failed))
-    sys.exit(1)
-print("soak: PASS: nothing lost; no component's RSS grew by 1 MB or more after warm-up")
-PY
+# The verdict (deploy/soak_verdict.py): the control path's losses against the bound
+# docs/bench.md states for this scheduler, the monitor's as its own, the RSS check.
+set +e
+python3 "$TELEOP_ROOT/deploy/soak_verdict.py" "$out" "$minutes" "$scheduler" | tee -a "$out/table.txt"
+verdict=${PIPESTATUS[0]}
+set -e
+exit "$verdict"
