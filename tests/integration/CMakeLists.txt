@@ -68,7 +68,8 @@ target_compile_definitions(integration_security PRIVATE
 integration_test(integration_learned learned_test.cpp 900 teleop::dds teleop::config teleop::gesture
                  teleop::synthetic)
 integration_test(integration_arm arm_test.cpp 120 teleop::dds teleop::config)
-integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::dds nlohmann_json::nlohmann_json)
+# 220 000 paced writes: 60 s on a quiet machine, 93 to 117 s beside two busy loops.
+integration_test(integration_monitor_memory monitor_memory_test.cpp 180 teleop::dds nlohmann_json::nlohmann_json)
 integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)
 # Two command sources on one domain: exclusive ownership of the command topics (docs/qos.md).
 integration_test(integration_ownership ownership_test.cpp 120 teleop::dds)

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <fstream>
 #include <string>
 
@@ -58,6 +59,7 @@ TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
   // Publishes `n` states, each applying a new command, at about 10 kHz (the writer keeps
   // the last 20: unpaced, it would overwrite most of what the monitor has not read yet).
   const auto flood = [&](std::uint64_t n) {
+    const std::int64_t w0 = monotonic_ns();
     for (std::uint64_t i = 0; i < n; ++i, ++seq) {
       s.header().seq(seq);
       s.header().stamp_ns(realtime_ns());
@@ -67,8 +69,12 @@ TEST(MonitorMemory, StaysFlatOverHundredsOfThousandsOfAppliedCommands) {
       if (i % 10 == 9) std::this_thread::sleep_for(1ms);  // not a wait: the flood's 10 kHz
     }
     // The monitor has taken what it got (an acknowledged sample was read by its listener).
+    const std::int64_t t0 = monotonic_ns();
     ASSERT_TRUE(writer.wait_for_acknowledgments(scaled(10s).count() * kNsPerMs))
         << "the monitor did not acknowledge the flood's last states";
+    std::printf("flood of %llu: written in %.1f s, acknowledged %.0f ms later\n",
+                static_cast<unsigned long long>(n), static_cast<double>(t0 - w0) * 1e-9,
+                static_cast<double>(monotonic_ns() - t0) * 1e-6);
   };
   constexpr std::uint64_t kHalf = 100'000;
   flood(20'000);  // warm-up: the middleware's pools and the monitor's maps settle
