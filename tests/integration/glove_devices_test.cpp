@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -497,7 +498,12 @@ TEST(GloveDatagrams, TheDocumentedPythonSenderDrivesIt) {
   Process sender("/usr/bin/python3", {source_dir() + "/docs/examples/glove_udp_sender.py", "--port",
                                       std::to_string(port), "--seconds", "2"});
   ASSERT_EQ(sender.wait(20s), 0) << sender.stderr_text();
-  EXPECT_NE(sender.stdout_text().find("sent 200 glove datagrams"), std::string::npos) << sender.stdout_text();
+  // 2 s at 100 Hz: 200 datagrams, or a few fewer from a loaded machine's timed loop.
+  std::size_t sent = 0;
+  ASSERT_EQ(std::sscanf(sender.stdout_text().c_str(), "sent %zu glove datagrams", &sent), 1)
+      << sender.stdout_text();
+  EXPECT_GE(sent, 150u) << sender.stdout_text();
+  EXPECT_LE(sent, 200u) << sender.stdout_text();
   // The silence after the last datagram (1 s) is reported: every datagram has been handled.
   EXPECT_TRUE(eventually([&] {
     return p.stderr_text().find("no glove datagram from 127.0.0.1:") != std::string::npos;
@@ -506,6 +512,7 @@ TEST(GloveDatagrams, TheDocumentedPythonSenderDrivesIt) {
   const std::vector<GloveSample> samples = log.copy();
   // Discovery may miss the first few; the rest arrive, in order, each a hand of 20 angles.
   EXPECT_GE(samples.size(), 150u);
+  EXPECT_LE(samples.size(), sent);
   for (std::size_t i = 1; i < samples.size(); ++i) {
     EXPECT_EQ(samples[i].header().seq(), samples[i - 1].header().seq() + 1);
   }

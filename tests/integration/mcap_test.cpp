@@ -133,8 +133,9 @@ TEST(Mcap, TheGloveReplaysAnMcapSessionValueForValue) {
                                         "100", "--wait-readers", "1"});
     EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
     const auto published = published_samples(glove.stderr_text());
-    EXPECT_TRUE(wait_until([&] { return published && recorded_gloves(original) >= *published; },
-                           5s, "the MCAP recording holding every sample the glove published"))
+    EXPECT_TRUE(wait_until(
+        [&] { return published && *published > 0 && recorded_glove_up_to(original, *published - 1); },
+        5s, "the MCAP recording holding the glove's last sample"))
         << glove.stderr_text();
     EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   }

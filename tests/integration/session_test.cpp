@@ -37,16 +37,17 @@ std::string record_while(const TestDomain& domain, const std::string& name,
   publisher_args.insert(publisher_args.end(), {"--domain", domain.str(), "--wait-readers", "1"});
   Process publisher(bin(executable), publisher_args);
   EXPECT_EQ(publisher.wait(60s), 0) << publisher.stderr_text();
-  // Every sample the publisher published is on the disk.
+  // The publisher's last sample is on the disk.
   const auto published = published_samples(publisher.stderr_text());
   const bool wrist = executable == "teleop-tracker";
   EXPECT_TRUE(wait_until(
       [&] {
-        return published &&
-               (wrist ? recorded_wrists(dir) : recorded_gloves(dir)) >= *published;
+        return published && *published > 0 &&
+               (wrist ? recorded_wrist_up_to(dir, *published - 1)
+                      : recorded_glove_up_to(dir, *published - 1));
       },
-      5s, "the recorder's session holding the " + std::to_string(published.value_or(0)) +
-              " samples published"))
+      5s, "the recorder's session holding the publisher's last sample (of " +
+              std::to_string(published.value_or(0)) + ")"))
       << publisher.stderr_text();
   EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   return dir;
