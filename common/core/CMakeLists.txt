@@ -1,4 +1,5 @@
 add_library(teleop_core STATIC
+  src/demand.cpp
   src/error.cpp
   src/file.cpp
   src/format.cpp

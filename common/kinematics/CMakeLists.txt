@@ -7,4 +7,4 @@ add_library(teleop_kinematics STATIC
   src/models.cpp)
 add_library(teleop::kinematics ALIAS teleop_kinematics)
 target_include_directories(teleop_kinematics PUBLIC include)
-target_link_libraries(teleop_kinematics PUBLIC Eigen3::Eigen PRIVATE teleop::warnings)
+target_link_libraries(teleop_kinematics PUBLIC Eigen3::Eigen PRIVATE teleop::core teleop::warnings)

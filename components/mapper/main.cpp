@@ -11,6 +11,7 @@
 
 #include "teleop/app/app.hpp"
 #include "teleop/config/mapping_config.hpp"
+#include "teleop/core/demand.hpp"
 #include "teleop/core/log.hpp"
 #include "teleop/core/shutdown.hpp"
 #include "teleop/core/time.hpp"
@@ -90,7 +91,7 @@ class MapperComponent {
           out.mode(MODE_DIRECT);
           break;
         case pipeline::CommandMode::kUnknown:
-          std::abort();  // the pipeline yields one of the four mappings' modes
+          TELEOP_UNREACHABLE("the pipeline yields one of the mappings' modes");
       }
       out.grasp_type(hand_out_.grasp_type);
       out.progress(hand_out_.progress);

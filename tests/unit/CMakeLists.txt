@@ -2,6 +2,7 @@
 
 # core
 teleop_test(unit_core_error SOURCES core/error_test.cpp LIBS teleop::core)
+teleop_test(unit_core_demand SOURCES core/demand_test.cpp LIBS teleop::core)
 teleop_test(unit_core_histogram SOURCES core/histogram_test.cpp LIBS teleop::core)
 teleop_test(unit_core_log SOURCES core/log_test.cpp LIBS teleop::core)
 teleop_test(unit_core_seq_window SOURCES core/seq_window_test.cpp LIBS teleop::core)

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "teleop/core/demand.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/gesture/training.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
@@ -34,7 +35,8 @@ gesture::Motors motors_of(const dataset::Motors& m) {
 }  // namespace
 
 void ConfusionMatrix::add(int truth, int predicted) {
-  if (truth < 1 || truth > 3 || predicted < 1 || predicted > 3) std::abort();
+  TELEOP_DEMAND(truth >= 1 && truth <= 3 && predicted >= 1 && predicted <= 3,
+                "ConfusionMatrix::add: classes 1..3");
   ++counts[static_cast<std::size_t>(truth - 1)][static_cast<std::size_t>(predicted - 1)];
 }
 

@@ -1,9 +1,10 @@
 #include "teleop/kinematics/arm_controller.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 #include <utility>
+
+#include "teleop/core/demand.hpp"
 
 namespace teleop::kinematics {
 
@@ -29,7 +30,8 @@ ArmController::ArmController(ArmModel model, Eigen::VectorXd home, Eigen::Vector
       q_(std::move(home)),
       qd_(Eigen::VectorXd::Zero(model_.dof())),
       ramp_from_(Eigen::VectorXd::Zero(model_.dof())) {
-  assert(model_.within_limits(q_) && model_.within_limits(posture_));
+  TELEOP_DEMAND(model_.within_limits(q_) && model_.within_limits(posture_),
+                "ArmController: home and posture within the joint limits (the loader checks them)");
   flange_ = forward_kinematics(model_, q_);
   target_ = flange_;
   manipulability_ = kinematics::manipulability(jacobian(model_, q_));
@@ -71,7 +73,7 @@ ArmMode ArmController::evaluate(std::int64_t now_ns) const {
 }
 
 void ArmController::step(double dt, std::int64_t now_ns) {
-  assert(dt > 0.0);
+  TELEOP_DEMAND(dt > 0.0, "ArmController::step: dt > 0");
   const ArmMode next = evaluate(now_ns);
   if (mode_ == ArmMode::kTracking && next != ArmMode::kTracking) {
     ramp_from_ = qd_;

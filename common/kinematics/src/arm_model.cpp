@@ -1,7 +1,8 @@
 #include "teleop/kinematics/arm_model.hpp"
 
-#include <cassert>
 #include <cmath>
+
+#include "teleop/core/demand.hpp"
 
 namespace teleop::kinematics {
 namespace {
@@ -36,7 +37,7 @@ bool ArmModel::within_limits(const Eigen::VectorXd& q, double tol) const {
 }
 
 Eigen::Isometry3d forward_kinematics(const ArmModel& model, const Eigen::VectorXd& q) {
-  assert(q.size() == model.dof());
+  TELEOP_DEMAND(q.size() == model.dof(), "forward_kinematics: q has one entry per joint");
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   for (int i = 0; i < model.dof(); ++i) {
     t = t * link_transform(model.convention, model.joints[static_cast<std::size_t>(i)], q[i]);
@@ -45,7 +46,7 @@ Eigen::Isometry3d forward_kinematics(const ArmModel& model, const Eigen::VectorX
 }
 
 Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const ArmModel& model, const Eigen::VectorXd& q) {
-  assert(q.size() == model.dof());
+  TELEOP_DEMAND(q.size() == model.dof(), "jacobian: q has one entry per joint");
   const int n = model.dof();
   // Each joint turns about the z axis of the frame it drives: in the standard convention
   // that is the previous link's frame (before its own transform), in the modified one the

@@ -1,8 +1,9 @@
 #include "teleop/kinematics/ik.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+
+#include "teleop/core/demand.hpp"
 
 namespace teleop::kinematics {
 namespace {
@@ -40,7 +41,8 @@ std::pair<bool, bool> limit_joint_velocity(const ArmModel& model, const Eigen::V
 
 IkStep ik_step(const ArmModel& model, const Eigen::VectorXd& q, const Eigen::Isometry3d& target,
                double dt, const IkConfig& config, const Eigen::VectorXd* posture) {
-  assert(q.size() == model.dof() && dt > 0.0);
+  TELEOP_DEMAND(q.size() == model.dof(), "ik_step: q has one entry per joint");
+  TELEOP_DEMAND(dt > 0.0, "ik_step: dt > 0");
   const int n = model.dof();
   IkStep out;
   const Eigen::Matrix<double, 6, Eigen::Dynamic> j = jacobian(model, q);

@@ -1,7 +1,8 @@
 #include "teleop/mapping/pose.hpp"
 
 #include <algorithm>
-#include <cassert>
+
+#include "teleop/core/demand.hpp"
 
 namespace teleop::mapping {
 namespace {
@@ -83,7 +84,7 @@ double grasp_progress(const NormalisedGlove& g, GraspType grasp) {
 }
 
 SahJoints pose_mapping(GraspType grasp, double k, const PoseConfig& c) {
-  assert(grasp != GraspType::kNone);
+  TELEOP_DEMAND(grasp != GraspType::kNone, "pose_mapping: a grasp was recognised");
   const GraspPose& p = c.poses[alpha_index(grasp)];
   const double t = saturate(k);
   SahJoints out{};

@@ -205,5 +205,11 @@ TEST(SyntheticSeeds, NoTesterIsATrainingOperatorWhateverTheSeeds) {
   }
 }
 
+TEST(ConfusionMatrixDeathTest, AClassOutsideOneToThreeAbortsNamingFileAndLine) {
+  ConfusionMatrix c;
+  EXPECT_DEATH(c.add(0, 1), "evaluation\\.cpp:[0-9]+: demand failed: .*classes 1\\.\\.3");
+  EXPECT_DEATH(c.add(2, 4), "evaluation\\.cpp:[0-9]+: demand failed: .*classes 1\\.\\.3");
+}
+
 }  // namespace
 }  // namespace teleop::evaluation

@@ -142,5 +142,14 @@ TEST(PoseError, IsZeroOnTheTargetAndAxisAngleOtherwise) {
   expect_near(e.tail<3>(), {0.0, 0.0, 0.3}, 1e-12);
 }
 
+// A wrong-sized q is the caller's bug: it aborts with the check's text in every build, the
+// -DNDEBUG one included (it was an assert, compiled out there, and read past the vector).
+TEST(ArmModelDeathTest, WrongSizedJointVectorAbortsNamingTheFunction) {
+  EXPECT_DEATH(forward_kinematics(franka_fr3(), Eigen::VectorXd::Zero(6)),
+               "arm_model\\.cpp:[0-9]+: demand failed: .*forward_kinematics: q has one entry");
+  EXPECT_DEATH(jacobian(franka_fr3(), Eigen::VectorXd::Zero(8)),
+               "arm_model\\.cpp:[0-9]+: demand failed: .*jacobian: q has one entry");
+}
+
 }  // namespace
 }  // namespace teleop::kinematics

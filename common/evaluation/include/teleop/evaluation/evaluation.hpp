@@ -34,7 +34,8 @@ inline constexpr int kBins = 10;  // progress bins of 10 %
 /// Gesture ids 1..3: rows the truth, columns the prediction.
 struct ConfusionMatrix {
   std::array<std::array<std::uint64_t, 3>, 3> counts{};
-  /// Counts one sample; ids outside 1..3 are a broken invariant (abort).
+  /// Counts one sample; ids outside 1..3 are a broken invariant (TELEOP_DEMAND
+  /// aborts, naming file and line).
   void add(int truth, int predicted);
   std::uint64_t total() const;
   std::uint64_t right() const;

@@ -47,7 +47,8 @@ struct ArmEvents {
 
 class ArmController {
  public:
-  /// @pre home and posture have model.dof() values within the limits.
+  /// @pre home and posture have model.dof() values within the limits (else aborts,
+  /// TELEOP_DEMAND: the loaders check what a user gives).
   ArmController(ArmModel model, Eigen::VectorXd home, Eigen::VectorXd posture,
                 ControllerConfig config);
 
@@ -58,7 +59,7 @@ class ArmController {
   /// The command stream's deadline was missed or its writer lost liveliness: stale until
   /// the next valid command.
   void link_lost();
-  /// Advances the state machine and the joints by dt (s, > 0), at now_ns.
+  /// Advances the state machine and the joints by dt (s, > 0; else aborts), at now_ns.
   void step(double dt, std::int64_t now_ns);
 
   ArmMode mode() const { return mode_; }

@@ -45,11 +45,13 @@ struct ArmModel {
   bool within_limits(const Eigen::VectorXd& q, double tol = 0.0) const;
 };
 
-/// The flange pose in the base frame at joint angles q (rad, size dof()).
+/// The flange pose in the base frame at joint angles q (rad, size dof(); another size aborts,
+/// TELEOP_DEMAND).
 Eigen::Isometry3d forward_kinematics(const ArmModel& model, const Eigen::VectorXd& q);
 
 /// The geometric Jacobian at the flange, in the base frame: rows 0-2 map joint velocities
 /// (rad/s) to the flange's linear velocity (m/s), rows 3-5 to its angular velocity (rad/s).
+/// q: size dof() (another size aborts, TELEOP_DEMAND).
 Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian(const ArmModel& model, const Eigen::VectorXd& q);
 
 /// Yoshikawa's manipulability sqrt(det(J J^T)) of a 6 x n Jacobian (0 at a singularity).

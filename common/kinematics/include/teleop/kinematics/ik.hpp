@@ -45,7 +45,8 @@ struct IkStep {
 };
 
 /// One IK step of duration dt (s, > 0). `posture`: the nullspace target (size dof()), or
-/// nullptr for none. q must be finite and of size dof().
+/// nullptr for none. q must be finite and of size dof() (a wrong size or dt <= 0 aborts,
+/// TELEOP_DEMAND).
 IkStep ik_step(const ArmModel& model, const Eigen::VectorXd& q, const Eigen::Isometry3d& target,
                double dt, const IkConfig& config, const Eigen::VectorXd* posture = nullptr);
 

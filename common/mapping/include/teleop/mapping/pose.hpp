@@ -43,7 +43,7 @@ ParticipatingFingers participating_fingers(GraspType g);
 double grasp_progress(const NormalisedGlove& g, GraspType grasp);
 
 /// Algorithm 5's pose: open + k (closed - open), k clamped to [0, 1], in rad. Requires
-/// grasp != kNone.
+/// grasp != kNone (kNone aborts, TELEOP_DEMAND).
 SahJoints pose_mapping(GraspType grasp, double k, const PoseConfig& c);
 
 }  // namespace teleop::mapping
