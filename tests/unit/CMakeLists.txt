@@ -161,6 +161,7 @@ target_compile_definitions(unit_webview_live PRIVATE TELEOP_SOURCE_DIR="${PROJEC
 
 # ros2 (docs/ros2.md)
 teleop_test(unit_ros2_convert SOURCES ros2/convert_test.cpp LIBS teleop::ros2)
+target_compile_definitions(unit_ros2_convert PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # dynamixel
 teleop_test(unit_dynamixel_protocol SOURCES dynamixel/protocol_test.cpp LIBS teleop::dynamixel)

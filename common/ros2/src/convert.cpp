@@ -1,6 +1,7 @@
 #include "teleop/ros2/convert.hpp"
 
 #include <limits>
+#include <map>
 
 namespace teleop::ros2 {
 
@@ -94,172 +95,123 @@ std::string from_ros_time(const RosTime& t, std::int64_t& stamp_ns) {
   return {};
 }
 
-std::string to_ros(const GloveSample& in, rmsg::GloveSample_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  out.model(static_cast<std::uint8_t>(in.model()));
-  out.values(in.values());
-  out.performed(in.performed());
-  return {};
-}
+// One table per topic type: every field after the header, in idl/teleop.idl's order, with how
+// it crosses (COPY: same type on both sides; ENUM: a uint8 on the wire, checked against the
+// enum's last enumerator when read; POSE: geometry_msgs/Pose, quaternion fields by name). Both
+// directions and converted_fields() are expanded from the one table, so a field cannot be
+// carried one way only; tests/unit/ros2/convert_test.cpp checks each table against the IDL
+// files, so a field added there and not here fails the test.
+#define TELEOP_GLOVE_SAMPLE_FIELDS(COPY, ENUM, POSE) \
+  ENUM(model, GLOVE_JOINT_ANGLES20)                  \
+  COPY(values)                                       \
+  COPY(performed)
 
-std::string from_ros(const rmsg::GloveSample_& in, GloveSample& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  if (std::string e = enum_from_ros("model", in.model(), GLOVE_JOINT_ANGLES20, out.model());
-      !e.empty()) {
-    return e;
+#define TELEOP_WRIST_POSE_FIELDS(COPY, ENUM, POSE) \
+  POSE(pose)                                       \
+  COPY(deadman)
+
+#define TELEOP_HAND_COMMAND_FIELDS(COPY, ENUM, POSE) \
+  ENUM(mode, MODE_DIRECT)                            \
+  COPY(grasp_type)                                   \
+  COPY(progress)                                     \
+  COPY(alpha)                                        \
+  COPY(joints)
+
+#define TELEOP_ARM_COMMAND_FIELDS(COPY, ENUM, POSE) \
+  POSE(target)                                      \
+  COPY(engaged)
+
+#define TELEOP_HAND_STATE_FIELDS(COPY, ENUM, POSE) \
+  ENUM(status, HAND_UNCONFIRMED)                   \
+  COPY(applied_command_seq)                        \
+  COPY(joints)                                     \
+  COPY(command_source)                             \
+  COPY(command_writers)                            \
+  COPY(speed_limited)                              \
+  COPY(rate_dropped)
+
+#define TELEOP_ARM_STATE_FIELDS(COPY, ENUM, POSE) \
+  ENUM(status, ARM_FAULT)                         \
+  COPY(applied_command_seq)                       \
+  COPY(joints)                                    \
+  POSE(ee_pose)                                   \
+  POSE(target)                                    \
+  COPY(joint_velocities)                          \
+  COPY(manipulability)                            \
+  COPY(refused_commands)                          \
+  COPY(joint_limit_events)                        \
+  COPY(velocity_limit_events)                     \
+  COPY(singularity_events)                        \
+  COPY(command_source)                            \
+  COPY(command_writers)
+
+#define TELEOP_COLLECT_PROMPT_FIELDS(COPY, ENUM, POSE) \
+  COPY(step)                                           \
+  COPY(steps)                                          \
+  ENUM(kind, COLLECT_DIRECT)                           \
+  COPY(gesture)                                        \
+  COPY(level)                                          \
+  COPY(repetition)                                     \
+  ENUM(phase, COLLECT_DONE)                            \
+  COPY(phase_s)                                        \
+  COPY(phase_elapsed_s)                                \
+  COPY(motors)
+
+// The expansions of a table entry, one set per direction and one for the names.
+#define TELEOP_TO_COPY(field) out.field(in.field());
+#define TELEOP_TO_ENUM(field, last) out.field(static_cast<std::uint8_t>(in.field()));
+#define TELEOP_TO_POSE(field) pose_to_ros(in.field(), out.field());
+#define TELEOP_FROM_COPY(field) out.field(in.field());
+#define TELEOP_FROM_ENUM(field, last)                                             \
+  if (std::string e = enum_from_ros(#field, in.field(), last, out.field()); !e.empty()) { \
+    return e;                                                                     \
   }
-  out.values(in.values());
-  out.performed(in.performed());
-  return {};
-}
+#define TELEOP_FROM_POSE(field) pose_from_ros(in.field(), out.field());
+#define TELEOP_NAME_COPY(field) #field,
+#define TELEOP_NAME_ENUM(field, last) #field,
+#define TELEOP_NAME_POSE(field) #field,
 
-std::string to_ros(const WristPose& in, rmsg::WristPose_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  pose_to_ros(in.pose(), out.pose());
-  out.deadman(in.deadman());
-  return {};
-}
-
-std::string from_ros(const rmsg::WristPose_& in, WristPose& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  pose_from_ros(in.pose(), out.pose());
-  out.deadman(in.deadman());
-  return {};
-}
-
-std::string to_ros(const HandCommand& in, rmsg::HandCommand_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  out.mode(static_cast<std::uint8_t>(in.mode()));
-  out.grasp_type(in.grasp_type());
-  out.progress(in.progress());
-  out.alpha(in.alpha());
-  out.joints(in.joints());
-  return {};
-}
-
-std::string from_ros(const rmsg::HandCommand_& in, HandCommand& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  if (std::string e = enum_from_ros("mode", in.mode(), MODE_DIRECT, out.mode()); !e.empty()) {
-    return e;
+#define TELEOP_CONVERSIONS(Type, FIELDS)                                                 \
+  std::string to_ros(const Type& in, rmsg::Type##_& out) {                               \
+    if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;           \
+    FIELDS(TELEOP_TO_COPY, TELEOP_TO_ENUM, TELEOP_TO_POSE)                               \
+    return {};                                                                           \
+  }                                                                                      \
+  std::string from_ros(const rmsg::Type##_& in, Type& out) {                             \
+    if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;         \
+    FIELDS(TELEOP_FROM_COPY, TELEOP_FROM_ENUM, TELEOP_FROM_POSE)                         \
+    return {};                                                                           \
   }
-  out.grasp_type(in.grasp_type());
-  out.progress(in.progress());
-  out.alpha(in.alpha());
-  out.joints(in.joints());
-  return {};
+
+TELEOP_CONVERSIONS(GloveSample, TELEOP_GLOVE_SAMPLE_FIELDS)
+TELEOP_CONVERSIONS(WristPose, TELEOP_WRIST_POSE_FIELDS)
+TELEOP_CONVERSIONS(HandCommand, TELEOP_HAND_COMMAND_FIELDS)
+TELEOP_CONVERSIONS(ArmCommand, TELEOP_ARM_COMMAND_FIELDS)
+TELEOP_CONVERSIONS(HandState, TELEOP_HAND_STATE_FIELDS)
+TELEOP_CONVERSIONS(ArmState, TELEOP_ARM_STATE_FIELDS)
+TELEOP_CONVERSIONS(CollectPrompt, TELEOP_COLLECT_PROMPT_FIELDS)
+
+#define TELEOP_NAMES(FIELDS) \
+  std::vector<std::string> { FIELDS(TELEOP_NAME_COPY, TELEOP_NAME_ENUM, TELEOP_NAME_POSE) }
+
+const std::vector<std::string>& converted_fields(const std::string& type) {
+  static const std::map<std::string, std::vector<std::string>> kTables = {
+      {"GloveSample", TELEOP_NAMES(TELEOP_GLOVE_SAMPLE_FIELDS)},
+      {"WristPose", TELEOP_NAMES(TELEOP_WRIST_POSE_FIELDS)},
+      {"HandCommand", TELEOP_NAMES(TELEOP_HAND_COMMAND_FIELDS)},
+      {"ArmCommand", TELEOP_NAMES(TELEOP_ARM_COMMAND_FIELDS)},
+      {"HandState", TELEOP_NAMES(TELEOP_HAND_STATE_FIELDS)},
+      {"ArmState", TELEOP_NAMES(TELEOP_ARM_STATE_FIELDS)},
+      {"CollectPrompt", TELEOP_NAMES(TELEOP_COLLECT_PROMPT_FIELDS)},
+  };
+  static const std::vector<std::string> kNone;
+  const auto it = kTables.find(type);
+  return it == kTables.end() ? kNone : it->second;
 }
 
-std::string to_ros(const ArmCommand& in, rmsg::ArmCommand_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  pose_to_ros(in.target(), out.target());
-  out.engaged(in.engaged());
-  return {};
-}
-
-std::string from_ros(const rmsg::ArmCommand_& in, ArmCommand& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  pose_from_ros(in.target(), out.target());
-  out.engaged(in.engaged());
-  return {};
-}
-
-std::string to_ros(const HandState& in, rmsg::HandState_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  out.status(static_cast<std::uint8_t>(in.status()));
-  out.applied_command_seq(in.applied_command_seq());
-  out.joints(in.joints());
-  out.command_source(in.command_source());
-  out.command_writers(in.command_writers());
-  out.speed_limited(in.speed_limited());
-  out.rate_dropped(in.rate_dropped());
-  return {};
-}
-
-std::string from_ros(const rmsg::HandState_& in, HandState& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  if (std::string e = enum_from_ros("status", in.status(), HAND_UNCONFIRMED, out.status());
-      !e.empty()) {
-    return e;
-  }
-  out.applied_command_seq(in.applied_command_seq());
-  out.joints(in.joints());
-  out.command_source(in.command_source());
-  out.command_writers(in.command_writers());
-  out.speed_limited(in.speed_limited());
-  out.rate_dropped(in.rate_dropped());
-  return {};
-}
-
-std::string to_ros(const ArmState& in, rmsg::ArmState_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  out.status(static_cast<std::uint8_t>(in.status()));
-  out.applied_command_seq(in.applied_command_seq());
-  out.joints(in.joints());
-  pose_to_ros(in.ee_pose(), out.ee_pose());
-  pose_to_ros(in.target(), out.target());
-  out.joint_velocities(in.joint_velocities());
-  out.manipulability(in.manipulability());
-  out.refused_commands(in.refused_commands());
-  out.joint_limit_events(in.joint_limit_events());
-  out.velocity_limit_events(in.velocity_limit_events());
-  out.singularity_events(in.singularity_events());
-  out.command_source(in.command_source());
-  out.command_writers(in.command_writers());
-  return {};
-}
-
-std::string from_ros(const rmsg::ArmState_& in, ArmState& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  if (std::string e = enum_from_ros("status", in.status(), ARM_FAULT, out.status()); !e.empty()) {
-    return e;
-  }
-  out.applied_command_seq(in.applied_command_seq());
-  out.joints(in.joints());
-  pose_from_ros(in.ee_pose(), out.ee_pose());
-  pose_from_ros(in.target(), out.target());
-  out.joint_velocities(in.joint_velocities());
-  out.manipulability(in.manipulability());
-  out.refused_commands(in.refused_commands());
-  out.joint_limit_events(in.joint_limit_events());
-  out.velocity_limit_events(in.velocity_limit_events());
-  out.singularity_events(in.singularity_events());
-  out.command_source(in.command_source());
-  out.command_writers(in.command_writers());
-  return {};
-}
-
-std::string to_ros(const CollectPrompt& in, rmsg::CollectPrompt_& out) {
-  if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;
-  out.step(in.step());
-  out.steps(in.steps());
-  out.kind(static_cast<std::uint8_t>(in.kind()));
-  out.gesture(in.gesture());
-  out.level(in.level());
-  out.repetition(in.repetition());
-  out.phase(static_cast<std::uint8_t>(in.phase()));
-  out.phase_s(in.phase_s());
-  out.phase_elapsed_s(in.phase_elapsed_s());
-  out.motors(in.motors());
-  return {};
-}
-
-std::string from_ros(const rmsg::CollectPrompt_& in, CollectPrompt& out) {
-  if (std::string e = header_from_ros(in, out.header()); !e.empty()) return e;
-  out.step(in.step());
-  out.steps(in.steps());
-  if (std::string e = enum_from_ros("kind", in.kind(), COLLECT_DIRECT, out.kind()); !e.empty()) {
-    return e;
-  }
-  out.gesture(in.gesture());
-  out.level(in.level());
-  out.repetition(in.repetition());
-  if (std::string e = enum_from_ros("phase", in.phase(), COLLECT_DONE, out.phase()); !e.empty()) {
-    return e;
-  }
-  out.phase_s(in.phase_s());
-  out.phase_elapsed_s(in.phase_elapsed_s());
-  out.motors(in.motors());
-  return {};
+std::vector<std::string> converted_types() {
+  return {"GloveSample", "WristPose", "HandCommand", "ArmCommand",
+          "HandState",   "ArmState",  "CollectPrompt"};
 }
 
 }  // namespace teleop::ros2

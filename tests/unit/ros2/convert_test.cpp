@@ -3,8 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <fstream>
 #include <limits>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "teleop/ros2/convert.hpp"
 
@@ -247,6 +254,70 @@ TEST(Convert, TopicNames) {
   EXPECT_EQ(ros_topic_name("teleop/hand/state"), "rt/teleop/hand/state");
   EXPECT_EQ(std::string(rmsg::HandState_PubSubType().getName()),
             "teleop_msgs::msg::dds_::HandState_");
+}
+
+// The fields of every struct of an IDL file, in order (comments stripped; the subset of IDL
+// the project writes: one declaration a ';', no nested braces inside a struct).
+std::map<std::string, std::vector<std::string>> idl_structs(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << "cannot open " << path;
+  std::string text;
+  for (std::string line; std::getline(in, line);) {
+    text += line.substr(0, line.find("//")) + "\n";
+  }
+  std::map<std::string, std::vector<std::string>> out;
+  const std::regex head(R"(struct\s+([A-Za-z_][A-Za-z0-9_]*)\s*\{)");
+  const std::regex name(R"(([A-Za-z_][A-Za-z0-9_]*)\s*(\[\s*\d+\s*\])?\s*$)");
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), head);
+       it != std::sregex_iterator(); ++it) {
+    const auto body_begin = static_cast<std::size_t>(it->position(0) + it->length(0));
+    const std::size_t body_end = text.find('}', body_begin);
+    std::vector<std::string>& fields = out[(*it)[1]];
+    std::stringstream body(text.substr(body_begin, body_end - body_begin));
+    for (std::string decl; std::getline(body, decl, ';');) {
+      std::smatch m;
+      if (std::regex_search(decl, m, name)) fields.push_back(m[1]);
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> without(std::vector<std::string> fields,
+                                 const std::vector<std::string>& leading) {
+  for (const std::string& f : leading) {
+    if (!fields.empty() && fields.front() == f) fields.erase(fields.begin());
+  }
+  return fields;
+}
+
+// Both directions are expanded from one table per type; this checks each table against the
+// IDL, so a field added to idl/teleop.idl (and, as check_interfaces.py demands, to the ROS
+// types) and not to the table fails here, naming the type.
+TEST(ConvertTables, CarryEveryFieldOfEveryTopicTypeOfTheIdl) {
+  const auto native = idl_structs(TELEOP_SOURCE_DIR "/idl/teleop.idl");
+  ASSERT_FALSE(native.empty());
+  std::vector<std::string> topic_types;
+  for (const auto& [type, fields] : native) {
+    if (!fields.empty() && fields.front() == "header") topic_types.push_back(type);
+  }
+  std::vector<std::string> converted = converted_types();
+  std::sort(converted.begin(), converted.end());
+  EXPECT_EQ(converted, topic_types) << "every struct with a header in idl/teleop.idl is a topic";
+  for (const std::string& type : topic_types) {
+    EXPECT_EQ(converted_fields(type), without(native.at(type), {"header"}))
+        << type << ": the table in common/ros2/src/convert.cpp differs from idl/teleop.idl";
+  }
+}
+
+TEST(ConvertTables, CarryEveryFieldOfTheRosWireTypes) {
+  const auto ros = idl_structs(TELEOP_SOURCE_DIR "/idl/ros2/teleop_msgs.idl");
+  for (const std::string& type : converted_types()) {
+    ASSERT_EQ(ros.count(type + "_"), 1U) << type << "_ missing from idl/ros2/teleop_msgs.idl";
+    EXPECT_EQ(converted_fields(type),
+              without(ros.at(type + "_"), {"header", "seq", "origin_stamp_ns", "source"}))
+        << type << ": the table in common/ros2/src/convert.cpp differs from teleop_msgs.idl";
+  }
+  EXPECT_TRUE(converted_fields("NoSuchType").empty());
 }
 
 }  // namespace

@@ -11,6 +11,10 @@
 // Enums are uint8 fields whose values are the .msg constants (the enumerators' values).
 // Quaternions: the project's (w, x, y, z) <-> geometry_msgs/Quaternion's (x, y, z, w), by name.
 //
+// Each topic's fields after the header are listed once, in a table in convert.cpp from which
+// both directions are expanded; converted_fields() gives its names, so that a test checks them
+// against idl/teleop.idl and idl/ros2/teleop_msgs.idl.
+//
 // Native -> ROS -> native is lossless for every stamp builtin_interfaces/Time can hold
 // (sec within int32: 1901-12-13 to 2038-01-19). Each function returns an empty string on
 // success, else what is wrong (a stamp outside that range; from the wire: a nanosec of a
@@ -21,6 +25,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace teleop::ros2 {
 
@@ -50,6 +55,12 @@ std::string ros_topic_name(const std::string& topic);
 [[nodiscard]] std::string from_ros(const rmsg::HandState_& in, HandState& out);
 [[nodiscard]] std::string from_ros(const rmsg::ArmState_& in, ArmState& out);
 [[nodiscard]] std::string from_ros(const rmsg::CollectPrompt_& in, CollectPrompt& out);
+
+/// The topic types converted ("GloveSample", ..., "CollectPrompt": idl/teleop.idl's names).
+std::vector<std::string> converted_types();
+/// The fields after the header that `type`'s conversions carry, both ways, in the table's
+/// order (idl/teleop.idl's); empty for a type not converted.
+const std::vector<std::string>& converted_fields(const std::string& type);
 
 /// The ROS 2 wire type of a project type: RosType<HandState>::PubSubType is
 /// teleop_msgs::msg::dds_::HandState_PubSubType.
