@@ -5,15 +5,13 @@
 #include <cstdio>
 
 #include "teleop/core/error.hpp"
+#include "teleop/core/format.hpp"
 
 namespace teleop {
 
 namespace {
-std::string number(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", std::isfinite(v) ? v : 0.0);
-  return buf;
-}
+/// A number of the JSON summary: %.17g, and a non-finite value (JSON has none) as 0.
+std::string json_number(double v) { return format_double(std::isfinite(v) ? v : 0.0, 17); }
 }  // namespace
 
 Histogram::Histogram() : Histogram(Options{}) {}
@@ -21,14 +19,14 @@ Histogram::Histogram() : Histogram(Options{}) {}
 Histogram::Histogram(const Options& options) : options_(options) {
   const auto& o = options_;
   if (!(std::isfinite(o.lowest) && o.lowest > 0)) {
-    throw ConfigError("Histogram", "lowest", number(o.lowest), "a finite value > 0");
+    throw ConfigError("Histogram", "lowest", format_double(o.lowest), "a finite value > 0");
   }
   if (!(std::isfinite(o.highest) && o.highest > o.lowest)) {
-    throw ConfigError("Histogram", "highest", number(o.highest),
-                      "a finite value > lowest (" + number(o.lowest) + ")");
+    throw ConfigError("Histogram", "highest", format_double(o.highest),
+                      "a finite value > lowest (" + format_double(o.lowest) + ")");
   }
   if (!(o.relative_error > 0 && o.relative_error <= 0.5)) {
-    throw ConfigError("Histogram", "relative_error", number(o.relative_error),
+    throw ConfigError("Histogram", "relative_error", format_double(o.relative_error),
                       "a value in (0, 0.5]");
   }
   log_gamma_ = std::log((1 + o.relative_error) / (1 - o.relative_error));
@@ -163,12 +161,12 @@ std::size_t Histogram::memory_bytes() const {
 }
 
 std::string Histogram::Summary::to_json() const {
-  return "{\"count\": " + std::to_string(count) + ", \"min\": " + number(min) +
-         ", \"max\": " + number(max) + ", \"mean\": " + number(mean) + ", \"p50\": " + number(p50) +
-         ", \"p90\": " + number(p90) + ", \"p99\": " + number(p99) + ", \"p999\": " + number(p999) +
+  return "{\"count\": " + std::to_string(count) + ", \"min\": " + json_number(min) +
+         ", \"max\": " + json_number(max) + ", \"mean\": " + json_number(mean) + ", \"p50\": " + json_number(p50) +
+         ", \"p90\": " + json_number(p90) + ", \"p99\": " + json_number(p99) + ", \"p999\": " + json_number(p999) +
          ", \"overflow\": " + std::to_string(overflow) +
          ", \"rejected\": " + std::to_string(rejected) +
-         ", \"relative_error\": " + number(relative_error) + ", \"lowest\": " + number(lowest) +
+         ", \"relative_error\": " + json_number(relative_error) + ", \"lowest\": " + json_number(lowest) +
          ", \"estimate\": \"fixed-bin histogram\"}";
 }
 

@@ -10,6 +10,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "teleop/core/error.hpp"
@@ -265,6 +266,23 @@ TEST(Histogram, SaysInItsSummaryThatPercentilesAreBoundedEstimates) {
   EXPECT_NE(json.find("\"count\": 2"), std::string::npos) << json;
   const std::string line = describe(h.summary(), "ms");
   EXPECT_NE(line.find("within +-1 %"), std::string::npos) << line;
+}
+
+// The refusal names the value given: a NaN or an infinity as such, not as the 0 that the JSON
+// summary writes for a non-finite number.
+TEST(Histogram, NamesANonFiniteBoundAsGiven) {
+  try {
+    Histogram({.lowest = std::numeric_limits<double>::quiet_NaN()});
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("got nan"), std::string::npos) << e.what();
+  }
+  try {
+    Histogram({.highest = std::numeric_limits<double>::infinity()});
+    FAIL() << "no throw";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("got inf"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

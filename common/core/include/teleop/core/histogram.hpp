@@ -46,7 +46,8 @@ class Histogram {
     double lowest = 0;           // below this magnitude the error is absolute, < lowest
     /// One JSON object: {"count": .., "min": .., "max": .., "mean": .., "p50": .., "p90": ..,
     /// "p99": .., "p999": .., "overflow": .., "rejected": .., "relative_error": ..,
-    /// "lowest": .., "estimate": "fixed-bin histogram"}; numbers as %.17g (finite).
+    /// "lowest": .., "estimate": "fixed-bin histogram"}; numbers as %.17g (format_double(v, 17)),
+    /// a non-finite one (JSON has none) as 0.
     std::string to_json() const;
   };
 
