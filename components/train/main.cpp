@@ -6,6 +6,7 @@
 //
 //   teleop-train --seed 42 --out-dir config/models
 //   teleop-train --data lab/alice lab/bob --out-dir models
+//   teleop-train --seed 42 --stop-rule no-improvement --out-dir models   # the MLPs stop early
 
 #include <chrono>
 #include <cstdio>
@@ -37,7 +38,8 @@ struct Options {
   int classifier_samples = 800;     // ... 800 samples per gesture
   int progress_repetitions = 10;    // 10 repetitions x 6 levels per gesture
   int direct_pairs = 250;           // 250 pairs
-  learning::MlpConfig mlp;
+  std::string stop_rule = learning::stop_rule_name(learning::StopRule::kChange);
+  learning::MlpConfig mlp;  // its stop_rule from `stop_rule`
 };
 
 Eigen::MatrixXd matrix(const auto& rows) {
@@ -132,7 +134,9 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
     learning::write_model_text(path, gesture::direct_model_text(model));
     for (std::size_t i = 0; i < reports.size(); ++i) {
       log::info("direct model, ", model.groups[i].name, ": ", reports[i].epochs, " epochs, MSE ",
-                reports[i].mse, reports[i].converged ? " (converged)" : " (max epochs)");
+                reports[i].mse,
+                reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
+                learning::stop_rule_name(o.mlp.stop_rule), reports[i].converged ? ")" : " never fired)");
     }
     log::info("direct model: ", dd.x.size(), " pairs, ", model.nets.size(),
               " networks; trained in ", train_s, " s -> ", path);
@@ -201,7 +205,9 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     learning::write_model_text(path, gesture::direct_model_text(model));
     for (std::size_t i = 0; i < reports.size(); ++i) {
       log::info("direct model, ", model.groups[i].name, ": ", reports[i].epochs, " epochs, MSE ",
-                reports[i].mse, reports[i].converged ? " (converged)" : " (max epochs)");
+                reports[i].mse,
+                reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
+                learning::stop_rule_name(o.mlp.stop_rule), reports[i].converged ? ")" : " never fired)");
     }
     log::info("direct model: trained in ", train_s, " s -> ", path);
   }
@@ -258,7 +264,15 @@ int main(int argc, char** argv) {
   cli.add_option("--max-epochs", o.mlp.max_epochs, "MLP training stops here at the latest")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  cli.add_option("--stop-rule", o.stop_rule,
+                 "the direct model's MLP stop rule (paper 2, Appendix A; docs/evaluation.md): "
+                 "change (the words read literally: |MSE change| < 1e-6 in 20 epochs in a row; "
+                 "never fires at lr 0.008, every network runs to --max-epochs; the shipped "
+                 "models) or no-improvement (20 epochs in a row not 1e-6 below the best so far)")
+      ->check(CLI::IsMember(learning::stop_rules_by_name()))
+      ->capture_default_str();
   return app::run(cli, argc, argv, "train", common, app::kExitFailure, [&] {
+    o.mlp.stop_rule = learning::stop_rules_by_name().at(o.stop_rule);
     const config::MappingConfig config = config::load_mapping_config(common.config);
     return o.data.empty() ? train::run(o, config.learned) : train::run_data(o, config.learned);
   });

@@ -66,7 +66,7 @@ add_dependencies(integration_security teleop-test-commander)
 target_compile_definitions(integration_security PRIVATE
   TELEOP_TEST_COMMANDER="$<TARGET_FILE:teleop-test-commander>")
 integration_test(integration_learned learned_test.cpp 900 teleop::dds teleop::config teleop::gesture
-                 teleop::synthetic)
+                 teleop::synthetic teleop::evaluation)
 integration_test(integration_arm arm_test.cpp 120 teleop::dds teleop::config)
 integration_test(integration_monitor_memory monitor_memory_test.cpp 120 teleop::dds nlohmann_json::nlohmann_json)
 integration_test(integration_kill_matrix kill_matrix_test.cpp 120 teleop::dds)

@@ -17,7 +17,9 @@
 #include "support/process.hpp"
 #include "teleop/config/mapping_config.hpp"
 #include "teleop/dds/participant.hpp"
+#include "teleop/evaluation/evaluation.hpp"
 #include "teleop/gesture/direct.hpp"
+#include "teleop/gesture/training.hpp"
 #include "teleop/gesture/gesture.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"
 
@@ -59,6 +61,53 @@ TEST(TeleopTrain, SameSeedSameBytesOtherSeedOtherModel) {
   EXPECT_FALSE(a.empty());
   EXPECT_EQ(a, train("5", temp_path("b")));
   EXPECT_NE(a, train("6", temp_path("c")));
+}
+
+// --stop-rule reaches the training: the model file is the library's under paper 2's rule read
+// as no-improvement, every network stopped by it before the 1000-epoch cap, and the file differs
+// from the shipped one (rule change, which never fires at lr 0.008: docs/evaluation.md).
+TEST(TeleopTrain, StopRuleNoImprovementStopsEveryNetworkEarly) {
+  const std::string dir = temp_path("stop_rule");
+  Process train("teleop-train", {"--seed", "42", "--models", "direct", "--stop-rule",
+                                 "no-improvement", "--out-dir", dir});
+  ASSERT_EQ(train.wait(scaled(240s)), 0) << train.stderr_text();
+
+  synthetic::GestureOperatorConfig c;  // teleop-train's third SIMULATED expert (direct pairs)
+  c.seed = evaluation::training_operator_seed(42, 3);
+  c.hand = synthetic::kExpertHand;
+  c.style_rad = 0.0;
+  synthetic::GestureOperator op(c);
+  const synthetic::DirectDataSet dd = synthetic::direct_data(op, 250);
+  const auto matrix = [](const auto& rows) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(rows.size()),
+                      static_cast<Eigen::Index>(rows[0].size()));
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      for (std::size_t j = 0; j < rows[i].size(); ++j) {
+        m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = rows[i][j];
+      }
+    }
+    return m;
+  };
+  learning::MlpConfig mlp;
+  mlp.stop_rule = learning::StopRule::kNoImprovement;
+  std::vector<learning::MlpTrainReport> reports;
+  const gesture::DirectModel model = gesture::train_direct_model(
+      matrix(dd.x), matrix(dd.y), config::load_mapping_config("").learned.groups, mlp, &reports);
+  ASSERT_FALSE(reports.empty());
+  for (const learning::MlpTrainReport& r : reports) {
+    EXPECT_TRUE(r.converged) << r.epochs << " epochs";
+    EXPECT_LT(r.epochs, mlp.max_epochs);
+  }
+  const std::string written = slurp(dir + "/direct_manus.model");
+  EXPECT_TRUE(written == gesture::direct_model_text(model))
+      << "teleop-train --stop-rule no-improvement wrote another model than the library trains";
+  EXPECT_FALSE(written == slurp(source_dir() + "/config/models/direct_manus.model"));
+
+  Process bad("teleop-train", {"--seed", "42", "--stop-rule", "sometimes", "--out-dir",
+                               temp_path("stop_rule_bad")});
+  EXPECT_EQ(bad.wait(scaled(30s)), 2);
+  EXPECT_NE(bad.stderr_text().find("--stop-rule"), std::string::npos) << bad.stderr_text();
+  EXPECT_FALSE(std::filesystem::exists(temp_path("stop_rule_bad") + "/direct_manus.model"));
 }
 
 TEST(TeleopEval, PrintsTheTablesAndWritesCsvAndPng) {

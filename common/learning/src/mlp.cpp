@@ -114,6 +114,13 @@ const char* stop_rule_name(StopRule rule) {
   return rule == StopRule::kChange ? "change" : "no-improvement";
 }
 
+const std::map<std::string, StopRule>& stop_rules_by_name() {
+  static const std::map<std::string, StopRule> kRules = {
+      {stop_rule_name(StopRule::kChange), StopRule::kChange},
+      {stop_rule_name(StopRule::kNoImprovement), StopRule::kNoImprovement}};
+  return kRules;
+}
+
 Mlp train_mlp(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const MlpConfig& config,
               MlpTrainReport* report) {
   const auto n = static_cast<std::size_t>(x.rows());

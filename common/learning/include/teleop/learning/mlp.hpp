@@ -11,7 +11,9 @@
 
 #include <Eigen/Dense>
 #include <cstdint>
+#include <map>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "teleop/learning/model_file.hpp"
@@ -60,6 +62,8 @@ bool stop_rule_fires(StopRule rule, const std::vector<double>& epoch_mse, int pa
 int stop_rule_count(StopRule rule, const std::vector<double>& epoch_mse, double tolerance);
 /// "change" or "no-improvement".
 const char* stop_rule_name(StopRule rule);
+/// Every rule by its stop_rule_name(): what the tools' --stop-rule option takes.
+const std::map<std::string, StopRule>& stop_rules_by_name();
 
 class Mlp {
  public:
