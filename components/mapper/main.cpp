@@ -4,7 +4,6 @@
 // DDS and them.
 
 #include <atomic>
-#include <cstdlib>
 #include <mutex>
 #include <optional>
 #include <string>

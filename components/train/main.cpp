@@ -134,9 +134,9 @@ int run(const Options& o, const config::LearnedMappingConfig& learned) {
     learning::write_model_text(path, gesture::direct_model_text(model));
     for (std::size_t i = 0; i < reports.size(); ++i) {
       log::info("direct model, ", model.groups[i].name, ": ", reports[i].epochs, " epochs, MSE ",
-                reports[i].mse,
-                reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
-                learning::stop_rule_name(o.mlp.stop_rule), reports[i].converged ? ")" : " never fired)");
+                reports[i].mse, reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
+                learning::stop_rule_name(o.mlp.stop_rule),
+                reports[i].converged ? ")" : " never fired)");
     }
     log::info("direct model: ", dd.x.size(), " pairs, ", model.nets.size(),
               " networks; trained in ", train_s, " s -> ", path);
@@ -205,9 +205,9 @@ int run_data(const Options& o, const config::LearnedMappingConfig& learned) {
     learning::write_model_text(path, gesture::direct_model_text(model));
     for (std::size_t i = 0; i < reports.size(); ++i) {
       log::info("direct model, ", model.groups[i].name, ": ", reports[i].epochs, " epochs, MSE ",
-                reports[i].mse,
-                reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
-                learning::stop_rule_name(o.mlp.stop_rule), reports[i].converged ? ")" : " never fired)");
+                reports[i].mse, reports[i].converged ? " (stopped by rule " : " (max epochs; rule ",
+                learning::stop_rule_name(o.mlp.stop_rule),
+                reports[i].converged ? ")" : " never fired)");
     }
     log::info("direct model: trained in ", train_s, " s -> ", path);
   }

@@ -6,12 +6,13 @@ namespace teleop {
 
 ConfigError::ConfigError(std::string file, std::string key, std::string value,
                          std::string expected)
-    : Error(file + ": " + key + ": got " + value + ", expected " + expected),
+    : Error(file + ": " + key + ": got " + std::move(value) + ", expected " +
+            std::move(expected)),
       file_(std::move(file)),
       key_(std::move(key)) {}
 
 ConfigError::ConfigError(std::string file, std::string message)
-    : Error(file + ": " + message), file_(std::move(file)) {}
+    : Error(file + ": " + std::move(message)), file_(std::move(file)) {}
 
 InputError::InputError(std::string file, std::size_t line, const std::string& what)
     : Error(file + ":" + std::to_string(line) + ": " + what), file_(std::move(file)), line_(line) {}

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "teleop/core/demand.hpp"
 #include "teleop/core/format.hpp"
 
 namespace teleop::hand {
@@ -183,7 +184,7 @@ std::optional<ProfileProblem> check_hand_profile(const HandProfile& p) {
 }
 
 JointVector::JointVector(std::size_t n, double value) : size_(n) {
-  if (n > can::kMaxJoints) std::abort();
+  TELEOP_DEMAND(n <= can::kMaxJoints, "JointVector: at most can::kMaxJoints joints");
   std::fill_n(values_.begin(), n, value);
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "teleop/core/demand.hpp"
+
 namespace teleop::hand {
 
 SimulatedJoints::SimulatedJoints(const HandProfile& profile, std::optional<double> time_constant_ms,
@@ -13,9 +15,9 @@ SimulatedJoints::SimulatedJoints(const HandProfile& profile, std::optional<doubl
       max_speed_(profile.joint_count()),
       position_(profile.joint_count()),
       setpoint_(profile.joint_count()) {
-  if (check_hand_profile(profile) || !(tau_s_ >= 0.0) || (max_speed && !(*max_speed > 0.0))) {
-    std::abort();  // the loaders validate user input
-  }
+  // The loaders validate user input: these are the caller's preconditions.
+  TELEOP_DEMAND(!check_hand_profile(profile) && tau_s_ >= 0.0 && (!max_speed || *max_speed > 0.0),
+                "SimulatedJoints: a checked profile, a time constant >= 0, a speed > 0");
   for (std::size_t j = 0; j < position_.size(); ++j) {
     max_speed_[j] = max_speed.value_or(profile.joints[j].max_speed);
     position_[j] = profile.joints[j].range.min;
@@ -24,7 +26,7 @@ SimulatedJoints::SimulatedJoints(const HandProfile& profile, std::optional<doubl
 }
 
 void SimulatedJoints::set_setpoint(std::span<const double> values) {
-  if (values.size() != setpoint_.size()) std::abort();
+  TELEOP_DEMAND(values.size() == setpoint_.size(), "set_setpoint: one value per joint");
   for (std::size_t j = 0; j < setpoint_.size(); ++j) {
     const Range& r = profile_.joints[j].range;
     setpoint_[j] = std::clamp(values[j], r.min, r.max);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "teleop/core/demand.hpp"
 #include "teleop/core/format.hpp"
 
 namespace teleop::hand {
@@ -25,10 +26,9 @@ CanHand::CanHand(const HandProfile& profile, const CanHandConfig& config, can::B
       session_(session),
       state_assembler_(can::kStateBaseId, profile.joint_count(), profile.can_scale),
       measured_(profile.joint_count()) {
-  if (session == can::kNoSession || check_hand_profile(profile) ||
-      !(config.heartbeat_period_ms > 0.0)) {
-    std::abort();
-  }
+  TELEOP_DEMAND(session != can::kNoSession && !check_hand_profile(profile) &&
+                    config.heartbeat_period_ms > 0.0,
+                "CanHand: a session, a checked profile and a positive heartbeat period");
   frames_.reserve(can::kMaxSegments);
 }
 
@@ -84,10 +84,9 @@ hardware::WriteStatus CanHand::write(std::span<const double> setpoint,
   const auto seq8 = static_cast<std::uint8_t>(next_seq8_++);
   // The controller saturated into the joint limits, which the profile check keeps within the
   // codec's range: a refusal here is a broken invariant, not an input error.
-  if (can::encode_joints(can::kCommandBaseId, seq8, setpoint, frames_, profile_.can_scale) !=
-      can::EncodeStatus::kOk) {
-    std::abort();
-  }
+  const can::EncodeStatus encoded =
+      can::encode_joints(can::kCommandBaseId, seq8, setpoint, frames_, profile_.can_scale);
+  TELEOP_DEMAND(encoded == can::EncodeStatus::kOk, "CanHand: a saturated setpoint encodes");
   InFlight& entry = in_flight_[seq8];
   entry.tag = tag;
   entry.valid = true;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "teleop/core/demand.hpp"
+
 namespace teleop::hand {
 
 const char* hand_server_status_name(HandServerStatus s) {
@@ -43,10 +45,9 @@ HandController::HandController(const HandControllerConfig& config,
       last_state_published_ns_(now_ns) {
   // Preconditions of the caller's validated configuration; broken ones are bugs, in every
   // build type.
-  if (check_hand_profile(config.profile) || !(config.state_period_ms > 0.0) ||
-      !(config.safe_pose_resend_ms > 0.0) || !(config.speed_limit_max_interval_ms > 0.0)) {
-    std::abort();
-  }
+  TELEOP_DEMAND(!check_hand_profile(config.profile) && config.state_period_ms > 0.0 &&
+                    config.safe_pose_resend_ms > 0.0 && config.speed_limit_max_interval_ms > 0.0,
+                "HandController: a checked profile and positive periods");
   for (std::size_t j = 0; j < measured_.size(); ++j) {
     measured_[j] = config_.profile.joints[j].range.min;
     safe_pose_[j] = config_.profile.joints[j].safe;

@@ -115,10 +115,10 @@ const char* stop_rule_name(StopRule rule) {
 }
 
 const std::map<std::string, StopRule>& stop_rules_by_name() {
-  static const std::map<std::string, StopRule> kRules = {
+  static const std::map<std::string, StopRule> rules = {
       {stop_rule_name(StopRule::kChange), StopRule::kChange},
       {stop_rule_name(StopRule::kNoImprovement), StopRule::kNoImprovement}};
-  return kRules;
+  return rules;
 }
 
 Mlp train_mlp(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const MlpConfig& config,
@@ -175,6 +175,7 @@ Mlp train_mlp(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const MlpConfi
   // Adam state and gradients, shaped like the parameters.
   auto zeros_like = [](const std::vector<std::vector<double>>& p) {
     std::vector<std::vector<double>> z;
+    z.reserve(p.size());
     for (const auto& v : p) z.emplace_back(v.size(), 0.0);
     return z;
   };

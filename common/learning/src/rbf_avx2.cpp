@@ -7,7 +7,9 @@
 
 #include <cstddef>
 
-extern "C" __m256d _ZGVdN4v_exp(__m256d);  // glibc libmvec, AVX2
+// glibc libmvec's AVX2 exp, by its vector-ABI name.
+// NOLINTNEXTLINE(bugprone-reserved-identifier,readability-identifier-naming)
+extern "C" __m256d _ZGVdN4v_exp(__m256d);
 
 namespace teleop::learning::detail {
 

@@ -171,6 +171,7 @@ std::string from_ros_time(const RosTime& t, std::int64_t& stamp_ns) {
 #define TELEOP_NAME_ENUM(field, last) #field,
 #define TELEOP_NAME_POSE(field) #field,
 
+// NOLINTBEGIN(bugprone-macro-parentheses): Type is a type name, never an expression.
 #define TELEOP_CONVERSIONS(Type, FIELDS)                                                 \
   std::string to_ros(const Type& in, rmsg::Type##_& out) {                               \
     if (std::string e = header_to_ros(in.header(), out); !e.empty()) return e;           \
@@ -182,6 +183,8 @@ std::string from_ros_time(const RosTime& t, std::int64_t& stamp_ns) {
     FIELDS(TELEOP_FROM_COPY, TELEOP_FROM_ENUM, TELEOP_FROM_POSE)                         \
     return {};                                                                           \
   }
+
+// NOLINTEND(bugprone-macro-parentheses)
 
 TELEOP_CONVERSIONS(GloveSample, TELEOP_GLOVE_SAMPLE_FIELDS)
 TELEOP_CONVERSIONS(WristPose, TELEOP_WRIST_POSE_FIELDS)
@@ -195,7 +198,7 @@ TELEOP_CONVERSIONS(CollectPrompt, TELEOP_COLLECT_PROMPT_FIELDS)
   std::vector<std::string> { FIELDS(TELEOP_NAME_COPY, TELEOP_NAME_ENUM, TELEOP_NAME_POSE) }
 
 const std::vector<std::string>& converted_fields(const std::string& type) {
-  static const std::map<std::string, std::vector<std::string>> kTables = {
+  static const std::map<std::string, std::vector<std::string>> tables = {
       {"GloveSample", TELEOP_NAMES(TELEOP_GLOVE_SAMPLE_FIELDS)},
       {"WristPose", TELEOP_NAMES(TELEOP_WRIST_POSE_FIELDS)},
       {"HandCommand", TELEOP_NAMES(TELEOP_HAND_COMMAND_FIELDS)},
@@ -204,9 +207,9 @@ const std::vector<std::string>& converted_fields(const std::string& type) {
       {"ArmState", TELEOP_NAMES(TELEOP_ARM_STATE_FIELDS)},
       {"CollectPrompt", TELEOP_NAMES(TELEOP_COLLECT_PROMPT_FIELDS)},
   };
-  static const std::vector<std::string> kNone;
-  const auto it = kTables.find(type);
-  return it == kTables.end() ? kNone : it->second;
+  static const std::vector<std::string> none;
+  const auto it = tables.find(type);
+  return it == tables.end() ? none : it->second;
 }
 
 std::vector<std::string> converted_types() {
