@@ -36,6 +36,7 @@ PACKAGES=(
   openssl                                   # DDS Security certificates (deploy/security/)
   cyclonedds-dev                            # tests/ros2: a Cyclone DDS reader of the ROS 2 mode (docs/ros2.md)
   clang-14 libclang-rt-14-dev llvm-14       # deploy/fuzz.sh: libFuzzer and the sanitizer runtimes, llvm-symbolizer
+  clang-tidy-14                             # deploy/tidy.sh: the checks .clang-tidy names, on the product code
   qemu-system-x86 busybox-static cpio xz-utils zstd can-utils gcc  # vcan tests in a VM (tests/vcan)
 )
 
