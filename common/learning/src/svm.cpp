@@ -15,7 +15,7 @@ void rbf_avx2(const double* sv_t, const double* sq, const double* x, std::size_t
 }  // namespace detail
 namespace {
 
-const bool kHaveAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+const bool have_avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 
 void quiet(const char*) {}
 
@@ -53,7 +53,7 @@ int SvmModel::predict(std::span<const double> x) const {
   // per sample once it has grown to the model's size.
   thread_local Eigen::VectorXd k;
   const Eigen::Index l = sv_rows_.rows();
-  if (kHaveAvx2) {
+  if (have_avx2) {
     k.resize((l + 3) & ~Eigen::Index{3});
     detail::rbf_avx2(sv_t_.data(), sv_sq_.data(), x.data(), static_cast<std::size_t>(l), x.size(),
                      gamma_, k.data());
