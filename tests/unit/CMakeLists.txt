@@ -2,6 +2,7 @@
 
 # core
 teleop_test(unit_core_error SOURCES core/error_test.cpp LIBS teleop::core)
+teleop_test(unit_core_demand SOURCES core/demand_test.cpp LIBS teleop::core)
 teleop_test(unit_core_histogram SOURCES core/histogram_test.cpp LIBS teleop::core)
 teleop_test(unit_core_log SOURCES core/log_test.cpp LIBS teleop::core)
 teleop_test(unit_core_seq_window SOURCES core/seq_window_test.cpp LIBS teleop::core)
@@ -169,6 +170,7 @@ target_compile_definitions(unit_webview_live PRIVATE TELEOP_SOURCE_DIR="${PROJEC
 
 # ros2 (docs/ros2.md)
 teleop_test(unit_ros2_convert SOURCES ros2/convert_test.cpp LIBS teleop::ros2)
+target_compile_definitions(unit_ros2_convert PRIVATE TELEOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # dynamixel
 teleop_test(unit_dynamixel_protocol SOURCES dynamixel/protocol_test.cpp LIBS teleop::dynamixel)

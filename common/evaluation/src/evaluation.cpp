@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <limits>
 
+#include "teleop/core/demand.hpp"
 #include "teleop/core/error.hpp"
 #include "teleop/gesture/training.hpp"
 #include "teleop/synthetic/synthetic_gesture.hpp"

@@ -114,6 +114,13 @@ const char* stop_rule_name(StopRule rule) {
   return rule == StopRule::kChange ? "change" : "no-improvement";
 }
 
+const std::map<std::string, StopRule>& stop_rules_by_name() {
+  static const std::map<std::string, StopRule> rules = {
+      {stop_rule_name(StopRule::kChange), StopRule::kChange},
+      {stop_rule_name(StopRule::kNoImprovement), StopRule::kNoImprovement}};
+  return rules;
+}
+
 Mlp train_mlp(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const MlpConfig& config,
               MlpTrainReport* report) {
   const auto n = static_cast<std::size_t>(x.rows());
@@ -168,6 +175,7 @@ Mlp train_mlp(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, const MlpConfi
   // Adam state and gradients, shaped like the parameters.
   auto zeros_like = [](const std::vector<std::vector<double>>& p) {
     std::vector<std::vector<double>> z;
+    z.reserve(p.size());
     for (const auto& v : p) z.emplace_back(v.size(), 0.0);
     return z;
   };

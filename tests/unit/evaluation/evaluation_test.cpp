@@ -205,5 +205,11 @@ TEST(SyntheticSeeds, NoTesterIsATrainingOperatorWhateverTheSeeds) {
   }
 }
 
+TEST(ConfusionMatrixDeathTest, AClassOutsideOneToThreeAbortsNamingFileAndLine) {
+  ConfusionMatrix c;
+  EXPECT_DEATH(c.add(0, 1), "confusion\\.hpp:[0-9]+: .*ids 1\\.\\.3 given truth 0, predicted 1");
+  EXPECT_DEATH(c.add(2, 4), "confusion\\.hpp:[0-9]+: .*ids 1\\.\\.3 given truth 2, predicted 4");
+}
+
 }  // namespace
 }  // namespace teleop::evaluation
