@@ -132,11 +132,10 @@ TEST(Mcap, TheGloveReplaysAnMcapSessionValueForValue) {
     Process glove(bin("teleop-glove"), {"--domain", domain.str(), "--duration", "2", "--rate",
                                         "100", "--wait-readers", "1"});
     EXPECT_EQ(glove.wait(60s), 0) << glove.stderr_text();
-    const auto published = published_samples(glove.stderr_text());
-    EXPECT_TRUE(wait_until(
-        [&] { return published && *published > 0 && recorded_glove_up_to(original, *published - 1); },
-        5s, "the MCAP recording holding the glove's last sample"))
-        << glove.stderr_text();
+    // Still a fixed wait: an MCAP file being written shows its last messages only at its next
+    // chunk (a loaded machine's run stayed at 193 of 200 on the disk), so there is no condition
+    // to read until the recorder closes it.
+    std::this_thread::sleep_for(scaled(300ms));
     EXPECT_EQ(recorder.stop(20s), 0) << recorder.stderr_text();
   }
   const auto a = session::read_glove(original);
