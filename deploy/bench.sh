@@ -586,7 +586,8 @@ PAGE
   start "$dir" xr_mapper "$bin/teleop-mapper" "${c[@]}"
   start "$dir" xr "$bin/teleop-xr" "${c[@]}" --port 0 --glove cyberglove_raw22
   for ((t = 0; t < 100; t++)); do
-    port=$(sed -n 's|.*headset page on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$dir/xr.log" | head -n 1)
+    # (The log may not exist yet: its process is just starting.)
+    port=$(sed -n 's|.*headset page on http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$dir/xr.log" 2>/dev/null | head -n 1 || true)
     [ -n "$port" ] && break
     sleep 0.1
   done

@@ -212,6 +212,19 @@ TEST_P(MapperOnTheWire, GivesNoCommandForAGloveSampleItCannotMapAndGoesOn) {
     (is_good ? sent_good : sent_bad).push_back(stamp);
     std::this_thread::sleep_for(5ms);  // not a wait: the samples' pace
   };
+  // Good samples until one's command comes back: the mapper's command writer has matched this
+  // reader too (each side sees a match on its own; a command published before it would be
+  // lost, and read here as "no command for a well-formed sample"). Not counted below.
+  ASSERT_TRUE(eventually([&] {
+    send(model, good(0.0), true);
+    sent_good.pop_back();
+    const std::lock_guard lock(mutex);
+    return !commands.empty();
+  }, scaled(10s))) << "the mapper published no command for good samples: " << mapper.stderr_text();
+  {
+    const std::lock_guard lock(mutex);
+    commands.clear();
+  }
   // Channels the mapping reads (paper 1's ignores the glove channels the SAH hand has no
   // joint for, docs/mapping.md; paper 2's reads all 20 angles).
   const mapping::GloveLayout layout;
