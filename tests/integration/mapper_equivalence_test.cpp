@@ -114,10 +114,25 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
     std::this_thread::sleep_for(2ms);
   }
   in.close();
+  const std::int64_t last = t0 + (kSamples - 1) * 10 * kNsPerMs;
   ASSERT_TRUE(eventually([&] {
     const std::lock_guard lock(mutex);
-    return live.size() == kSamples;
+    return live.count(last) == 1;
   }, 10s)) << "the mapper published " << live.size() << " of " << kSamples << " commands";
+  // The mapper maps every sample (its state is teleop-map's), but a command it publishes
+  // before its writer has matched this reader is not delivered: each side of a topic sees the
+  // match on its own, and only the glove's side can be waited for. So the first few commands
+  // may be missing, never one after the first delivered (a CI run lost the first of 1000).
+  std::int64_t first_live = 0;
+  {
+    const std::lock_guard lock(mutex);
+    ASSERT_FALSE(live.empty());
+    first_live = live.begin()->first;
+    const auto leading = (first_live - t0) / (10 * kNsPerMs);
+    EXPECT_LE(leading, 10) << "the first " << leading << " commands never came";
+    EXPECT_EQ(live.size(), static_cast<std::size_t>(kSamples - leading))
+        << "a command is missing after the first delivered one";
+  }
   EXPECT_EQ(mapper.stop(2s), 0);
 
   const std::string out = temp_path("commands.csv");
@@ -135,6 +150,10 @@ TEST_P(MapperAndMap, GiveTheSameCommandsForTheSameGloveSamples) {
     ASSERT_EQ(f.size(), 13u + joints);
     const std::int64_t stamp = std::stoll(f[0]);
     const std::lock_guard lock(mutex);
+    if (stamp < first_live) {  // published before the writer matched (above)
+      ++rows;
+      continue;
+    }
     ASSERT_TRUE(live.count(stamp)) << "no live command for " << stamp;
     const Command& c = live.at(stamp);
     EXPECT_EQ(f[1], c.mode) << "row " << rows;
